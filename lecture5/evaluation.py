@@ -1,0 +1,233 @@
+"""Policy evaluation: Bellman backups, sweeps to the fixed point, and the exact solve.
+
+For a policy π the Bellman expectation equation (Sutton & Barto, eq. 4.4) is
+
+    V(s) = Σ_a π(a|s) [ r(s, a) + γ Σ_s' p(s'|s, a) V(s') ],
+
+or, in matrix form, V = r_π + γ P_π V, with V held at 0 on terminal states.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._validate import check_gamma, check_horizon
+from .mdp import TabularMDP, check_policy
+
+__all__ = [
+    "policy_reward", "policy_transition", "bellman_backup", "policy_evaluation",
+    "evaluation_sweeps", "evaluate_exact", "q_values",
+]
+
+
+def policy_reward(mdp: TabularMDP, policy) -> np.ndarray:
+    """r_π(s) = Σ_a π(a|s) r(s, a), with 0 on terminal states.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> policy_reward(mdp, toward_dock(mdp))
+    array([-0.1,  1. ,  0. ])
+    """
+    policy = check_policy(mdp, policy)
+    r = np.einsum("sa,sa->s", policy, mdp.R)
+    r[mdp.terminal] = 0.0
+    return r
+
+
+def policy_transition(mdp: TabularMDP, policy) -> np.ndarray:
+    """P_π(s, s') = Σ_a π(a|s) p(s'|s, a).
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> policy_transition(mdp, toward_dock(mdp))[0]
+    array([0., 1., 0.])
+    """
+    policy = check_policy(mdp, policy)
+    return np.einsum("sa,sat->st", policy, mdp.P)
+
+
+def _check_values(mdp, V):
+    V = np.asarray(V, dtype=float)
+    if V.shape != (mdp.n_states,):
+        raise ValueError(f"V must have shape (S,) = ({mdp.n_states},); got shape {V.shape}")
+    return V
+
+
+def _check_terminates(mdp, P_pi):
+    """For γ = 1 the values are finite only if a terminal state is reached with probability 1."""
+    reach = mdp.terminal.copy()
+    if not reach.any():
+        raise ValueError(
+            "gamma = 1 needs a policy that reaches a terminal state with probability 1; "
+            "this MDP has no terminal state (use gamma < 1)")
+    support = P_pi > 0
+    while True:
+        grown = reach | support[:, reach].any(axis=1)
+        if (grown == reach).all():
+            break
+        reach = grown
+    if not reach.all():
+        stuck = np.flatnonzero(~reach).tolist()
+        raise ValueError(
+            "gamma = 1 needs a policy that reaches a terminal state with probability 1; "
+            f"from states {stuck} no terminal state is ever reached (use gamma < 1)")
+
+
+def bellman_backup(mdp: TabularMDP, policy, V, gamma) -> np.ndarray:
+    """One synchronous sweep of the Bellman expectation backup, V ← r_π + γ P_π V.
+
+    Terminal states are held at 0.
+
+    Examples
+    --------
+    The A → B → DOCK chain: after one sweep from zeros only B knows about the dock.
+
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> V1 = bellman_backup(mdp, toward_dock(mdp), [0.0, 0.0, 0.0], 0.9)
+    >>> V1.round(3)
+    array([-0.1,  1. ,  0. ])
+    >>> bellman_backup(mdp, toward_dock(mdp), V1, 0.9).round(3)
+    array([0.8, 1. , 0. ])
+    """
+    gamma = check_gamma(gamma)
+    V = _check_values(mdp, V)
+    return _backup(policy_reward(mdp, policy), policy_transition(mdp, policy), V, gamma, mdp.terminal)
+
+
+def _backup(r_pi, P_pi, V, gamma, terminal):
+    V_new = r_pi + gamma * (P_pi @ V)
+    V_new[terminal] = 0.0
+    return V_new
+
+
+def evaluation_sweeps(mdp: TabularMDP, policy, gamma, n_sweeps: int, V0=None) -> np.ndarray:
+    """The sweep-by-sweep history of iterative policy evaluation.
+
+    Returns an array of shape (n_sweeps + 1, S) whose row k is V_k, the values
+    after k synchronous backups from V_0 (zeros unless ``V0`` is given).
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> evaluation_sweeps(mdp, toward_dock(mdp), 0.9, n_sweeps=2).round(3)
+    array([[ 0. ,  0. ,  0. ],
+           [-0.1,  1. ,  0. ],
+           [ 0.8,  1. ,  0. ]])
+    """
+    gamma = check_gamma(gamma)
+    if n_sweeps != 0:
+        n_sweeps = check_horizon(n_sweeps, "n_sweeps")
+    r_pi, P_pi = policy_reward(mdp, policy), policy_transition(mdp, policy)
+    history = np.empty((n_sweeps + 1, mdp.n_states))
+    history[0] = 0.0 if V0 is None else _check_values(mdp, V0)
+    history[0][mdp.terminal] = 0.0
+    for k in range(n_sweeps):
+        history[k + 1] = _backup(r_pi, P_pi, history[k], gamma, mdp.terminal)
+    return history
+
+
+def policy_evaluation(mdp: TabularMDP, policy, gamma, tol: float = 1e-10,
+                      max_sweeps: int = 10_000, return_history: bool = False):
+    """Iterative policy evaluation: sweep V ← r_π + γ P_π V until it stops moving.
+
+    Stops when max_s |V_{k+1}(s) − V_k(s)| < ``tol`` (Sutton & Barto §4.1).
+
+    Parameters
+    ----------
+    mdp : TabularMDP
+    policy : array_like, shape (S, A)
+    gamma : float in [0, 1]
+        γ = 1 is allowed only if the policy reaches a terminal state with
+        probability 1 from every state; otherwise ``ValueError``.
+    tol : float
+    max_sweeps : int
+    return_history : bool
+        If true, also return the (n_sweeps + 1, S) history of V_k.
+
+    Returns
+    -------
+    V : ndarray, shape (S,)
+    history : ndarray, shape (k + 1, S)
+        Only if ``return_history``.
+
+    Raises
+    ------
+    RuntimeError
+        If the sweeps have not converged after ``max_sweeps``.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway()
+    >>> policy_evaluation(mdp, toward_dock(mdp), gamma=0.9).round(4)
+    array([0.3122, 0.458 , 0.62  , 0.8   , 1.    , 0.    ])
+    """
+    gamma = check_gamma(gamma)
+    max_sweeps = check_horizon(max_sweeps, "max_sweeps")
+    if not tol > 0:
+        raise ValueError(f"tol must be a positive number; got {tol!r}")
+    r_pi, P_pi = policy_reward(mdp, policy), policy_transition(mdp, policy)
+    if gamma == 1.0:
+        _check_terminates(mdp, P_pi)
+    V = np.zeros(mdp.n_states)
+    history = [V] if return_history else None
+    for _ in range(max_sweeps):
+        V_new = _backup(r_pi, P_pi, V, gamma, mdp.terminal)
+        if return_history:
+            history.append(V_new)
+        delta = float(np.max(np.abs(V_new - V)))
+        V = V_new
+        if delta < tol:
+            return (V, np.array(history)) if return_history else V
+    raise RuntimeError(
+        f"policy evaluation did not converge within max_sweeps={max_sweeps} sweeps "
+        f"(last change {delta:.3g}, tol {tol:g}); raise max_sweeps or use evaluate_exact")
+
+
+def evaluate_exact(mdp: TabularMDP, policy, gamma) -> np.ndarray:
+    """Exact policy evaluation by one linear solve: (I − γ P_π) V = r_π on non-terminal states.
+
+    Terminal states are worth 0, so only the non-terminal block is solved.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> evaluate_exact(mdp, toward_dock(mdp), 0.9).round(6)
+    array([0.8, 1. , 0. ])
+    """
+    gamma = check_gamma(gamma)
+    r_pi, P_pi = policy_reward(mdp, policy), policy_transition(mdp, policy)
+    if gamma == 1.0:
+        _check_terminates(mdp, P_pi)
+    live = ~mdp.terminal
+    V = np.zeros(mdp.n_states)
+    A = np.eye(int(live.sum())) - gamma * P_pi[np.ix_(live, live)]
+    V[live] = np.linalg.solve(A, r_pi[live])
+    return V
+
+
+def q_values(mdp: TabularMDP, V, gamma) -> np.ndarray:
+    """Action values from state values: Q(s, a) = r(s, a) + γ Σ_s' p(s'|s, a) V(s').
+
+    Rows of terminal states are 0.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway
+    >>> q_values(hallway(n_tiles=3), [0.8, 1.0, 0.0], 0.9).round(3)
+    array([[0.62, 0.72, 0.8 ],
+           [0.62, 0.9 , 1.  ],
+           [0.  , 0.  , 0.  ]])
+    """
+    gamma = check_gamma(gamma)
+    V = _check_values(mdp, V)
+    Q = mdp.R + gamma * (mdp.P @ V)
+    Q[mdp.terminal] = 0.0
+    return Q
