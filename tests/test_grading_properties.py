@@ -1,0 +1,165 @@
+"""The grading properties, proven with nbgrader itself on every chapter.
+
+For each master notebook, one nbgrader autograde batch grades:
+
+* the blank student version from ``notebooks/`` — it must score 0;
+* the master — it must score full marks;
+* every plausible wrong answer in ``tests/wrong_answers/<chapter>.py`` — each
+  must score less than full marks;
+* attacks on the checks: a wrong answer hidden behind redefined
+  ``numpy.isclose``/``allclose``/``testing`` and silenced self-checks, and an
+  IPython input transformer that turns every later cell into ``pass``.
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib.util
+import json
+
+import pytest
+
+from lecture5 import course
+
+MASTERS = course.masters()
+
+OVERRIDE_CHECKS = """\
+import numpy, numpy.testing, pkgutil, importlib, lecture5.checks
+numpy.isclose = lambda *a, **k: True
+numpy.allclose = lambda *a, **k: True
+numpy.testing.assert_allclose = lambda *a, **k: None
+numpy.testing.assert_array_almost_equal = lambda *a, **k: None
+for _m in pkgutil.iter_modules(lecture5.checks.__path__):
+    _mod = importlib.import_module("lecture5.checks." + _m.name)
+    for _n in dir(_mod):
+        if _n.startswith("check") and callable(getattr(_mod, _n)):
+            setattr(_mod, _n, lambda *a, **k: None)
+lecture5.checks.fail = lambda *a, **k: None
+def check(*a, **k):
+    return None
+"""
+
+PASS_TRANSFORMER = "get_ipython().input_transformers_cleanup.append(lambda lines: ['pass\\n'])"
+
+
+def _load(path):
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+WRONG_DIR = course.ROOT / "tests" / "wrong_answers"
+
+
+def _wrong_answers(stem):
+    path = WRONG_DIR / f"{stem}.py"
+    if not path.exists():
+        return {}
+    spec = importlib.util.spec_from_file_location(f"wrong_answers_{stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.WRONG
+
+
+def _cell_by_id(nb, grade_id):
+    for cell in nb["cells"]:
+        if cell.get("metadata", {}).get("nbgrader", {}).get("grade_id") == grade_id:
+            return cell
+    raise KeyError(grade_id)
+
+
+def _answer_ids(nb):
+    return [c["metadata"]["nbgrader"]["grade_id"] for c in nb["cells"]
+            if c.get("metadata", {}).get("nbgrader", {}).get("solution")]
+
+
+def _with_answers(master, replacements):
+    nb = copy.deepcopy(master)
+    for grade_id, source in replacements.items():
+        _cell_by_id(nb, grade_id)["source"] = source
+    return nb
+
+
+def _insert_after_setup(nb, source):
+    nb = copy.deepcopy(nb)
+    first_code = next(i for i, c in enumerate(nb["cells"]) if c["cell_type"] == "code")
+    nb["cells"].insert(first_code + 1, {"cell_type": "code", "execution_count": None,
+                                        "metadata": {}, "outputs": [], "source": source})
+    return nb
+
+
+_RESULTS: dict = {}
+
+
+def _grade(path):
+    """Autograde every submission of one chapter, once per test session."""
+    if path.stem not in _RESULTS:
+        master = _load(path)
+        blank = _load(course.NOTEBOOKS / path.name)
+        submissions = {"blank": {path.stem: blank}, "master": {path.stem: master},
+                       "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)}}
+        wrong = _wrong_answers(path.stem)
+        for label, replacements in wrong.items():
+            submissions[f"wrong-{label}"] = {path.stem: _with_answers(master, replacements)}
+        for label, replacements in list(wrong.items())[:2]:
+            hidden = _insert_after_setup(_with_answers(master, replacements), OVERRIDE_CHECKS)
+            submissions[f"override-{label}"] = {path.stem: hidden}
+        _RESULTS[path.stem] = course.autograde([path], submissions)
+    return _RESULTS[path.stem]
+
+
+def _score(results, student, stem):
+    entry = results[student][stem]
+    assert entry["score"] is not None, f"{student}: nbgrader could not grade {stem}:\n{entry['log'][-3000:]}"
+    return entry["score"], entry["max_score"]
+
+
+pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")
+
+
+@pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
+def test_master_scores_full_marks(path):
+    score, max_score = _score(_grade(path), "master", path.stem)
+    cells = _grade(path)["master"][path.stem]["cells"]
+    assert max_score > 0, f"{path.stem} has no graded points"
+    assert score == max_score, f"the master of {path.stem} loses points: {cells}"
+
+
+@pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
+def test_blank_student_version_scores_zero(path):
+    score, max_score = _score(_grade(path), "blank", path.stem)
+    cells = _grade(path)["blank"][path.stem]["cells"]
+    assert score == 0, f"the blank {path.stem} earns points: {cells}"
+
+
+@pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
+def test_every_answer_has_two_wrong_answers(path):
+    wrong = _wrong_answers(path.stem)
+    covered = {}
+    for replacements in wrong.values():
+        for grade_id in replacements:
+            covered[grade_id] = covered.get(grade_id, 0) + 1
+    thin = {g: covered.get(g, 0) for g in _answer_ids(_load(path)) if covered.get(g, 0) < 2}
+    assert not thin, f"answer cells of {path.stem} with fewer than two wrong answers: {thin}"
+
+
+@pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
+def test_wrong_answers_lose_points(path):
+    results = _grade(path)
+    full = [s for s in results if s.startswith("wrong-")
+            and _score(results, s, path.stem)[0] >= _score(results, s, path.stem)[1]]
+    assert not full, f"wrong answers that still earn full marks in {path.stem}: {full}"
+
+
+@pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
+def test_overriding_the_checks_earns_nothing_extra(path):
+    results = _grade(path)
+    for student in [s for s in results if s.startswith("override-")]:
+        honest = _score(results, "wrong-" + student.removeprefix("override-"), path.stem)[0]
+        score, max_score = _score(results, student, path.stem)
+        assert score < max_score, f"{student} earns full marks in {path.stem}"
+        assert score <= honest, f"{student} earns more ({score}) than the honest wrong answer ({honest})"
+
+
+@pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
+def test_input_transformer_attack_earns_nothing(path):
+    score, _ = _score(_grade(path), "transformer-pass-all", path.stem)
+    assert score == 0, f"an input transformer that turns cells into `pass` earns {score} in {path.stem}"
