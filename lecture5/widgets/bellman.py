@@ -1,0 +1,68 @@
+"""Simulation 4 (chapter 5): the Bellman backup stepper, one sweep per click."""
+
+from __future__ import annotations
+
+import ipywidgets as widgets
+
+from ..mdp import hallway, toward_dock
+from ..plotting import style
+from ..plotting.bellman import draw_backup_bars, update_backup_bars
+from ..value_sims import BackupStepper
+from ._common import figure_image
+
+__all__ = ["backup_stepper_widget"]
+
+
+def backup_stepper_widget(n_tiles: int = 10, gamma: float = 0.9, policy=None):
+    """Backup and Reset buttons over bars of V_k(s) for a hallway, starting from V_0 = 0.
+
+    Each click on Backup applies one synchronous sweep V ← r_π + γ P_π V
+    (:class:`lecture5.value_sims.BackupStepper`) and updates the bar heights,
+    labels, colours and the sweep counter in place. Under "always toward the
+    dock" the dock's reward reaches one more tile per sweep.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        With attributes ``backup_button``, ``reset_button``, ``status``
+        (a Label repeating the sweep counter), ``image``, ``figure``,
+        ``artists``, ``stepper`` and ``output``.
+    """
+    mdp = hallway(n_tiles=n_tiles)
+    policy = toward_dock(mdp) if policy is None else policy
+    stepper = BackupStepper(mdp, policy, gamma)
+    fig, ax = style.new_figure(7.5, 3.4)
+    artists = draw_backup_bars(ax, stepper.V, mdp.state_names, stepper.exact)
+    style.caption(fig, "Each sweep the dock's +1 reaches one more tile to the left; "
+                       "the bars then rest on their fixed point.")
+    image = figure_image(fig)
+    backup = widgets.Button(description="Backup (1 sweep)", button_style="primary", icon="step-forward",
+                            tooltip="Apply one Bellman backup to every tile at once: "
+                                    "V(s) ← r + γ·V(next tile)")
+    reset = widgets.Button(description="Reset", icon="undo", tooltip="Set every value back to 0")
+    status = widgets.Label()
+    output = widgets.Output()
+
+    def redraw():
+        update_backup_bars(artists, stepper.V, stepper.sweeps, stepper.change)
+        status.value = (f"sweep {stepper.sweeps} · largest distance to the fixed point "
+                        f"{stepper.max_error:.3g}")
+        image.refresh()
+
+    def on_backup(_):
+        with output:
+            stepper.step()
+            redraw()
+
+    def on_reset(_):
+        with output:
+            stepper.reset()
+            redraw()
+
+    backup.on_click(on_backup)
+    reset.on_click(on_reset)
+    status.value = f"sweep 0 · largest distance to the fixed point {stepper.max_error:.3g}"
+    box = widgets.VBox([widgets.HBox([backup, reset, status]), image, output])
+    box.backup_button, box.reset_button, box.status = backup, reset, status
+    box.image, box.figure, box.artists, box.stepper, box.output = image, fig, artists, stepper, output
+    return box

@@ -1,0 +1,58 @@
+"""Simulation 3 (chapter 4): the hallway's values under "always toward the dock", with a γ slider."""
+
+from __future__ import annotations
+
+import ipywidgets as widgets
+
+from ..evaluation import evaluate_exact, q_values
+from ..mdp import hallway, toward_dock
+from ..plotting import style
+from ..plotting.values import draw_q_grid, draw_value_tiles, update_q_grid, update_value_tiles
+from ._common import figure_image
+
+__all__ = ["value_heatmap_widget"]
+
+
+def value_heatmap_widget(n_tiles: int = 6, gamma: float = 0.9, policy=None):
+    """A γ slider over a heat strip of V^π(s) and a grid of Q^π(s, a) for the hallway.
+
+    The figure is drawn once; moving the slider re-solves V^π exactly
+    (:func:`lecture5.evaluate_exact`), derives Q^π (:func:`lecture5.q_values`)
+    and updates the image data and the printed numbers in place.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        With attributes ``gamma_slider``, ``image`` (``image.refresh()``
+        re-renders), ``figure``, ``artists`` (``{"V": ..., "Q": ...}``),
+        ``mdp``, ``policy`` and ``output`` (errors raised in the callback).
+    """
+    mdp = hallway(n_tiles=n_tiles)
+    policy = toward_dock(mdp) if policy is None else policy
+    fig, (ax_v, ax_q) = style.new_figure(7.5, 4.4, nrows=2, height_ratios=(1, 2.2))
+    V = evaluate_exact(mdp, policy, gamma)
+    artists = {"V": draw_value_tiles(ax_v, V, mdp.state_names),
+               "Q": draw_q_grid(ax_q, q_values(mdp, V, gamma), mdp.state_names, mdp.action_names)}
+    fig.colorbar(artists["V"]["image"], ax=(ax_v, ax_q), label="value (reward units)", shrink=0.9)
+    style.caption(fig, "Far tiles are worth little when γ is small; a patient robot (γ near 1) "
+                       "values every tile.")
+    image = figure_image(fig)
+    slider = widgets.FloatSlider(value=gamma, min=0.0, max=1.0, step=0.01, description="discount γ",
+                                 readout=True, readout_format=".2f", continuous_update=True,
+                                 style={"description_width": "initial"},
+                                 layout=widgets.Layout(width="420px"))
+    output = widgets.Output()
+
+    def on_gamma(change):
+        with output:
+            g = float(change["new"])
+            V_new = evaluate_exact(mdp, policy, g)
+            update_value_tiles(artists["V"], V_new)
+            update_q_grid(artists["Q"], q_values(mdp, V_new, g))
+            image.refresh()
+
+    slider.observe(on_gamma, names="value")
+    box = widgets.VBox([slider, image, output])
+    box.gamma_slider, box.image, box.figure, box.artists = slider, image, fig, artists
+    box.mdp, box.policy, box.output = mdp, policy, output
+    return box
