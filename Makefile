@@ -1,46 +1,35 @@
-# Two commands for a newcomer: `make lab` and `make test`. Everything else is a helper.
+# Convenience wrappers: every target delegates to run.py, which needs only python3.
+# The README's two commands are `python3 run.py lab` and `python3 run.py test` (= `make lab`, `make test`).
 PYTHON ?= python3
-VENV   := .venv
-BIN    := $(VENV)/bin
-STAMP  := $(VENV)/.installed
-export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: lab test bench venv sysdeps student check-student grade clean
+.PHONY: lab test bench student check-student grade setup clean
 
-## venv: the project's own environment, installed from the pins; a rerun installs nothing
-venv: $(STAMP)
-$(STAMP): pyproject.toml constraints.txt
-	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[course,test]'
-	touch $(STAMP)
-
-## sysdeps: Debian packages the tests need (chromium, bubblewrap, postgresql); skipped when present
-sysdeps:
-	bash scripts/install-sysdeps.sh
+setup:
+	$(PYTHON) run.py setup
 
 ## lab: set everything up and open the course in JupyterLab at notebooks/
-lab: venv
-	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root,)
+lab:
+	$(PYTHON) run.py lab
 
 ## test: set everything up and run the whole test suite
-test: venv sysdeps
-	$(BIN)/python -m pytest
+test:
+	$(PYTHON) run.py test
 
 ## bench: print the benchmark figures (ratios measured side by side in one run)
-bench: venv
-	$(BIN)/python benchmarks/run.py
+bench:
+	$(PYTHON) run.py bench
 
 ## student: regenerate the student notebooks in notebooks/ from the masters
-student: venv
-	$(BIN)/python -m lecture5.course release
+student:
+	$(PYTHON) run.py student $(if $(ONLY),--only $(ONLY),)
 
 ## check-student: fail if notebooks/ is stale or leaks solutions or hidden tests
-check-student: venv
-	$(BIN)/python -m lecture5.course check
+check-student:
+	$(PYTHON) run.py check
 
 ## grade: grade a batch of submissions, e.g. make grade SUBMISSIONS=downloads.zip OUT=graded
-grade: venv
-	$(BIN)/lecture5-grade $(SUBMISSIONS) --out $(OUT)
+grade:
+	$(PYTHON) run.py grade $(SUBMISSIONS) --out $(OUT) $(ARGS)
 
 clean:
-	rm -rf $(VENV)
+	rm -rf .venv

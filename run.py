@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""One entry point for the course's chores; needs nothing but python3.
+
+    python3 run.py lab        set everything up, open the course in JupyterLab at notebooks/
+    python3 run.py test       set everything up, run the whole test suite
+    python3 run.py bench      print the benchmark figures
+    python3 run.py student    regenerate notebooks/ from the masters
+    python3 run.py check      fail if notebooks/ is stale or leaks solutions
+    python3 run.py grade SUBMISSIONS --out OUT [...]   grade a batch (TA)
+
+Every command first makes sure the project's own virtual environment `.venv/`
+exists and holds the pinned versions of `constraints.txt`. The install is
+skipped when neither `pyproject.toml` nor `constraints.txt` changed since the
+last one, so a rerun installs nothing.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+VENV = ROOT / ".venv"
+BIN = VENV / "bin"
+STAMP = VENV / ".installed"
+PINNED = ("pyproject.toml", "constraints.txt")
+
+
+def _fingerprint() -> str:
+    digest = hashlib.sha256()
+    for name in PINNED:
+        digest.update((ROOT / name).read_bytes())
+    return digest.hexdigest()
+
+
+def ensure_venv() -> None:
+    """Create `.venv` and install the pinned environment into it, unless it is current."""
+    if not (BIN / "python").exists():
+        print("creating the virtual environment .venv/ ...", flush=True)
+        subprocess.run([sys.executable, "-m", "venv", str(VENV)], check=True)
+    wanted = _fingerprint()
+    if STAMP.exists() and STAMP.read_text().strip() == wanted:
+        return
+    print("installing the pinned environment into .venv/ (about a minute) ...", flush=True)
+    subprocess.run([str(BIN / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
+                    "-c", "constraints.txt", "-e", ".[course,test]"], cwd=ROOT, check=True)
+    STAMP.write_text(wanted + "\n")
+
+
+def _env() -> dict:
+    env = dict(os.environ)
+    env["PATH"] = str(BIN) + os.pathsep + env.get("PATH", "")
+    env.pop("PYTHONPATH", None)
+    return env
+
+
+def _run(cmd, **kw) -> int:
+    return subprocess.run([str(c) for c in cmd], cwd=ROOT, env=_env(), **kw).returncode
+
+
+def main(argv: list[str]) -> int:
+    if not argv or argv[0] in ("-h", "--help", "help"):
+        print(__doc__)
+        return 0
+    command, rest = argv[0], argv[1:]
+    known = {"lab", "test", "bench", "student", "check", "grade", "setup"}
+    if command not in known:
+        print(f"unknown command {command!r}; expected one of {', '.join(sorted(known))}", file=sys.stderr)
+        return 2
+    ensure_venv()
+    if command == "setup":
+        return 0
+    if command == "lab":
+        root_flag = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+        return _run([BIN / "jupyter", "lab", "--notebook-dir", ROOT / "notebooks", *root_flag, *rest])
+    if command == "test":
+        code = _run(["bash", "scripts/install-sysdeps.sh"])
+        if code != 0:
+            return code
+        return _run([BIN / "python", "-m", "pytest", *rest])
+    if command == "bench":
+        return _run([BIN / "python", "benchmarks/run.py", *rest])
+    if command == "student":
+        return _run([BIN / "python", "-m", "lecture5.course", "release", *rest])
+    if command == "check":
+        return _run([BIN / "python", "-m", "lecture5.course", "check", *rest])
+    return _run([BIN / "lecture5-grade", *rest])
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
