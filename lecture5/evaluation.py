@@ -9,9 +9,11 @@ or, in matrix form, V = r_π + γ P_π V, with V held at 0 on terminal states.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
-from ._validate import check_gamma, check_horizon
+from ._validate import check_count, check_gamma, check_horizon
 from .mdp import TabularMDP, check_policy
 
 __all__ = [
@@ -64,12 +66,16 @@ def _check_terminates(mdp, P_pi):
         raise ValueError(
             "gamma = 1 needs a policy that reaches a terminal state with probability 1; "
             "this MDP has no terminal state (use gamma < 1)")
+    # Breadth-first search backwards from the terminal states over the edges
+    # s -> s' with P_pi(s, s') > 0: each state enters the frontier once, O(S^2).
+    # In a finite chain, "every state has a path to a terminal state" is the same
+    # as "a terminal state is reached with probability 1".
     support = P_pi > 0
-    while True:
-        grown = reach | support[:, reach].any(axis=1)
-        if (grown == reach).all():
-            break
-        reach = grown
+    frontier = np.flatnonzero(reach)
+    while frontier.size:
+        new = support[:, frontier].any(axis=1) & ~reach
+        reach |= new
+        frontier = np.flatnonzero(new)
     if not reach.all():
         stuck = np.flatnonzero(~reach).tolist()
         raise ValueError(
@@ -121,8 +127,7 @@ def evaluation_sweeps(mdp: TabularMDP, policy, gamma, n_sweeps: int, V0=None) ->
            [ 0.8,  1. ,  0. ]])
     """
     gamma = check_gamma(gamma)
-    if n_sweeps != 0:
-        n_sweeps = check_horizon(n_sweeps, "n_sweeps")
+    n_sweeps = check_count(n_sweeps, "n_sweeps")
     r_pi, P_pi = policy_reward(mdp, policy), policy_transition(mdp, policy)
     history = np.empty((n_sweeps + 1, mdp.n_states))
     history[0] = 0.0 if V0 is None else _check_values(mdp, V0)
@@ -158,19 +163,31 @@ def policy_evaluation(mdp: TabularMDP, policy, gamma, tol: float = 1e-10,
 
     Raises
     ------
+    ValueError
+        If ``gamma`` is outside [0, 1], the policy is not a distribution in
+        every state, or γ = 1 and some state never reaches a terminal state
+        (checked up front by a graph search, so it raises instead of looping).
     RuntimeError
         If the sweeps have not converged after ``max_sweeps``.
 
     Examples
     --------
-    >>> from lecture5.mdp import hallway, toward_dock
+    >>> from lecture5.mdp import hallway, stay_put, toward_dock
     >>> mdp = hallway()
     >>> policy_evaluation(mdp, toward_dock(mdp), gamma=0.9).round(4)
     array([0.3122, 0.458 , 0.62  , 0.8   , 1.    , 0.    ])
+    >>> V, history = policy_evaluation(mdp, toward_dock(mdp), 0.9, return_history=True)
+    >>> history.shape  # V_0 = 0, five sweeps carry the dock back, one more sees no change
+    (7, 6)
+    >>> policy_evaluation(mdp, stay_put(mdp), gamma=1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: gamma = 1 needs a policy that reaches a terminal state with probability 1; from states [0, 1, 2, 3, 4] no terminal state is ever reached (use gamma < 1)
     """
     gamma = check_gamma(gamma)
     max_sweeps = check_horizon(max_sweeps, "max_sweeps")
-    if not tol > 0:
+    if (isinstance(tol, bool) or not isinstance(tol, (numbers.Real, np.floating, np.integer))
+            or not tol > 0):
         raise ValueError(f"tol must be a positive number; got {tol!r}")
     r_pi, P_pi = policy_reward(mdp, policy), policy_transition(mdp, policy)
     if gamma == 1.0:

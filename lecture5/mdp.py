@@ -13,6 +13,8 @@ from typing import Sequence
 
 import numpy as np
 
+from ._validate import as_float_array, check_horizon
+
 __all__ = [
     "LEFT", "STAY", "RIGHT", "HALLWAY_ACTIONS",
     "TabularMDP", "hallway", "toward_dock", "stay_put", "check_policy",
@@ -67,8 +69,8 @@ class TabularMDP:
 
     def __init__(self, P, R, terminal=None, state_names: Sequence[str] | None = None,
                  action_names: Sequence[str] | None = None):
-        P = np.array(P, dtype=float)
-        R = np.array(R, dtype=float)
+        P = as_float_array(P, "P", "shape (S, A, S)")
+        R = as_float_array(R, "R", "shape (S, A)")
         if P.ndim != 3 or P.shape[0] != P.shape[2] or P.shape[0] == 0 or P.shape[1] == 0:
             raise ValueError(
                 f"P must have shape (S, A, S) with S, A >= 1; got shape {P.shape}")
@@ -118,55 +120,88 @@ class TabularMDP:
         """Build an MDP from Gymnasium's table ``P[s][a] = [(prob, next_state, reward, terminated), ...]``.
 
         This is the format of ``env.unwrapped.P`` in Gymnasium's toy-text
-        environments (FrozenLake, CliffWalking, Taxi). The expected reward is
-        r(s, a) = Σ prob · reward over the listed outcomes. A state is terminal
-        if a transition marked ``terminated`` leads into it. Gymnasium itself is
-        not needed: pass the table, or an environment that has one.
+        environments (FrozenLake, CliffWalking, Taxi). Outcomes that share a
+        next state are added up, and the expected reward is
+
+            r(s, a) = Σ_k prob_k · reward_k
+
+        over the listed outcomes k. A state is terminal if a transition marked
+        ``terminated`` leads into it; its value is then 0, as when a Gymnasium
+        episode ends there. Gymnasium itself is never imported: pass the table,
+        or an environment (or wrapper) whose ``unwrapped`` has a ``.P`` table.
 
         Parameters
         ----------
         table : dict or list, or a Gymnasium environment
             ``table[s][a]`` is a list of ``(prob, next_state, reward, terminated)``.
         n_states, n_actions : int, optional
-            Sizes, if not every state appears as a key of ``table``.
+            Sizes, if not every state or action appears in ``table``. For an
+            environment they default to ``observation_space.n`` and
+            ``action_space.n``.
+        **names
+            ``state_names`` and ``action_names``, passed on to the constructor.
+
+        Raises
+        ------
+        ValueError
+            If an outcome is not a 4-tuple, a next state or action lies outside
+            the sizes, or the resulting ``P`` is not a valid transition array.
 
         Examples
         --------
-        >>> table = {0: {0: [(1.0, 1, 1.0, True)]}, 1: {0: [(1.0, 1, 0.0, True)]}}
+        >>> table = {0: {0: [(0.5, 1, 1.0, True), (0.5, 0, 0.0, False)]},
+        ...          1: {0: [(1.0, 1, 0.0, True)]}}
         >>> mdp = TabularMDP.from_gymnasium(table)
-        >>> mdp.R[0, 0], mdp.terminal.tolist()
-        (np.float64(1.0), [False, True])
+        >>> mdp.P[0, 0], mdp.R[0, 0], mdp.terminal.tolist()
+        (array([0.5, 0.5]), np.float64(0.5), [False, True])
         """
         if not isinstance(table, (dict, list, tuple)):
             inner = getattr(table, "unwrapped", table)
-            if not hasattr(inner, "P"):
+            if not isinstance(getattr(inner, "P", None), (dict, list, tuple)):
                 raise ValueError(
                     "from_gymnasium expects a table P[s][a] = [(prob, next_state, reward, terminated), ...] "
                     f"or an environment with a .P table; got {type(table).__name__}")
+            if n_states is None:
+                n_states = getattr(getattr(inner, "observation_space", None), "n", None)
+            if n_actions is None:
+                n_actions = getattr(getattr(inner, "action_space", None), "n", None)
             table = inner.P
         states = list(table.keys()) if isinstance(table, dict) else list(range(len(table)))
+        if not states:
+            raise ValueError("from_gymnasium expects a non-empty table P[s][a]; got an empty one")
+        rows = {s: table[s] for s in states}
+        actions = {s: (list(row.keys()) if isinstance(row, dict) else list(range(len(row))))
+                   for s, row in rows.items()}
         if n_states is None:
-            n_states = max(states) + 1 if states else 0
-        first = table[states[0]] if states else {}
+            n_states = max(int(s) for s in states) + 1
         if n_actions is None:
-            n_actions = (max(first.keys()) + 1) if isinstance(first, dict) else len(first)
+            n_actions = max((int(a) + 1 for acts in actions.values() for a in acts), default=0)
+        n_states, n_actions = int(n_states), int(n_actions)
         P = np.zeros((n_states, n_actions, n_states))
         R = np.zeros((n_states, n_actions))
         terminal = np.zeros(n_states, dtype=bool)
-        for s in states:
-            row = table[s]
-            actions = row.keys() if isinstance(row, dict) else range(len(row))
-            for a in actions:
+        for s, row in rows.items():
+            if not 0 <= s < n_states:
+                raise ValueError(f"state {s!r} of the table lies outside 0..{n_states - 1}")
+            for a in actions[s]:
+                if not 0 <= a < n_actions:
+                    raise ValueError(f"action {a!r} at P[{s}] lies outside 0..{n_actions - 1}")
                 for outcome in row[a]:
                     if len(outcome) != 4:
                         raise ValueError(
                             "each outcome must be (prob, next_state, reward, terminated); "
                             f"got {outcome!r} at P[{s}][{a}]")
                     prob, s_next, reward, done = outcome
-                    P[s, a, s_next] += prob
+                    if isinstance(s_next, bool) or int(s_next) != s_next or not 0 <= s_next < n_states:
+                        raise ValueError(
+                            f"next_state must be a state index in 0..{n_states - 1}; "
+                            f"got {s_next!r} at P[{s}][{a}]")
+                    P[s, a, int(s_next)] += prob
                     R[s, a] += prob * reward
                     if done:
-                        terminal[s_next] = True
+                        terminal[int(s_next)] = True
+        # a state or action missing from the table keeps an all-zero row, which the
+        # constructor reports as a row of P that does not sum to 1
         return cls(P, R, terminal=terminal, **names)
 
 
@@ -196,9 +231,12 @@ def hallway(n_tiles: int = 6, step_cost: float = -0.1, dock_reward: float = 1.0)
     >>> mdp.R[1, RIGHT], mdp.R[0, RIGHT], mdp.R[0, STAY]
     (np.float64(1.0), np.float64(-0.1), np.float64(0.0))
     """
-    if isinstance(n_tiles, bool) or int(n_tiles) != n_tiles or n_tiles < 2:
+    try:
+        n = check_horizon(n_tiles, "n_tiles")
+    except ValueError:
+        n = 0
+    if n < 2:
         raise ValueError(f"n_tiles must be an integer >= 2 (one tile plus the dock); got {n_tiles!r}")
-    n = int(n_tiles)
     dock = n - 1
     P = np.zeros((n, 3, n))
     R = np.zeros((n, 3))
@@ -264,8 +302,8 @@ def check_policy(mdp: TabularMDP, policy) -> np.ndarray:
     >>> check_policy(hallway(n_tiles=3), [[0.5, 0.5, 0.0]] * 2 + [[0, 0, 1]])[0]
     array([0.5, 0.5, 0. ])
     """
-    policy = np.asarray(policy, dtype=float)
     expected = (mdp.n_states, mdp.n_actions)
+    policy = as_float_array(policy, "policy", f"shape (S, A) = {expected}")
     if policy.shape != expected:
         raise ValueError(f"policy must have shape (S, A) = {expected}; got shape {policy.shape}")
     if not np.all(np.isfinite(policy)) or np.any(policy < 0):

@@ -111,11 +111,17 @@ def rollout(mdp: TabularMDP, policy, start: int, horizon: int, rng=None) -> Traj
     """
     policy = check_policy(mdp, policy)
     horizon = check_horizon(horizon)
-    if isinstance(start, bool) or int(start) != start or not 0 <= start < mdp.n_states:
+    if (isinstance(start, (bool, np.bool_)) or not isinstance(start, (int, np.integer))
+            or not 0 <= start < mdp.n_states):
         raise ValueError(f"start must be a state index in 0..{mdp.n_states - 1}; got {start!r}")
     rng = np.random.default_rng() if rng is None else rng
+    # Inverse-CDF sampling. Dividing by the last entry makes each CDF end at
+    # exactly 1.0, so rounding can never select a trailing zero-probability
+    # action or next state (u < 1 always lands on a positive-probability index).
     cum_policy = np.cumsum(policy, axis=1)
+    cum_policy /= cum_policy[:, -1:]
     cum_P = np.cumsum(mdp.P, axis=2)
+    cum_P /= cum_P[:, :, -1:]
     s = int(start)
     states, actions, rewards = [s], [], []
     for _ in range(horizon):
