@@ -1,0 +1,188 @@
+"""Self-checks of chapter 3 (discounted return).
+
+Each check passes, or raises :class:`~lecture5.checks.CheckFailed` with a hint
+naming the likely mistake. No message contains an expected value.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+
+from . import CheckFailed, check_choice, check_number, fail, passed, require
+
+__all__ = ["check_hand_return", "check_return_function", "check_quiz", "library_calls", "call_student"]
+
+# answer_hash values (3 decimals) of the hand computation and of its typical mistakes.
+_HAND_RETURN = "854ab34e313a4bd8"
+_HAND_HINTS = {
+    "f59fbf81009f491e": "That is the plain sum of the rewards: each reward r_t must first be multiplied by γ^t.",
+    "1f673e297a60297d": "Off by a factor of γ: did your exponent start at 1? The first reward is not discounted (γ^0 = 1).",
+    "3836a4fb20f9f03f": "You discounted the dock's reward but not the step costs: every reward r_t gets its own γ^t.",
+    "b7c2f293b3c19ee5": "The dock's reward is r_3, so its weight is γ^3, not γ^4: count t from 0.",
+    "3866eb8a3e6283d6": "You kept only the dock's reward; the three step costs count too.",
+    "17661061dc37bd31": "You gave the largest weight to the last reward. r_0 (the first) is weighted by γ^0 = 1.",
+    "fbb21f93cfa13c3f": "Check the signs: the step costs are negative rewards (−0.1).",
+    "429b9a33f8cdadd5": "You left out the dock's +1.0, which arrives as the fourth reward.",
+}
+
+_QUIZ = "80e24f9eebe3cd90"
+_QUIZ_HINTS = {
+    "a": "Preferring sooner over later is what γ < 1 *means* as a modelling choice; the question asks what "
+         "goes wrong in the mathematics when γ = 1.",
+    "b": "γ^t gets small but never reaches exactly zero, so the infinite sum keeps all its terms.",
+    "d": "r_max / (1 − γ) is only an upper bound: a reward sequence that is not always r_max sums to less.",
+}
+_QUIZ_EXPLANATION = (
+    "With |r_t| ≤ r_max the terms |γ^t r_t| are at most γ^t r_max, a geometric series that sums to "
+    "r_max / (1 − γ) when γ < 1. So every policy's return is a finite number and returns can be compared. "
+    "With γ = 1 an endless stream of, say, −0.1 per step sums to −∞, and two such policies cannot be told apart.")
+
+
+def check_hand_return(G_by_hand) -> None:
+    """Check the hand-computed return of (−0.1, −0.1, −0.1, +1.0) at γ = 0.9 (3 decimals)."""
+    check_number(G_by_hand, label="Exercise 3.1", answer=_HAND_RETURN, hints=_HAND_HINTS,
+                 otherwise="Weight each reward by γ^t with t = 0, 1, 2, 3, add the four products, and round "
+                           "to 3 decimals.",
+                 explanation="The dock's +1.0 counts for only 0.9³ of itself: it arrives three steps late.")
+
+
+def check_quiz(answer) -> None:
+    """Chapter 3 question: why γ < 1 is needed for an infinite horizon."""
+    check_choice(answer, label="Chapter 3 question", answer=_QUIZ, hints=_QUIZ_HINTS,
+                 explanation=_QUIZ_EXPLANATION)
+
+
+# ---------------------------------------------------------------------------
+# Helpers shared with the checks of chapters 4 and 5.
+
+def library_calls(func, args=(), kwargs=None, modules=("lecture5",), allowed=()):
+    """Run ``func(*args, **kwargs)`` and list the functions of ``modules`` it called.
+
+    Returns ``(result, names)``. A function counts if the module it is defined
+    in is one of ``modules`` or inside one of them; functions named in
+    ``allowed`` do not count. Exceptions from ``func`` propagate.
+    """
+    seen = []
+
+    def spy(frame, event, arg):
+        if event == "call":
+            mod = frame.f_globals.get("__name__", "")
+            if any(mod == m or mod.startswith(m + ".") for m in modules) \
+                    and not mod.startswith("lecture5.checks") and frame.f_code.co_name not in allowed:
+                seen.append(f"{mod}.{frame.f_code.co_name}")
+
+    old = sys.getprofile()
+    sys.setprofile(spy)
+    try:
+        result = func(*args, **(kwargs or {}))
+    finally:
+        sys.setprofile(old)
+    return result, sorted(set(seen))
+
+
+def call_student(label, func, *args, what="your function", **kwargs):
+    """Call the student's function; turn a crash (other than the stub's) into a hint."""
+    try:
+        return func(*args, **kwargs)
+    except (NotImplementedError, CheckFailed):
+        raise
+    except Exception as exc:  # noqa: BLE001 - any crash becomes feedback
+        fail(label, f"{what} raised {type(exc).__name__}: {exc}")
+
+
+def _as_float(label, value, context):
+    if value is None:
+        fail(label, f"{context} returned None: did you forget the `return` statement?")
+    if isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim > 0):
+        fail(label, f"{context} returned a {type(value).__name__}; return one number, the sum "
+                    "Σ γ^t r_t, not the list of discounted rewards.")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        fail(label, f"{context} returned {type(value).__name__}; return one number (a float).")
+    if not math.isfinite(x):
+        fail(label, f"{context} returned {x!r}; a finite list of finite rewards has a finite return.")
+    return x
+
+
+# ---------------------------------------------------------------------------
+# Exercise 3.2: discounted_return(rewards, gamma).
+
+_CASES = [
+    ([1.0, -2.0, 3.0, 0.5], 0.7),
+    ([0.2, 0.0, -1.0, 2.0, 0.4], 0.5),
+    ([5.0], 0.3),
+    ([-1.0, 4.0, 0.25], 0.95),
+]
+
+
+def _weights_sum(rewards, weights):
+    return float(sum(w * r for w, r in zip(weights, rewards)))
+
+
+def _mistakes(rewards, gamma):
+    """Values that typical wrong implementations return, each with its hint."""
+    T = len(rewards)
+    out = [
+        (_weights_sum(rewards, [gamma ** (t + 1) for t in range(T)]),
+         "Off by a factor of γ: did your exponent start at 1 (γ^(t+1))? The first reward gets γ^0 = 1."),
+        (_weights_sum(rewards[::-1], [gamma ** t for t in range(T)]),
+         "The weights run the wrong way: r_0, the first reward, gets weight γ^0 = 1 and the last reward "
+         "the smallest weight. Did you reverse the list?"),
+        (float(sum(rewards)),
+         "You added the rewards without discounting: multiply r_t by γ^t before adding."),
+        (_weights_sum(rewards, [gamma * t for t in range(T)]),
+         "You multiplied by γ·t; the weight is the power γ^t (gamma ** t)."),
+        (_weights_sum(rewards, [1.0] * (T - 1) + [gamma ** (T - 1)]),
+         "Only the last reward is discounted; every reward r_t gets its own weight γ^t."),
+        (_weights_sum(rewards[1:], [gamma ** t for t in range(1, T)]),
+         "The first reward r_0 is missing from your sum: does your loop start at 1?"),
+        (_weights_sum(rewards[:-1], [gamma ** t for t in range(T - 1)]),
+         "The last reward is missing from your sum: does your loop stop one step early?"),
+        (_weights_sum(rewards, [gamma ** (T - 1 - t) for t in range(T)]),
+         "Your exponents count down from the end; the exponent of r_t is t, counted from the start."),
+    ]
+    return out
+
+
+def _reference(rewards, gamma):
+    return _weights_sum(rewards, [gamma ** t for t in range(len(rewards))])
+
+
+def check_return_function(discounted_return) -> None:
+    """Check ``discounted_return(rewards, gamma)`` = Σ_t γ^t r_t on several cases, and diagnose mistakes."""
+    label = "Exercise 3.2"
+    require(discounted_return, label)
+    for rewards, gamma in _CASES:
+        context = f"discounted_return({rewards}, {gamma})"
+        got = _as_float(label, call_student(label, discounted_return, list(rewards), gamma,
+                                            what=context), context)
+        want = _reference(rewards, gamma)
+        if abs(got - want) <= 1e-9 * max(1.0, abs(want)):
+            continue
+        for value, hint in _mistakes(rewards, gamma):
+            if abs(got - value) <= 1e-9 * max(1.0, abs(value)):
+                fail(label, f"on {context}: {hint}")
+        if abs(got + want) <= 1e-9 * max(1.0, abs(want)):
+            fail(label, f"on {context}: your result has the wrong sign.")
+        fail(label, f"on {context}: your result is not Σ_t γ^t r_t. Write out the weights γ^0, γ^1, ... "
+                    "next to the rewards and check each product.")
+    context = "discounted_return([], 0.9)"
+    got = call_student(label, discounted_return, [], 0.9,
+                       what=f"{context} (an episode with no rewards)")
+    got = _as_float(label, got, context)
+    if got != 0.0:
+        fail(label, f"{context} should be 0: an empty sum is zero.")
+    context = "discounted_return(np.array([1.0, -2.0, 3.0, 0.5]), 0.7)"
+    got = _as_float(label, call_student(label, discounted_return, np.array(_CASES[0][0]), 0.7,
+                                        what=f"{context} (a numpy array)"), context)
+    if abs(got - _reference(*_CASES[0])) > 1e-9:
+        fail(label, f"{context} differs from the same rewards given as a list: treat any sequence alike.")
+    _, calls = library_calls(discounted_return, ([1.0, 2.0, 3.0], 0.5))
+    if calls:
+        fail(label, f"your function calls lecture5's own code ({', '.join(calls)}); write the sum yourself. "
+                    "The graded tests give no points to a function that calls the library.")
+    passed(label, "Σ_t γ^t r_t on every case, including the empty episode and numpy input.")
