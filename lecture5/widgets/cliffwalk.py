@@ -1,0 +1,180 @@
+"""Simulation 5, the cliff walk: an ε slider, a seed box, Run, and a step slider that moves the dot.
+
+The builder returns an ``ipywidgets.VBox`` whose controls are attributes
+(``epsilon_slider``, ``seed_box``, ``run_button``, ``next_button``,
+``step_slider``, ``play``, ``recovery_box``, ``expert_box``, ``status``,
+``output``, ``image``, ``figure``), so a test can drive it without a browser.
+The episodes come from :func:`lecture5.cliffwalk.run_episode`: the clone's own
+closed loop, never a scripted path.
+"""
+
+from __future__ import annotations
+
+from ..cliffwalk import HORIZON, Episode, make_world, run_episode
+from ._common import figure_image
+
+__all__ = ["cliff_walk_widget", "episode_summary"]
+
+
+def _describe(name: str, ep: Episode) -> str:
+    if ep.first_exit is None:
+        where = "never left the band"
+    else:
+        where = f"left the band at step {ep.first_exit}"
+        if ep.fell_off is not None:
+            where += f", off the road at step {ep.fell_off}"
+    return f"{name}: {where}; {ep.fraction_outside:.0%} of steps outside the band"
+
+
+def episode_summary(episodes: dict, epsilon: float, seed: int) -> str:
+    """One line per shown policy, saying when it left the band and how long it stayed out."""
+    names = {"clone": "clone (clean demos)", "recovery": "clone (with recoveries)", "expert": "expert"}
+    first = next(ep for ep in episodes.values() if ep is not None)
+    n_kicks = int((first.kicks != 0).sum())
+    lines = [f"seed {seed}, ε = {epsilon:.2f}: {n_kicks} kicks in {first.kicks.size} steps"]
+    lines += [_describe(names[k], ep) for k, ep in episodes.items() if ep is not None]
+    return "<br>".join(lines)
+
+
+def _blit_refresh(image, fig, dynamic, dpi: int = 90):
+    """Make ``image.refresh()`` redraw only the ``dynamic`` artists over a cached background.
+
+    The static road (band, edges, legend, labels) is rendered once; each refresh
+    restores it, draws the paths, dots and title, and encodes the PNG with fast
+    zlib settings. Call ``image.refresh_all()`` after changing a static artist.
+    """
+    import io
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    fig.set_dpi(dpi)
+    canvas = FigureCanvasAgg(fig)
+    for artist in dynamic:
+        artist.set_animated(True)
+    cache = {}
+
+    def refresh_all():
+        canvas.draw()
+        fig.set_layout_engine("none")  # keep the positions constrained layout chose
+        cache["background"] = canvas.copy_from_bbox(fig.bbox)
+        refresh()
+
+    def refresh():
+        if "background" not in cache:
+            refresh_all()
+            return
+        canvas.restore_region(cache["background"])
+        for artist in dynamic:
+            fig.draw_artist(artist)
+        width, height = canvas.get_width_height(physical=True)
+        frame = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+        buf = io.BytesIO()
+        frame.save(buf, format="png", compress_level=1)
+        image.value = buf.getvalue()
+
+    image.refresh, image.refresh_all = refresh, refresh_all
+    refresh_all()
+    return image
+
+
+def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool = False,
+                      show_expert: bool = True, world=None, horizon: int = HORIZON):
+    """Build Simulation 5 and return it as a VBox.
+
+    Parameters
+    ----------
+    epsilon : float
+        Initial per-step error (probability of a steering kick).
+    seed : int
+        Initial seed of the kicks; the same seed and ε always give the same episode.
+    show_recovery : bool
+        Also drive the clone trained on demonstrations with recoveries.
+    show_expert : bool
+        Also drive the expert under the same kicks (a grey dashed path).
+    world : lecture5.cliffwalk.CliffWalkWorld, optional
+        Defaults to ``make_world(0)``.
+    """
+    import ipywidgets as widgets
+
+    from ..plotting import style
+    from ..plotting.cliffwalk import draw_cliff_walk, update_cliff_walk
+
+    world = make_world(0) if world is None else world
+    fig, ax = style.new_figure(8.5, 3.6)
+    road_length = float(run_episode(world, 0.0, seed=0, horizon=horizon).distance[-1])
+    artists = draw_cliff_walk(ax, world.band, road_length)
+    style.caption(fig, "Green band: offsets seen in the demos. Beyond it the clone extrapolates, "
+                       "and under-steers against the shoulder.")
+
+    epsilon_slider = widgets.FloatSlider(value=epsilon, min=0.0, max=0.3, step=0.01, readout_format=".2f",
+                                         description="per-step error ε", continuous_update=False,
+                                         style={"description_width": "initial"})
+    seed_box = widgets.IntText(value=seed, description="seed", layout=widgets.Layout(width="150px"))
+    run_button = widgets.Button(description="Run", icon="play", button_style="primary",
+                                tooltip="Run one episode with this ε and this seed (same seed, same episode)")
+    next_button = widgets.Button(description="Next seed", icon="forward",
+                                 tooltip="Add 1 to the seed and run a fresh episode")
+    step_slider = widgets.IntSlider(value=horizon, min=0, max=horizon, description="step t",
+                                    continuous_update=True)
+    play = widgets.Play(value=0, min=0, max=horizon, step=2, interval=40, description="play the episode")
+    widgets.jslink((play, "value"), (step_slider, "value"))
+    recovery_box = widgets.Checkbox(value=show_recovery, description="clone trained with recoveries",
+                                    indent=False)
+    expert_box = widgets.Checkbox(value=show_expert, description="expert under the same kicks", indent=False)
+    status = widgets.HTML()
+    output = widgets.Output()
+    image = figure_image(fig)
+    dynamic = [*artists["paths"].values(), *artists["dots"].values(), artists["kicks"], artists["title"]]
+    _blit_refresh(image, fig, dynamic)
+    state = {"episodes": {}, "epsilon": epsilon, "seed": seed}
+
+    def redraw():
+        t = step_slider.value
+        update_cliff_walk(artists, state["episodes"], upto=t,
+                          title=f"seed {state['seed']} · ε = {state['epsilon']:.2f} · step {t} of {horizon}")
+        image.refresh()
+
+    def new_episode():
+        eps, s = float(epsilon_slider.value), int(seed_box.value)
+        shown = {"clone": True, "recovery": recovery_box.value, "expert": expert_box.value}
+        state["episodes"] = {name: run_episode(world, eps, seed=s, policy=name, horizon=horizon) if on else None
+                             for name, on in shown.items()}
+        state["epsilon"], state["seed"] = eps, s
+        status.value = episode_summary(state["episodes"], eps, s)
+        if step_slider.value != horizon:
+            step_slider.value = horizon  # its observer redraws
+        else:
+            redraw()
+
+    def guarded(fn):
+        def callback(*_):
+            with output:
+                try:
+                    fn()
+                except Exception as exc:  # shown to the student, not swallowed
+                    output.clear_output()
+                    print(f"{type(exc).__name__}: {exc}")
+        return callback
+
+    def on_next():
+        seed_box.value = int(seed_box.value) + 1
+        new_episode()
+
+    run_button.on_click(guarded(new_episode))
+    next_button.on_click(guarded(on_next))
+    epsilon_slider.observe(guarded(new_episode), names="value")
+    recovery_box.observe(guarded(new_episode), names="value")
+    expert_box.observe(guarded(new_episode), names="value")
+    step_slider.observe(guarded(redraw), names="value")
+    new_episode()
+
+    controls = widgets.HBox([epsilon_slider, seed_box, run_button, next_button])
+    timeline = widgets.HBox([play, step_slider, recovery_box, expert_box])
+    box = widgets.VBox([controls, timeline, image, status, output])
+    box.epsilon_slider, box.seed_box, box.run_button, box.next_button = epsilon_slider, seed_box, run_button, next_button
+    box.step_slider, box.play, box.recovery_box, box.expert_box = step_slider, play, recovery_box, expert_box
+    box.status, box.output, box.image, box.figure, box.artists = status, output, image, fig, artists
+    box.world = world
+    box.episodes = lambda: dict(state["episodes"])
+    return box
