@@ -131,7 +131,7 @@ def _mistakes(rewards, gamma):
          "Off by a factor of γ: did your exponent start at 1 (γ^(t+1))? The first reward gets γ^0 = 1."),
         (_weights_sum(rewards[::-1], [gamma ** t for t in range(T)]),
          "The weights run the wrong way: r_0, the first reward, gets weight γ^0 = 1 and the last reward "
-         "the smallest weight. Did you reverse the list?"),
+         "the smallest weight. Did you reverse the list, or count the exponents down from the end?"),
         (float(sum(rewards)),
          "You added the rewards without discounting: multiply r_t by γ^t before adding."),
         (_weights_sum(rewards, [gamma * t for t in range(T)]),
@@ -142,8 +142,6 @@ def _mistakes(rewards, gamma):
          "The first reward r_0 is missing from your sum: does your loop start at 1?"),
         (_weights_sum(rewards[:-1], [gamma ** t for t in range(T - 1)]),
          "The last reward is missing from your sum: does your loop stop one step early?"),
-        (_weights_sum(rewards, [gamma ** (T - 1 - t) for t in range(T)]),
-         "Your exponents count down from the end; the exponent of r_t is t, counted from the start."),
     ]
     return out
 

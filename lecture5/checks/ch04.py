@@ -1,0 +1,119 @@
+"""Self-checks of chapter 4 (value functions): the Monte Carlo estimate and the chapter question.
+
+A failing check names the likely mistake; no message contains an expected value.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..evaluation import evaluate_exact, policy_reward
+from ..mdp import hallway, toward_dock
+from ..value_sims import lean_toward_dock, return_variance
+from . import check_choice, fail, passed, require
+from .ch03 import call_student, library_calls
+
+__all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES"]
+
+#: Library modules a Monte Carlo answer must not call (rollout and discounted_return are allowed).
+FORBIDDEN_MODULES = ("lecture5.evaluation", "lecture5.value_sims")
+
+_N_EPISODES = 1000
+_N_SE = 5.0  # a correct estimate lands within 5 standard errors except with probability < 1e-6
+
+_QUIZ = "fe57c7b645c0969b"
+_QUIZ_HINTS = {
+    "a": "V^π(s) is about one starting state s, not an average over the states the robot visits.",
+    "c": "The value of the best policy has its own name, V*; V^π is the value of whatever policy π you give it.",
+    "d": "The policy chooses the first action and every later one, so it shapes the whole future return.",
+}
+_QUIZ_EXPLANATION = (
+    "A value is the expected return *if the robot keeps acting by π*. Change π and the future rewards "
+    "change, and so does every value: under 'stay put' every hallway tile is worth 0, under 'toward the "
+    "dock' the same tiles are worth a lot. A state on its own has no value.")
+
+
+def check_quiz(answer) -> None:
+    """Chapter 4 question: why the value function carries a superscript π."""
+    check_choice(answer, label="Chapter 4 question", answer=_QUIZ, hints=_QUIZ_HINTS,
+                 explanation=_QUIZ_EXPLANATION)
+
+
+def _estimate(label, mc_value, mdp, policy, start, gamma, n, seed):
+    context = f"mc_value(mdp, policy, start={start}, gamma={gamma}, n_episodes={n}, rng=...)"
+    out = call_student(label, mc_value, mdp, policy, start, gamma, n, np.random.default_rng(seed),
+                       what=context)
+    if out is None:
+        fail(label, f"{context} returned None: did you forget the `return` statement?")
+    if isinstance(out, (list, tuple)) or (isinstance(out, np.ndarray) and out.size != 1):
+        fail(label, f"{context} returned a {type(out).__name__}; return one number, the average of "
+                    "the sampled returns.")
+    try:
+        x = float(out)
+    except (TypeError, ValueError):
+        fail(label, f"{context} returned {type(out).__name__}; return one number (a float).")
+    if not math.isfinite(x):
+        fail(label, f"{context} returned {x!r}; an average of finite returns is finite.")
+    return x
+
+
+def _diagnose(label, est, mdp, policy, start, gamma, n):
+    exact = evaluate_exact(mdp, policy, gamma)[start]
+    se = math.sqrt(return_variance(mdp, policy, gamma)[start] / n)
+    if abs(est - exact) <= _N_SE * se:
+        return exact, se
+    where = f"from tile {start} at γ = {gamma}"
+    bound = float(np.max(np.abs(mdp.R))) / (1.0 - gamma) if gamma < 1 else math.inf
+    if abs(est) > bound:
+        fail(label, f"{where}: your estimate is larger than any single return can be. Did you reset the "
+                    "return to 0 at the start of every episode?")
+    r_first = policy_reward(mdp, policy)[start]
+    deterministic = evaluate_exact(mdp, toward_dock(mdp), gamma)[start]
+    undiscounted = evaluate_exact(mdp, policy, 1.0)[start]
+    close = _N_SE * max(se, 1e-3)
+    candidates = [
+        (r_first, "your estimate looks like the average of the *first* reward only. Add up the "
+                  "discounted rewards of the whole episode."),
+        (deterministic, "your estimate matches the policy 'always step right', not the stochastic policy "
+                        "you were given. Draw each action from policy[s] (or use l5.rollout with it)."),
+        (undiscounted, "your estimate looks undiscounted. Weight the reward of step t by γ^t."),
+        (gamma * exact, "your estimate is off by about a factor of γ: the first reward of an episode "
+                        "gets weight γ^0 = 1."),
+    ]
+    distance, hint = min(((abs(est - value), hint) for value, hint in candidates), key=lambda x: x[0])
+    if distance <= close:
+        fail(label, f"{where}: {hint}")
+    fail(label, f"{where}: your estimate is more than {_N_SE:g} standard errors away from V^π(s). Check "
+                "that each episode starts at `start`, runs until the dock (or `horizon` steps), and "
+                "that you average the discounted returns of all episodes.")
+
+
+def check_mc_value(mc_value) -> None:
+    """Check ``mc_value(mdp, policy, start, gamma, n_episodes, rng)`` against the exact V^π."""
+    label = "Exercise 4.1"
+    require(mc_value, label)
+    mdp = hallway()
+    policy = lean_toward_dock(mdp, 0.8)
+    lines = []
+    for start, gamma, seed in ((1, 0.9, 11), (4, 0.8, 12)):
+        est = _estimate(label, mc_value, mdp, policy, start, gamma, _N_EPISODES, seed)
+        exact, se = _diagnose(label, est, mdp, policy, start, gamma, _N_EPISODES)
+        lines.append(f"tile {start}, γ = {gamma}: your estimate {est:.4f}, exact V^π {exact:.4f} "
+                     f"({(est - exact) / se:+.1f} standard errors)")
+    a = _estimate(label, mc_value, mdp, policy, 1, 0.9, 200, 5)
+    b = _estimate(label, mc_value, mdp, policy, 1, 0.9, 200, 5)
+    if a != b:
+        fail(label, "two calls with generators seeded alike gave different estimates: draw every random "
+                    "number from the `rng` you are given (not from np.random or a new generator).")
+    c = _estimate(label, mc_value, mdp, policy, 1, 0.9, 200, 6)
+    if a == c:
+        fail(label, "your estimate does not change with the random seed: it must be an average of "
+                    "*sampled* returns, drawn with `rng`.")
+    _, calls = library_calls(mc_value, (mdp, policy, 1, 0.9, 20, np.random.default_rng(0)),
+                             modules=FORBIDDEN_MODULES)
+    if calls:
+        fail(label, f"your function calls {', '.join(calls)}; estimate the value by sampling (l5.rollout "
+                    "is allowed). The graded tests give no points to an exact solve.")
+    passed(label, "\n  " + "\n  ".join(lines))
