@@ -1,0 +1,244 @@
+"""Self-checks of chapter 8 (measuring the cliff).
+
+Each check passes, or raises :class:`~lecture5.checks.CheckFailed` with a hint
+that names the likely mistake. No message contains an expected value: the
+Monte Carlo checks compare with the closed form J(ε, H) internally and report
+only *what kind* of difference they see (a direction, never a number).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+
+from ..cliff import expected_cliff_cost
+from ..cliff_sims import cliff_cost_std
+from . import CheckFailed, answer_hash, check_choice, fail, passed, require
+
+__all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "check_question", "Z_TOL"]
+
+#: How many standard errors a Monte Carlo mean may be away from the closed form.
+Z_TOL = 4.5
+#: Accepted range of (student sem) / (exact std / √n).
+SEM_RATIO = (0.7, 1.4)
+
+_CASES = [(0.1, 5, 20000, 1), (0.02, 50, 20000, 0), (0.3, 30, 5000, 2)]
+
+
+def _call(label, func, *args, what):
+    try:
+        return func(*args)
+    except (NotImplementedError, CheckFailed):
+        raise
+    except Exception as exc:  # noqa: BLE001 - any crash becomes feedback
+        fail(label, f"{what} raised {type(exc).__name__}: {exc}")
+
+
+def _pair(label, out, what):
+    """The (mean, sem) a Monte Carlo function returned, as two finite floats."""
+    if out is None:
+        fail(label, f"{what} returned None: did you forget the `return` statement?")
+    if not isinstance(out, (tuple, list)) or len(out) != 2:
+        fail(label, f"{what} must return a pair (mean, sem); got {type(out).__name__} {out!r:.60}.")
+    try:
+        mean, sem = float(out[0]), float(out[1])
+    except (TypeError, ValueError):
+        fail(label, f"{what} must return two numbers (mean, sem); got {out!r:.80}.")
+    if not (math.isfinite(mean) and math.isfinite(sem)):
+        fail(label, f"{what} returned a non-finite number ({mean!r}, {sem!r}).")
+    return mean, sem
+
+
+def _library_calls(func, args):
+    """Run ``func(*args)``; return its result and the lecture5 functions it called (checks excluded)."""
+    seen = []
+
+    def spy(frame, event, arg):
+        if event == "call":
+            mod = frame.f_globals.get("__name__", "")
+            if (mod == "lecture5" or mod.startswith("lecture5.")) and not mod.startswith("lecture5.checks"):
+                seen.append(f"{mod}.{frame.f_code.co_name}")
+
+    old = sys.getprofile()
+    sys.setprofile(spy)
+    try:
+        result = func(*args)
+    finally:
+        sys.setprofile(old)
+    return result, sorted(set(seen))
+
+
+def _near(value, target, scale):
+    return abs(value - target) <= Z_TOL * scale + 1e-9 * max(1.0, abs(target))
+
+
+def _diagnose_mean(mean, epsilon, horizon, scale):
+    """A hint for a Monte Carlo mean that disagrees with J(ε, H), or None if it agrees."""
+    exact = expected_cliff_cost(epsilon, horizon)
+    if _near(mean, exact, scale):
+        return None
+    p_slip = 1.0 - (1.0 - epsilon) ** horizon
+    if _near(mean, epsilon * horizon, scale):
+        return ("your mean matches the naive ε·H: that counts a mistake only when it happens. In this model "
+                "a policy that slipped stays off, and every later step costs 1 as well.")
+    if _near(mean, p_slip, scale) and horizon > 1:
+        return ("you charge 1 only for the step at which the policy slips. Once it is off it stays off, "
+                "and every step spent off (the slip step and all later ones) costs 1.")
+    if mean >= 0.97 * horizon and exact < 0.9 * horizon:
+        return ("almost every episode costs H: is the 'lost' (off-distribution) flag reset to False at the "
+                "start of each episode? Each episode starts on the expert's distribution.")
+    if _near(mean, exact - p_slip, scale):  # = J(ε, H − 1)
+        return ("off by one, one lost step too few per episode: either your loop runs H − 1 steps "
+                "(range(1, H) instead of range(1, H + 1)), or the step at which the policy slips is not "
+                "charged. That step is already off the expert's states: decide 'slip or not' first, then "
+                "charge the step if the policy is off.")
+    if _near(mean, expected_cliff_cost(epsilon, horizon + 1), scale):
+        return "one step too many: an episode has the steps t = 1, ..., H, that is exactly H steps."
+    side = "high" if mean > exact else "low"
+    return (f"your mean is too {side}: more than {Z_TOL} standard errors away from the model's expected cost. "
+            "Walk through one episode by hand: slip with probability ε at each step while on the expert's "
+            "states, stay off once off, and add 1 for every step spent off.")
+
+
+def _diagnose_sem(sem, n_episodes, std):
+    """A hint for a standard error that is not std/√n, or None if it is plausible."""
+    expected = std / math.sqrt(n_episodes)
+    if expected == 0.0:
+        return None if abs(sem) <= 1e-9 else "every episode has the same cost here, so the standard error is 0."
+    if sem <= 0:
+        return "your standard error is not positive: it is the sample std of the per-episode costs divided by √n."
+    ratio = sem / expected
+    if ratio > math.sqrt(n_episodes) / 2:
+        return ("your sem looks like the standard deviation of the episode costs itself: the standard error "
+                "of a mean of n episodes is that std divided by √n.")
+    if ratio < 2.0 / math.sqrt(n_episodes):
+        return "your sem is far too small: divide the std by √n, not by n."
+    if not SEM_RATIO[0] <= ratio <= SEM_RATIO[1]:
+        return ("your sem is not the std of the per-episode costs divided by √n. Keep one cost per episode "
+                "in an array, then np.std(costs, ddof=1) / np.sqrt(n_episodes).")
+    return None
+
+
+def check_mc_cliff_cost(mc_cliff_cost) -> None:
+    """Check ``mc_cliff_cost(epsilon, horizon, n_episodes, rng) -> (mean, sem)`` against the closed form."""
+    label = "Exercise 8.1"
+    require(mc_cliff_cost, label)
+    what = "mc_cliff_cost(0.05, 20, 200, rng)"
+    _, calls = _library_calls(lambda *a: _call(label, mc_cliff_cost, *a, what=what),
+                              (0.05, 20, 200, np.random.default_rng(5)))
+    if calls:
+        fail(label, f"your function calls lecture5's own code ({', '.join(calls)}). Simulate the episodes "
+                    "yourself: the graded tests give no points to a function that calls the library.")
+    small = (0.1, 5, 2000)
+    what = "mc_cliff_cost(0.1, 5, 2000, rng)"
+    runs = [_pair(label, _call(label, mc_cliff_cost, *small, np.random.default_rng(seed), what=what), what)
+            for seed in (7, 7, 8)]
+    if runs[0] != runs[1]:
+        fail(label, f"{what} gave different results for the same seed: draw every random number from "
+                    "the `rng` argument (rng.random(...)), not from np.random.* or a new generator.")
+    if runs[0] == runs[2]:
+        fail(label, "two different seeds gave the very same result: use the `rng` you are given, do not make "
+                    "your own generator inside the function.")
+    for epsilon, horizon, n, seed in _CASES:
+        what = f"mc_cliff_cost({epsilon}, {horizon}, {n}, rng)"
+        mean, sem = _pair(label, _call(label, mc_cliff_cost, epsilon, horizon, n,
+                                       np.random.default_rng(seed), what=what), what)
+        std = cliff_cost_std(epsilon, horizon)
+        hint = _diagnose_mean(mean, epsilon, horizon, std / math.sqrt(n))
+        if hint:
+            fail(label, f"on {what}: {hint}")
+        hint = _diagnose_sem(sem, n, std)
+        if hint:
+            fail(label, f"on {what}: {hint}")
+    for epsilon, horizon, want in ((0.0, 10, 0.0), (1.0, 7, 7.0)):
+        what = f"mc_cliff_cost({epsilon}, {horizon}, 50, rng)"
+        mean, sem = _pair(label, _call(label, mc_cliff_cost, epsilon, horizon, 50, np.random.default_rng(3),
+                                       what=what), what)
+        if abs(mean - want) > 1e-9 or abs(sem) > 1e-9:
+            kind = "never slips, so every episode" if epsilon == 0 else "slips at the first step, so every episode"
+            fail(label, f"{what}: with ε = {epsilon} the policy {kind} costs the same; check your mean and "
+                        "make the sem 0 (no spread).")
+    passed(label, f"agrees with the closed form within {Z_TOL} standard errors on every case, "
+                  "its sem is std/√n, and it is reproducible from the rng.")
+
+
+def check_lab(horizons, means, sems, epsilon, n_episodes) -> None:
+    """Check the code lab's measured curve: one (mean, sem) per horizon, consistent with J(ε, H)."""
+    label = "Code lab 3"
+    require(means, label)
+    require(sems, label)
+    try:
+        m = np.asarray(means, dtype=float).reshape(-1)
+        s = np.asarray(sems, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        fail(label, "means and sems must be arrays (or lists) of numbers.")
+    if m.size != len(horizons) or s.size != len(horizons):
+        fail(label, f"need one mean and one sem per horizon ({len(horizons)} of each); "
+                    f"got {m.size} means and {s.size} sems.")
+    if not (np.isfinite(m).all() and np.isfinite(s).all()):
+        fail(label, "some means or sems are not finite numbers.")
+    for h, mean, sem in zip(horizons, m.tolist(), s.tolist()):
+        std = cliff_cost_std(epsilon, int(h))
+        hint = _diagnose_mean(mean, epsilon, int(h), std / math.sqrt(n_episodes))
+        if hint:
+            fail(label, f"at H = {h}: {hint}")
+        hint = _diagnose_sem(sem, n_episodes, std)
+        if hint:
+            fail(label, f"at H = {h}: {hint}")
+    if all(abs(mean - expected_cliff_cost(epsilon, int(h))) < 1e-9 for h, mean in zip(horizons, m.tolist())):
+        fail(label, "your means are exactly the closed form: the lab asks for a measurement, made with your "
+                    "own mc_cliff_cost.")
+    passed(label, "every measured point sits within its error bar budget of the exact curve.")
+
+
+_RATIO_OK = {"f16b8a34129b3fe2", "efcc9c6cde45f542"}  # answer_hash at 1 decimal of the accepted values
+_RATIO_HINTS = {
+    "3106224b76c41781": "That is the ratio of the bound ε·H², a worst-case prediction, not the cost the model "
+                        "measures. Compute J(0.02, 200) / J(0.02, 50).",
+    "9e1fb3f582ce811f": "That is the ratio of the naive ε·H: it counts only the mistakes, not the steps spent "
+                        "lost after them.",
+    "1c259b647f94167b": "Upside down: divide the cost at H = 200 by the cost at H = 50.",
+    "0d53dd79469b856e": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
+    "74d87f405d5cd6ca": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
+}
+
+
+def check_ratio(ratio) -> None:
+    """Check the measured growth of the cost from H = 50 to H = 200 at ε = 0.02 (1 decimal)."""
+    label = "Exercise 8.3"
+    require(ratio, label)
+    from . import _as_number
+
+    x = _as_number(ratio, label)
+    h = answer_hash(x, 1)
+    if h in _RATIO_OK:
+        passed(label, "More than the naive 4×, clearly less than the bound's 16×: at H = 200, εH = 4, and a "
+                      "clone that is already lost cannot lose more than one step per step.")
+        return
+    fail(label, _RATIO_HINTS.get(h, "Compute the model's expected cost at H = 200 and at H = 50 (closed form, or "
+                                    "your Monte Carlo with at least 100 000 episodes), divide, and round to "
+                                    "1 decimal."))
+
+
+_QUESTION = "80e24f9eebe3cd90"
+_QUESTION_HINTS = {
+    "a": "4× is what you get by counting mistakes only (ε·H). In this model a slip leaves the policy lost, "
+         "and every later step costs too, so the cost grows faster than H.",
+    "b": "16× is the ratio of the bound ε·H². The bound describes the growth while εH ≪ 1; at ε = 0.02 the "
+         "horizon 200 has εH = 4, and the measured ratio above is not 16.",
+    "d": "Lost steps are not free: each step spent off the expert's states costs 1, and a longer episode has "
+         "more of them.",
+}
+_QUESTION_EXPLANATION = (
+    "Both numbers matter. The ε·H² bound (Ross & Bagnell 2010) predicts 16×, and it is the right picture "
+    "while εH ≪ 1: a slip then leaves most of the episode to be lost. The model measures much less (the "
+    "ratio printed above), because the cost can never exceed H: at εH = 4 almost every episode is lost "
+    "early, and each extra step adds about 1 — the curve has bent back to linear growth.")
+
+
+def check_question(answer) -> None:
+    """Chapter 8 question: the cost from H = 50 to H = 200 at ε = 2 %."""
+    check_choice(answer, label="Chapter 8 question", answer=_QUESTION, hints=_QUESTION_HINTS,
+                 explanation=_QUESTION_EXPLANATION)

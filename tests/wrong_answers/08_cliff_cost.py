@@ -1,0 +1,87 @@
+"""Plausible wrong answers for 08_cliff_cost; each must score less than full marks."""
+
+_DEF = "def mc_cliff_cost(epsilon, horizon, n_episodes, rng):\n"
+
+# The body of a correct vectorized simulation, with {steps}, {update} and {sem} to spoil one at a time.
+_BODY = ("    lost = np.zeros(n_episodes, dtype=bool)\n"
+         "    cost = np.zeros(n_episodes)\n"
+         "    for t in {steps}:\n"
+         "{update}"
+         "    return float(cost.mean()), float({sem})\n")
+_UPDATE = ("        lost |= rng.random(n_episodes) < epsilon\n"
+           "        cost += lost\n")
+_SEM = "cost.std(ddof=1) / np.sqrt(n_episodes)"
+
+
+def _mc(steps="range(1, horizon + 1)", update=_UPDATE, sem=_SEM):
+    return _DEF + _BODY.format(steps=steps, update=update, sem=sem)
+
+
+_LAB_HEAD = ("epsilon, n_episodes, seed = 0.02, 1000, 8\n"
+             "horizons = [5, 10, 20, 35, 50, 75, 100, 150, 200, 300, 500, 1000, 2000]\n"
+             "means, sems = None, None\n")
+_LAB_RUN = ("rng = np.random.default_rng(seed)\n"
+            "pairs = [mc_cliff_cost(epsilon, h, n_episodes, rng) for h in horizons]\n")
+
+WRONG = {
+    # Exercise 8.1, the Monte Carlo function
+    "mc-naive-eps-H": {"ex-mc-cliff": _mc(update="        cost += rng.random(n_episodes) < epsilon\n")},
+    "mc-never-resets-lost": {"ex-mc-cliff": _DEF + (
+        "    costs = np.zeros(n_episodes)\n"
+        "    lost = False\n"
+        "    for i in range(n_episodes):\n"
+        "        for t in range(1, horizon + 1):\n"
+        "            if not lost and rng.random() < epsilon:\n"
+        "                lost = True\n"
+        "            if lost:\n"
+        "                costs[i] += 1\n"
+        "    return float(costs.mean()), float(costs.std(ddof=1) / np.sqrt(n_episodes))\n")},
+    "mc-cost-only-at-slip": {"ex-mc-cliff": _mc(update=(
+        "        slip = ~lost & (rng.random(n_episodes) < epsilon)\n"
+        "        lost |= slip\n"
+        "        cost += slip\n"))},
+    "mc-off-by-one-steps": {"ex-mc-cliff": _mc(steps="range(1, horizon)")},
+    "mc-charges-before-slipping": {"ex-mc-cliff": _mc(update=(
+        "        cost += lost\n"
+        "        lost |= rng.random(n_episodes) < epsilon\n"))},
+    "mc-sem-is-std": {"ex-mc-cliff": _mc(sem="cost.std(ddof=1)")},
+    "mc-sem-over-n": {"ex-mc-cliff": _mc(sem="cost.std(ddof=1) / n_episodes")},
+    "mc-own-fixed-seed": {"ex-mc-cliff": _DEF + "    rng = np.random.default_rng(0)\n"
+                          + _BODY.format(steps="range(1, horizon + 1)", update=_UPDATE, sem=_SEM)},
+    "mc-calls-simulate": {"ex-mc-cliff": _DEF + "    import lecture5\n"
+                          "    return lecture5.simulate_cliff_cost(epsilon, horizon, n_episodes, rng)\n"},
+    "mc-calls-closed-form": {"ex-mc-cliff": _DEF + (
+        "    import lecture5\n"
+        "    from lecture5.cliff_sims import cliff_cost_std\n"
+        "    rng.random()\n"
+        "    return (lecture5.expected_cliff_cost(epsilon, horizon),\n"
+        "            cliff_cost_std(epsilon, horizon) / np.sqrt(n_episodes))\n")},
+    # Code lab 3, the measured curve
+    "lab-naive-as-measurement": {"ex-lab-curve": _LAB_HEAD + _LAB_RUN + (
+        "means = epsilon * np.array(horizons, dtype=float)\n"
+        "sems = np.array([s for _, s in pairs])\n")},
+    "lab-bound-as-measurement": {"ex-lab-curve": _LAB_HEAD + _LAB_RUN + (
+        "means = epsilon * np.array(horizons, dtype=float) ** 2\n"
+        "sems = np.array([s for _, s in pairs])\n")},
+    "lab-std-as-error-bars": {"ex-lab-curve": _LAB_HEAD + _LAB_RUN + (
+        "means = np.array([m for m, _ in pairs])\n"
+        "sems = np.array([s for _, s in pairs]) * np.sqrt(n_episodes)\n")},
+    "lab-closed-form-not-measured": {"ex-lab-curve": _LAB_HEAD + (
+        "from lecture5.cliff_sims import cliff_cost_std\n"
+        "means = l5.expected_cliff_cost(epsilon, np.array(horizons))\n"
+        "sems = np.array([cliff_cost_std(epsilon, h) for h in horizons]) / np.sqrt(n_episodes)\n")},
+    "lab-library-simulation": {"ex-lab-curve": _LAB_HEAD + (
+        "rng = np.random.default_rng(seed)\n"
+        "pairs = [l5.simulate_cliff_cost(epsilon, h, n_episodes, rng) for h in horizons]\n"
+        "means = np.array([m for m, _ in pairs])\n"
+        "sems = np.array([s for _, s in pairs])\n")},
+    # Exercise 8.3, the ratio
+    "ratio-the-bound": {"ex-ratio": "ratio_50_to_200 = l5.bc_bound(0.02, 200) / l5.bc_bound(0.02, 50)"},
+    "ratio-naive": {"ex-ratio": "ratio_50_to_200 = 200 / 50"},
+    "ratio-upside-down": {"ex-ratio": "ratio_50_to_200 = l5.expected_cliff_cost(0.02, 50) / l5.expected_cliff_cost(0.02, 200)"},
+    "ratio-off-by-one": {"ex-ratio": "ratio_50_to_200 = l5.expected_cliff_cost(0.02, 199) / l5.expected_cliff_cost(0.02, 49)"},
+    # The chapter question
+    "question-bound-everywhere": {"q-cliff": 'answer_q8 = "b"'},
+    "question-naive": {"q-cliff": 'answer_q8 = "a"'},
+    "question-lost-is-free": {"q-cliff": 'answer_q8 = "d"'},
+}
