@@ -39,10 +39,15 @@ def check_probability(value, name: str) -> float:
     if not _is_real_scalar(value):
         raise ValueError(
             f"{name} must be a real number in [0, 1]; got {value!r} ({type(value).__name__})")
-    value = float(value)
-    if not (0.0 <= value <= 1.0):  # also rejects NaN
-        raise ValueError(f"{name} must be in [0, 1]; got {value!r}")
-    return value
+    number = float(value)
+    if not (0.0 <= number <= 1.0):  # also rejects NaN
+        raise ValueError(f"{name} must be in [0, 1]; got {_shown(value)!r}")
+    return number
+
+
+def _shown(value):
+    """The value as the user would write it: 1.5, not np.float64(1.5)."""
+    return value.item() if isinstance(value, (np.generic, np.ndarray)) else value
 
 
 def check_gamma(gamma) -> float:
@@ -93,7 +98,7 @@ def check_horizon(horizon, name: str = "horizon") -> int:
             return int(horizon)
         raise ValueError(f"{name} must be a positive integer; got {horizon!r} ({type(horizon).__name__})")
     if horizon < 1:
-        raise ValueError(f"{name} must be a positive integer (>= 1); got {horizon!r}")
+        raise ValueError(f"{name} must be a positive integer (>= 1); got {_shown(horizon)!r}")
     return int(horizon)
 
 
