@@ -22,19 +22,39 @@ __all__ = ["expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound
 
 
 def _horizons(horizon):
+    """Validated horizon(s) as float, and whether a scalar was given.
+
+    Arrays of numbers are checked in one vectorized pass (a widget may pass a
+    few hundred horizons per slider move); the first bad entry is then handed
+    to :func:`check_horizon` for its message.
+    """
     arr = np.asarray(horizon)
     if arr.ndim == 0:
         return float(check_horizon(horizon)), True
-    flat = [check_horizon(h) for h in arr.ravel().tolist()]
-    return np.array(flat, dtype=float).reshape(arr.shape), False
+    if arr.dtype.kind in "iu":
+        bad = arr < 1
+    elif arr.dtype.kind == "f":
+        with np.errstate(invalid="ignore"):
+            bad = ~np.isfinite(arr) | (arr < 1) | (arr != np.round(arr))
+    else:  # bools, strings, objects: element by element, for the message
+        return np.array([check_horizon(h) for h in arr.ravel().tolist()], dtype=float).reshape(arr.shape), False
+    if bad.any():
+        check_horizon(arr[bad].ravel()[0].item())  # raises, naming the first bad entry
+    return arr.astype(float), False
 
 
 def _epsilons(epsilon):
+    """Validated ε value(s) as float, and whether a scalar was given (vectorized like ``_horizons``)."""
     arr = np.asarray(epsilon)
     if arr.ndim == 0:
         return check_epsilon(epsilon), True
-    flat = [check_epsilon(e) for e in arr.ravel().tolist()]
-    return np.array(flat, dtype=float).reshape(arr.shape), False
+    if arr.dtype.kind not in "fiu":
+        return np.array([check_epsilon(e) for e in arr.ravel().tolist()], dtype=float).reshape(arr.shape), False
+    with np.errstate(invalid="ignore"):
+        bad = ~((arr >= 0) & (arr <= 1))   # NaN fails both comparisons
+    if bad.any():
+        check_epsilon(arr[bad].ravel()[0].item())
+    return arr.astype(float), False
 
 
 def _broadcast(epsilon, horizon):

@@ -1,0 +1,119 @@
+"""Speed of the lecture5 maths, each figure a ratio measured side by side in this run.
+
+1. simulate_cliff_cost (vectorized: one geometric draw per episode) against a
+   plain-Python loop that flips one ε-coin per step, the model as stated.
+2. policy_evaluation (iterative sweeps) against evaluate_exact (one linear
+   solve) on a 500-state MDP with a dense random P.
+3. The calls a widget makes on every slider move, for a sense of "instant".
+
+Times are medians over repeats of time.perf_counter().
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import statistics
+import sys
+import time
+from pathlib import Path
+
+# One BLAS thread, as on Binder's single CPU; on a shared machine extra BLAS threads
+# mostly fight each other and make the linear solve look several times slower.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import lecture5 as l5  # noqa: E402
+
+
+def median_time(fn, repeats):
+    times = []
+    result = None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def python_loop_cliff(epsilon, horizon, n_episodes, seed):
+    """The model as stated, in plain Python: one coin per step; once off, stay off."""
+    rng = random.Random(seed)
+    total = 0
+    for _ in range(n_episodes):
+        off = False
+        for _t in range(horizon):
+            if not off and rng.random() < epsilon:
+                off = True
+            if off:
+                total += 1
+    return total / n_episodes
+
+
+def bench_cliff():
+    epsilon, horizon, n_episodes, n_loop = 0.02, 200, 100_000, 2_000
+    exact = l5.expected_cliff_cost(epsilon, horizon)
+    t_vec, (mean, sem) = median_time(
+        lambda: l5.simulate_cliff_cost(epsilon, horizon, n_episodes, rng=np.random.default_rng(0)), 7)
+    t_loop, loop_mean = median_time(lambda: python_loop_cliff(epsilon, horizon, n_loop, seed=0), 3)
+    t_loop_scaled = t_loop / n_loop * n_episodes
+    print(f"cliff cost, eps={epsilon}, H={horizon}: exact {exact:.3f}")
+    print(f"  simulate_cliff_cost, {n_episodes:,} episodes: {t_vec * 1e3:8.2f} ms "
+          f"(mean {mean:.3f} +/- {sem:.3f})")
+    print(f"  plain-Python loop over episodes and steps: {t_loop * 1e3:8.1f} ms for {n_loop:,} episodes "
+          f"(mean {loop_mean:.3f}), scaled per episode to {n_episodes:,}: {t_loop_scaled * 1e3:8.1f} ms")
+    print(f"  speed-up of simulate_cliff_cost over the loop: {t_loop_scaled / t_vec:,.0f}x (target >= 100x)")
+
+
+def random_mdp(n_states, n_actions, rng):
+    P = rng.random((n_states, n_actions, n_states))
+    P /= P.sum(axis=2, keepdims=True)
+    return l5.TabularMDP(P, rng.normal(size=(n_states, n_actions)))
+
+
+def bench_evaluation():
+    n_states, n_actions, gamma = 500, 4, 0.9
+    rng = np.random.default_rng(0)
+    mdp = random_mdp(n_states, n_actions, rng)
+    policy = rng.dirichlet(np.ones(n_actions), size=n_states)
+    t_iter, V_iter = median_time(lambda: l5.policy_evaluation(mdp, policy, gamma), 7)
+    t_exact, V_exact = median_time(lambda: l5.evaluate_exact(mdp, policy, gamma), 7)
+    _, history = l5.policy_evaluation(mdp, policy, gamma, return_history=True)
+    print(f"policy evaluation, {n_states} states x {n_actions} actions, dense random P, gamma={gamma}:")
+    print(f"  policy_evaluation (sweeps to tol 1e-10, {len(history) - 1} sweeps): {t_iter * 1e3:8.2f} ms")
+    print(f"  evaluate_exact (one linear solve):                 {t_exact * 1e3:8.2f} ms")
+    print(f"  ratio sweeps / exact: {t_iter / t_exact:.2f}x; max |V_sweeps - V_exact| = "
+          f"{np.max(np.abs(V_iter - V_exact)):.1e}")
+
+
+def bench_widget_calls():
+    mdp = l5.hallway()
+    policy = l5.toward_dock(mdp)
+    calls = {
+        "evaluation_sweeps(hallway, 10 sweeps)": lambda: l5.evaluation_sweeps(mdp, policy, 0.9, 10),
+        "policy_evaluation(hallway)": lambda: l5.policy_evaluation(mdp, policy, 0.9),
+        "expected_cliff_cost(eps, H = 1..500)": lambda: l5.expected_cliff_cost(0.02, np.arange(1, 501)),
+        "simulate_cliff_cost(2,000 episodes)": lambda: l5.simulate_cliff_cost(
+            0.02, 200, 2_000, rng=np.random.default_rng(0)),
+        "rollout(hallway, 0.8 right / 0.2 left, H=100)": lambda: l5.rollout(
+            mdp, np.tile([0.2, 0.0, 0.8], (6, 1)), 0, 100, rng=np.random.default_rng(0)),
+    }
+    print("per slider move (median of 51 calls):")
+    for name, fn in calls.items():
+        t, _ = median_time(fn, 51)
+        print(f"  {name:48s} {t * 1e6:9.1f} us")
+
+
+def main():
+    print(f"numpy {np.__version__}, python {sys.version.split()[0]}, "
+          f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")
+    bench_cliff()
+    bench_evaluation()
+    bench_widget_calls()
+
+
+if __name__ == "__main__":
+    main()
