@@ -9,6 +9,7 @@ from ..plotting import style
 from ..plotting.bellman import draw_backup_bars, update_backup_bars
 from ..value_sims import BackupStepper
 from ._common import figure_image
+from .hallway import blit_refresh
 
 __all__ = ["backup_stepper_widget"]
 
@@ -36,6 +37,10 @@ def backup_stepper_widget(n_tiles: int = 10, gamma: float = 0.9, policy=None):
     style.caption(fig, "Each sweep the dock's +1 reaches one more tile to the left; "
                        "the bars then rest on their fixed point.")
     image = figure_image(fig)
+    # Freeze the layout after the first render; later refreshes redraw only bars, labels and counter.
+    fig.set_layout_engine("none")
+    moving = list(artists["bars"]) + [artists["targets"]] + list(artists["labels"]) + [artists["counter"]]
+    image.refresh = blit_refresh(fig, image, moving, dpi=90)
     backup = widgets.Button(description="Backup (1 sweep)", button_style="primary", icon="step-forward",
                             tooltip="Apply one Bellman backup to every tile at once: "
                                     "V(s) ← r + γ·V(next tile)")

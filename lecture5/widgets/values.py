@@ -9,6 +9,7 @@ from ..mdp import hallway, toward_dock
 from ..plotting import style
 from ..plotting.values import draw_q_grid, draw_value_tiles, update_q_grid, update_value_tiles
 from ._common import figure_image
+from .hallway import blit_refresh
 
 __all__ = ["value_heatmap_widget"]
 
@@ -37,6 +38,11 @@ def value_heatmap_widget(n_tiles: int = 6, gamma: float = 0.9, policy=None):
     style.caption(fig, "Far tiles are worth little when γ is small; a patient robot (γ near 1) "
                        "values every tile.")
     image = figure_image(fig)
+    # Freeze the layout after the first render; later refreshes redraw only the images and numbers.
+    fig.set_layout_engine("none")
+    moving = [artists[k]["image"] for k in ("V", "Q")] + [
+        t for k in ("V", "Q") for t in artists[k]["texts"].ravel()]
+    image.refresh = blit_refresh(fig, image, moving, dpi=90)
     slider = widgets.FloatSlider(value=gamma, min=0.0, max=1.0, step=0.01, description="discount γ",
                                  readout=True, readout_format=".2f", continuous_update=True,
                                  style={"description_width": "initial"},
