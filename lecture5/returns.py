@@ -71,7 +71,15 @@ class Trajectory:
     """One rollout τ = (s_0, a_0, r_0, s_1, a_1, r_1, ..., s_T).
 
     ``states`` has one more entry than ``actions`` and ``rewards``: it ends with
-    the state reached after the last action.
+    the state reached after the last action. ``len(traj)`` is the number of
+    steps T.
+
+    Examples
+    --------
+    >>> traj = Trajectory(states=np.array([0, 1, 2]), actions=np.array([2, 2]),
+    ...                   rewards=np.array([-0.1, 1.0]))
+    >>> len(traj), round(traj.discounted_return(0.9), 2)
+    (2, 0.8)
     """
 
     states: np.ndarray
@@ -99,7 +107,20 @@ def rollout(mdp: TabularMDP, policy, start: int, horizon: int, rng=None) -> Traj
     start : int
     horizon : int >= 1
     rng : numpy.random.Generator, optional
-        Source of randomness; a fresh unseeded generator if omitted.
+        Source of randomness; a fresh unseeded generator if omitted. The same
+        seed gives the same trajectory.
+
+    Returns
+    -------
+    Trajectory
+        ``states`` (T + 1,), ``actions`` (T,), ``rewards`` (T,), with
+        T ≤ ``horizon``; T < ``horizon`` only if a terminal state was reached.
+
+    Raises
+    ------
+    ValueError
+        If the policy is not a distribution in every state, ``horizon`` is not
+        a positive integer, or ``start`` is not a state index.
 
     Examples
     --------
