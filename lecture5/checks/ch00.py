@@ -35,7 +35,7 @@ def _variant(gamma, start, kind):
     if kind == "one-move-too-many":
         r = [-0.1] + r
     elif kind == "one-move-too-few":
-        r = r[1:]
+        r = r[1:] if len(r) > 1 else r
     elif kind == "sign":
         return -trips.go_return(gamma, start)
     return sum(gamma ** t * x for t, x in enumerate(r))

@@ -65,10 +65,10 @@ def check_sample_trajectory(sample_trajectory) -> None:
 
     _no_library(label, sample_trajectory, mdp, right_left_policy(mdp), 3, 5, np.random.default_rng(0))
     right = run(toward_dock(mdp), 0, 10)
-    if right and right[0] != 0:
-        fail(label, "the trajectory must begin with the start state s_0.")
     if right == [1, 2, 3, 4, 5]:
         fail(label, "the start state s_0 is missing: the list begins with s_0, then s_1, ...")
+    if right and right[0] != 0:
+        fail(label, "the trajectory must begin with the start state s_0.")
     if len(right) > 6 and right[:6] == [0, 1, 2, 3, 4, 5]:
         fail(label, "the rollout must stop once it reaches the dock (a terminal state).")
     if right != [0, 1, 2, 3, 4, 5]:

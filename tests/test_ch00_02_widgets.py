@@ -1,0 +1,149 @@
+"""Widgets and figures of chapters 0-2, driven from Python: set sliders, click buttons,
+and check that the figure's artists (not just the widget values) follow."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pytest
+
+from lecture5 import hallway, trajectories, trips
+from lecture5.plotting import hallway as hallway_plot
+from lecture5.plotting import mdp_loop as loop_plot
+from lecture5.plotting import style, trajectory as trajectory_plot
+from lecture5.plotting.style import COLORS
+from lecture5.widgets import show
+from lecture5.widgets.hallway import hallway_widget
+from lecture5.widgets.mdp_loop import EXPLANATIONS, mdp_loop_widget
+
+
+def _heights(bars):
+    return [b.get_height() for b in bars if b.get_visible()]
+
+
+@pytest.fixture(scope="module")
+def hall():
+    return hallway_widget(gamma=0.5, start=0)
+
+
+def test_hallway_gamma_slider_feeds_bars_marker_and_verdict(hall):
+    hall.gamma_slider.value = 0.3
+    before_png = hall.image.value
+    bars = hall.artists["bars"]
+    assert hall.comparison.gamma == pytest.approx(0.3)
+    assert _heights(bars["weighted"]) == pytest.approx((0.3 ** np.arange(5) * trips.trip_rewards(0)).tolist())
+    assert hall.comparison.verdict == "stay"
+    assert "Staying put wins" in hall.verdict.value
+    assert "staying put wins" in hall.artists["hallway"]["verdict"].get_text()
+
+    hall.gamma_slider.value = 0.95
+    assert _heights(bars["weighted"]) == pytest.approx((0.95 ** np.arange(5) * trips.trip_rewards(0)).tolist())
+    assert _heights(bars["raw"]) == pytest.approx(trips.trip_rewards(0).tolist())
+    x, y = hall.artists["curve"]["marker"].get_data()
+    assert x[0] == pytest.approx(0.95) and y[0] == pytest.approx(trips.go_return(0.95, 0))
+    assert hall.comparison.verdict == "go" and "The trip pays" in hall.verdict.value
+    assert f"{trips.go_return(0.95, 0):+.3f}" in bars["total"].get_text()
+    assert hall.image.value != before_png, "the picture did not change with γ"
+
+
+def test_hallway_start_slider_changes_trip_length_and_curve(hall):
+    hall.gamma_slider.value = 0.5
+    hall.start_slider.value = 3
+    bars = hall.artists["bars"]
+    assert len(_heights(bars["weighted"])) == 2
+    assert not any(b.get_visible() for b in bars["weighted"][2:])
+    xs, ys = hall.artists["curve"]["go_line"].get_data()
+    assert np.asarray(ys) == pytest.approx(trips.go_return_curve(np.asarray(xs), start=3))
+    robot_x, _ = hall.artists["hallway"]["robot"].get_data()
+    assert robot_x[0] == pytest.approx(3.47)
+    assert "tile 3" in hall.artists["curve"]["title"].get_text()
+    assert hall.comparison.verdict == "go"  # from tile 3 a γ of 0.5 already pays
+    hall.start_slider.value = 0
+
+
+def test_hallway_controls_are_labelled(hall):
+    assert "γ" in hall.gamma_slider.description and hall.gamma_slider.readout
+    assert hall.start_slider.description == "start tile"
+    assert (hall.start_slider.min, hall.start_slider.max) == (0, 4)
+
+
+def test_blitted_frame_matches_a_full_render():
+    """The fast redraw must show the same picture as drawing the figure from scratch."""
+    from PIL import Image
+
+    w = hallway_widget(gamma=0.2)
+    w.gamma_slider.value = 0.8
+    w.start_slider.value = 1
+    fast = np.asarray(Image.open(io.BytesIO(w.image.value)).convert("RGB"), dtype=float)
+    gammas = np.linspace(0, 1, 201)
+    fig, _ = hallway_plot.hallway_figure(trips.compare_trip(0.8, 1), gammas, trips.go_return_curve(gammas, 1))
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=80)
+    full = np.asarray(Image.open(buf).convert("RGB"), dtype=float)
+    assert fast.shape == full.shape
+    assert np.abs(fast - full).mean() < 2.0, "the blitted frame differs from a full render"
+
+
+def test_mdp_loop_buttons_highlight_in_place_and_explain():
+    w = mdp_loop_widget()
+    boxes, arrows = w.artists["boxes"], w.artists["arrows"]
+    idle = boxes["State"].get_facecolor()
+    first_png = w.image.value
+    for name in ["State", "Policy", "Action", "Reward", "Transition"]:
+        w.buttons[name].click()
+        assert w.selected == name
+        assert w.explanation.value == EXPLANATIONS[name]
+        assert boxes[name].get_linewidth() == 3.0
+        assert boxes[name].get_facecolor() != idle
+        others = [p for p in boxes if p != name]
+        assert all(boxes[p].get_facecolor() == idle and boxes[p].get_linewidth() < 3 for p in others)
+        into = [k for k in arrows if k[1] == name]
+        assert into and all(arrows[k].get_linewidth() > 2 for k in into)
+        assert all(arrows[k].get_linewidth() < 2 for k in arrows if k[1] != name)
+        assert w.buttons[name].button_style == "warning"
+    assert w.image.value != first_png
+    assert all(button.tooltip for button in w.buttons.values())
+
+
+def test_transition_arrow_closes_the_ring():
+    fig, ax = style.new_figure()
+    art = loop_plot.draw_mdp_loop(ax)
+    assert ("Transition", "State") in art["arrows"] and ("Action", "Reward") in art["arrows"]
+    assert not any(src == "Reward" for src, _ in art["arrows"]), "the reward must not feed the loop"
+    with pytest.raises(ValueError, match="one of"):
+        loop_plot.highlight_piece(art, "Value")
+    loop_plot.highlight_piece(art, "Policy")
+    loop_plot.highlight_piece(art, None)
+    assert all(b.get_linewidth() < 3 for b in art["boxes"].values())
+
+
+def test_trajectory_figure_draws_every_state():
+    mdp = hallway()
+    pi = trajectories.right_left_policy(mdp)
+    runs = trajectories.sample_rollouts(mdp, pi, 3, 12, seeds=range(4))
+    fig, ax = style.new_figure()
+    lines = trajectory_plot.draw_trajectories(ax, runs, mdp.n_states, labels=list("abcd"), horizon=12)
+    assert len(lines) == 4
+    for line, run in zip(lines, runs):
+        assert np.asarray(line.get_xdata()).tolist() == list(range(run.states.size))
+        assert np.round(line.get_ydata()).tolist() == run.states.tolist()
+    assert len({line.get_color() for line in lines}) == 4
+    assert ax.get_xlabel() and ax.get_ylabel()
+
+
+def test_figures_use_the_palette_and_label_axes():
+    gammas = np.linspace(0, 1, 11)
+    fig, art = hallway_plot.hallway_figure(trips.compare_trip(0.5), gammas, trips.go_return_curve(gammas))
+    palette = {c.lower() for c in COLORS.values()}
+    assert art["curve"]["go_line"].get_color().lower() in palette
+    labelled = [ax for ax in fig.axes if ax.axison]
+    assert len(labelled) == 2 and all(ax.get_xlabel() and ax.get_ylabel() for ax in labelled)
+    assert fig.texts and fig.texts[-1].get_text(), "no caption"
+
+
+def test_widgets_do_nothing_while_autograding(monkeypatch):
+    built = []
+    monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+    assert show(lambda: built.append(1)) is None
+    assert not built
