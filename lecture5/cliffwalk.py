@@ -31,7 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import check_epsilon, check_horizon
-from .bc import DT, LANE_HALF_WIDTH, SPEED, Demos, expert_action, expert_demos, fit_bc, lane_features, lane_step
+from .bc import (CROSSWIND, DT, K_HEADING, K_OFFSET, LANE_HALF_WIDTH, SHOULDER_PUSH, SPEED, Demos, expert_action,
+                 expert_demos, fit_bc, lane_features, road_yaw)
 
 __all__ = ["KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
            "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
@@ -130,16 +131,17 @@ def kick_schedule(epsilon, horizon: int = HORIZON, n_episodes: int | None = None
 
 
 def _policy_fn(policy):
+    """(callable on states (N, 2), linear weights or None, is_expert)."""
     if isinstance(policy, str):
         if policy != "expert":
             raise ValueError(f"policy must be a weight vector, a callable or 'expert'; got {policy!r}")
-        return expert_action
+        return expert_action, None, True
     if callable(policy):
-        return policy
+        return policy, None, False
     w = np.asarray(policy, dtype=float)
     if w.shape != (3,):
         raise ValueError(f"a linear clone needs 3 weights on (offset, heading, 1); got shape {w.shape}")
-    return lambda S: lane_features(S) @ w
+    return (lambda S: lane_features(S) @ w), w, False
 
 
 def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
@@ -147,6 +149,9 @@ def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
 
     s_{t+1} = lane_step(s_t, π(s_t) + k_t); once |offset| > CLIFF_OFFSET the car
     has left the road and its state stays frozen for the rest of the episode.
+    The loop inlines :func:`lecture5.bc.lane_step` (the tests check that it
+    agrees with it step by step) so that a 200-step episode takes well under a
+    millisecond.
 
     Parameters
     ----------
@@ -165,25 +170,51 @@ def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
     >>> y.shape, bool(np.all(np.abs(y) < 1e-12))
     ((6,), True)
     """
-    pi = _policy_fn(policy)
+    pi, w, is_expert = _policy_fn(policy)
     k = np.asarray(kicks, dtype=float)
     single = k.ndim == 1
     k = np.atleast_2d(k)
     if k.ndim != 2:
         raise ValueError(f"kicks must have shape (H,) or (n, H); got shape {np.shape(kicks)}")
     n, horizon = k.shape
-    S = np.tile(np.asarray(start, dtype=float).reshape(1, 2), (n, 1))
+    y0, th0 = (float(v) for v in np.asarray(start, dtype=float).reshape(2))
     ys = np.empty((n, horizon + 1))
     ths = np.empty((n, horizon + 1))
-    ys[:, 0], ths[:, 0] = S[:, 0], S[:, 1]
-    on_road = np.abs(S[:, 0]) <= CLIFF_OFFSET
-    for t in range(horizon):
-        nxt = lane_step(S, pi(S) + k[:, t])
-        S = np.where(on_road[:, None], nxt, S)
-        on_road &= np.abs(S[:, 0]) <= CLIFF_OFFSET
-        ys[:, t + 1], ths[:, t + 1] = S[:, 0], S[:, 1]
+    if n == 1 and (w is not None or is_expert):
+        ys[0], ths[0] = _rollout_scalar(w, k[0].tolist(), y0, th0)
+    else:
+        y, th = np.full(n, y0), np.full(n, th0)
+        ys[:, 0], ths[:, 0] = y, th
+        on_road = np.abs(y) <= CLIFF_OFFSET
+        for t in range(horizon):
+            a = pi(np.column_stack([y, th])) + k[:, t]
+            y_next = y + DT * SPEED * th
+            th_next = th + DT * (a + road_yaw(y))
+            y, th = np.where(on_road, y_next, y), np.where(on_road, th_next, th)
+            on_road &= np.abs(y) <= CLIFF_OFFSET
+            ys[:, t + 1], ths[:, t + 1] = y, th
     if single:
         return ys[0], ths[0]
+    return ys, ths
+
+
+def _rollout_scalar(w, kicks, y, th):
+    """The same loop on Python floats, for one episode of a linear clone (w) or of the expert (w None)."""
+    w0, w1, w2 = (float(v) for v in w) if w is not None else (0.0, 0.0, 0.0)
+    ys, ths = [y], [th]
+    on_road = abs(y) <= CLIFF_OFFSET
+    for kick in kicks:
+        if on_road:
+            push = SHOULDER_PUSH * max(abs(y) - LANE_HALF_WIDTH, 0.0) * (1.0 if y > 0 else -1.0 if y < 0 else 0.0)
+            yaw = CROSSWIND + push
+            if w is None:
+                a = -K_OFFSET * y - K_HEADING * th - yaw
+            else:
+                a = w0 * y + w1 * th + w2
+            y, th = y + DT * SPEED * th, th + DT * (a + kick + yaw)
+            on_road = abs(y) <= CLIFF_OFFSET
+        ys.append(y)
+        ths.append(th)
     return ys, ths
 
 

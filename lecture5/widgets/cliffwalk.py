@@ -149,12 +149,14 @@ def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool 
 
     def guarded(fn):
         def callback(*_):
-            with output:
-                try:
-                    fn()
-                except Exception as exc:  # shown to the student, not swallowed
-                    output.clear_output()
-                    print(f"{type(exc).__name__}: {exc}")
+            try:
+                fn()
+            except Exception as exc:  # shown to the student, not swallowed
+                output.outputs = ()
+                output.append_stdout(f"{type(exc).__name__}: {exc}\n")
+            else:
+                if output.outputs:
+                    output.outputs = ()
         return callback
 
     def on_next():

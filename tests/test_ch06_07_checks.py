@@ -1,0 +1,177 @@
+"""Self-checks of chapters 6 and 7: right answers pass, each typical mistake gets its hint,
+and no message ever contains the expected answer."""
+
+import re
+
+import numpy as np
+import pytest
+
+import lecture5 as l5
+from lecture5 import cliffwalk as cw
+from lecture5.checks import CheckFailed, ch06, ch07
+
+
+def _phi(S):
+    S = np.asarray(S, dtype=float)
+    return np.column_stack([S[:, 0], S[:, 1], np.ones(len(S))])
+
+
+def good_fit(states, actions):
+    return np.linalg.lstsq(_phi(states), np.asarray(actions, dtype=float), rcond=None)[0]
+
+
+@pytest.fixture(scope="module")
+def demos():
+    return ch06.demo_data()
+
+
+@pytest.fixture(scope="module")
+def reference(demos):
+    w = l5.fit_bc(l5.lane_features(demos.states), demos.actions)
+    T = l5.bc.off_lane_states()
+    err = l5.lane_features(T) @ w - l5.expert_action(T)
+    world = cw.make_world(0)
+    fracs = [cw.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
+    return {"w": w, "clone_actions": _phi(demos.states) @ w, "rmse": float(np.sqrt(np.mean(err ** 2))),
+            "mean_fraction": float(np.mean(fracs))}
+
+
+def _renderings(x):
+    x = float(x)
+    out = {repr(x), f"{x:.2f}", f"{x:.3f}", f"{x:.4f}", f"{x:.6f}", f"{x:g}"}
+    return {s for s in out if s not in ("0.00", "-0.00", "1.00")}
+
+
+def _fails_with(fn, *args, hint, secrets=()):
+    with pytest.raises(CheckFailed) as info:
+        fn(*args)
+    msg = str(info.value)
+    assert re.search(hint, msg), msg
+    for secret in secrets:
+        for text in _renderings(secret):
+            assert text not in msg, f"message reveals {text}: {msg}"
+    return msg
+
+
+# --- chapter 6 --------------------------------------------------------------------------------
+
+def test_right_answers_pass(reference, capsys):
+    ch06.check_fit_clone(good_fit)
+    ch06.check_clone_actions(reference["clone_actions"])
+    ch06.check_rmse_off_band(reference["rmse"])
+    ch06.check_quiz("c")
+    ch06.check_quiz(" (C) ")
+    assert capsys.readouterr().out.count("passed") == 5
+
+
+def test_unanswered_raise_not_implemented():
+    def stub(*args):
+        raise NotImplementedError()
+    for check, value in ((ch06.check_fit_clone, stub), (ch06.check_clone_actions, None),
+                         (ch06.check_rmse_off_band, None), (ch06.check_quiz, None),
+                         (ch07.check_fraction_outside, stub), (ch07.check_mean_fraction, None),
+                         (ch07.check_quiz, None)):
+        with pytest.raises(NotImplementedError):
+            check(value)
+
+
+@pytest.mark.parametrize("fit, hint", [
+    (lambda S, a: np.linalg.lstsq(np.asarray(S)[:, :1], a, rcond=None)[0], "1 weight"),
+    (lambda S, a: np.linalg.lstsq(np.asarray(S), a, rcond=None)[0], "bias"),
+    (lambda S, a: np.linalg.lstsq(_phi(S), -np.asarray(a), rcond=None)[0], "wrong sign"),
+    (lambda S, a: np.linalg.lstsq(_phi(S)[:, [2, 0, 1]], a, rcond=None)[0], "order"),
+    (lambda S, a: np.linalg.lstsq(_phi(S), a, rcond=None), "tuple"),
+    (lambda S, a: np.append(np.linalg.lstsq(np.asarray(S), a, rcond=None)[0], 0.0), "squared error"),
+    (lambda S, a: l5.fit_bc(l5.lane_features(S), a), "lecture5's own code"),
+    (lambda S, a: None, "return"),
+    (lambda S, a: 1 / 0, "ZeroDivisionError"),
+])
+def test_fit_clone_mistakes_get_their_hint(fit, hint, reference):
+    _fails_with(ch06.check_fit_clone, fit, hint=hint, secrets=reference["w"])
+
+
+@pytest.mark.parametrize("make, hint", [
+    (lambda d, ref: d.actions.copy(), "recorded actions"),
+    (lambda d, ref: _phi(d.states) @ l5.bc.EXPERT_GAINS, "true gains"),
+    (lambda d, ref: -ref, "Wrong sign"),
+    (lambda d, ref: d.states @ np.linalg.lstsq(d.states, d.actions, rcond=None)[0], "no bias"),
+    (lambda d, ref: ref[:10], "1200 demonstrated"),
+    (lambda d, ref: ref[:, None], "flat array"),
+    (lambda d, ref: ref + 0.05, "Φ @ w"),
+])
+def test_clone_actions_mistakes_get_their_hint(make, hint, demos, reference):
+    bad = make(demos, reference["clone_actions"])
+    _fails_with(ch06.check_clone_actions, bad, hint=hint, secrets=reference["clone_actions"][:3])
+
+
+@pytest.mark.parametrize("which, hint", [
+    ("on-demos", "demonstrated states"), ("mse", "square root"), ("mae", "absolute"),
+    ("other", "sqrt"), ("string", "single number"),
+])
+def test_rmse_mistakes_get_their_hint(which, hint, demos, reference):
+    w = reference["w"]
+    T = l5.bc.off_lane_states()
+    err = _phi(T) @ w - l5.expert_action(T)
+    value = {"on-demos": float(np.sqrt(np.mean((_phi(demos.states) @ w - demos.actions) ** 2))),
+             "mse": float(np.mean(err ** 2)), "mae": float(np.mean(np.abs(err))),
+             "other": 1.0, "string": "1.86"}[which]
+    _fails_with(ch06.check_rmse_off_band, value, hint=hint, secrets=[reference["rmse"]])
+
+
+@pytest.mark.parametrize("letter", ["a", "b", "d"])
+def test_quiz6_wrong_letters_hint_without_naming_the_answer(letter):
+    msg = _fails_with(ch06.check_quiz, letter, hint=".")
+    assert "(c)" not in msg.lower() and " c)" not in msg.lower()
+
+
+# --- chapter 7 --------------------------------------------------------------------------------
+
+def good_fraction(offsets, low, high):
+    y = np.asarray(offsets, dtype=float)
+    return float(np.mean((y < low) | (y > high)))
+
+
+def test_chapter7_right_answers_pass(reference, capsys):
+    ch07.check_fraction_outside(good_fraction)
+    ch07.check_mean_fraction(reference["mean_fraction"])
+    ch07.check_quiz("d")
+    assert capsys.readouterr().out.count("passed") == 3
+
+
+@pytest.mark.parametrize("fn, hint", [
+    (lambda y, lo, hi: 1 - good_fraction(y, lo, hi), "inside"),
+    (lambda y, lo, hi: good_fraction(y, lo, hi) * len(y), "count"),
+    (lambda y, lo, hi: 100 * good_fraction(y, lo, hi), "percentage"),
+    (lambda y, lo, hi: float(np.mean(np.abs(np.asarray(y)) > hi)), "symmetric"),
+    (lambda y, lo, hi: float(np.mean((np.asarray(y) <= lo) | (np.asarray(y) >= hi))), "edge"),
+    (lambda y, lo, hi: (np.asarray(y) < lo) | (np.asarray(y) > hi), "one number"),
+    (lambda y, lo, hi: cw.fraction_outside(y, (lo, hi)), "lecture5's own code"),
+])
+def test_fraction_mistakes_get_their_hint(fn, hint):
+    _fails_with(ch07.check_fraction_outside, fn, hint=hint)
+
+
+def test_mean_fraction_mistakes_get_their_hint(reference):
+    world = cw.make_world(0)
+    rec = np.mean([cw.fraction_outside(cw.run_episode(world, 0.1, seed=s, policy="recovery").offsets[1:],
+                                       world.band) for s in range(50)])
+    with_s0 = np.mean([cw.fraction_outside(cw.run_episode(world, 0.1, seed=s).offsets, world.band)
+                       for s in range(50)])
+    one = cw.run_episode(world, 0.1, seed=0).fraction_outside
+    secret = [reference["mean_fraction"]]
+    _fails_with(ch07.check_mean_fraction, rec, hint="recoveries", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, with_s0, hint="s_0", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, one, hint="single episode", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, 100 * reference["mean_fraction"], hint="percentage", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, 0.5, hint="Loop over", secrets=secret)
+
+
+@pytest.mark.parametrize("letter", ["a", "b", "c"])
+def test_quiz7_wrong_letters_hint_without_naming_the_answer(letter):
+    msg = _fails_with(ch07.check_quiz, letter, hint=".")
+    assert "(d)" not in msg.lower()
+
+
+def test_quiz_hashes_are_the_right_letters():
+    from lecture5.checks import answer_hash
+    assert ch06._QUIZ == answer_hash("c") and ch07._QUIZ == answer_hash("d")

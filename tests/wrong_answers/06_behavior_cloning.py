@@ -1,0 +1,51 @@
+"""Plausible wrong answers for 06_behavior_cloning; each must score less than full marks."""
+
+_DEF = ('def fit_clone(states, actions):\n'
+        '    states = np.asarray(states, dtype=float)\n'
+        '    actions = np.asarray(actions, dtype=float)\n')
+_PHI = '    Phi = np.column_stack([states[:, 0], states[:, 1], np.ones(len(states))])\n'
+
+_CLONE = ('w = fit_clone(demos.states, demos.actions)\n'
+          'Phi = np.column_stack([demos.states, np.ones(len(demos.states))])\n')
+
+_RMSE = 'Phi_test = np.column_stack([test_states, np.ones(len(test_states))])\n'
+
+WRONG = {
+    # Exercise 6.1: fit_clone
+    "fit-offset-only": {"ex-fit-clone": _DEF + "    w, *_ = np.linalg.lstsq(states[:, :1], actions, rcond=None)\n"
+                                                "    return w\n"},
+    "fit-without-bias": {"ex-fit-clone": _DEF + "    w, *_ = np.linalg.lstsq(states, actions, rcond=None)\n"
+                                                 "    return w\n"},
+    "fit-without-bias-padded": {"ex-fit-clone": _DEF + "    w, *_ = np.linalg.lstsq(states, actions, rcond=None)\n"
+                                                        "    return np.append(w, 0.0)\n"},
+    "fit-offset-and-bias-only": {"ex-fit-clone": _DEF + "    Phi = np.column_stack([states[:, 0], np.ones(len(states))])\n"
+                                                         "    w, *_ = np.linalg.lstsq(Phi, actions, rcond=None)\n"
+                                                         "    return np.array([w[0], 0.0, w[1]])\n"},
+    "fit-wrong-sign": {"ex-fit-clone": _DEF + _PHI + "    w, *_ = np.linalg.lstsq(Phi, -actions, rcond=None)\n"
+                                                      "    return w\n"},
+    "fit-bias-first": {"ex-fit-clone": _DEF + "    Phi = np.column_stack([np.ones(len(states)), states])\n"
+                                               "    w, *_ = np.linalg.lstsq(Phi, actions, rcond=None)\n"
+                                               "    return w\n"},
+    "fit-returns-lstsq-tuple": {"ex-fit-clone": _DEF + _PHI + "    return np.linalg.lstsq(Phi, actions, rcond=None)\n"},
+    "fit-returns-expert-gains": {"ex-fit-clone": _DEF + "    return np.array([-0.4, -2.8, -0.3])\n"},
+    "fit-calls-the-library": {"ex-fit-clone": _DEF + "    return l5.fit_bc(l5.lane_features(states), actions)\n"},
+    "fit-calls-lane-features": {"ex-fit-clone": _DEF + "    Phi = l5.lane_features(states)\n"
+                                                        "    w, *_ = np.linalg.lstsq(Phi, actions, rcond=None)\n"
+                                                        "    return w\n"},
+    # Exercise 6.2: clone_actions on the demonstrated states
+    "actions-are-the-labels": {"ex-clone-actions": _CLONE + "clone_actions = demos.actions.copy()\n"},
+    "actions-with-expert-gains": {"ex-clone-actions": _CLONE + "clone_actions = Phi @ l5.bc.EXPERT_GAINS\n"},
+    "actions-without-bias": {"ex-clone-actions": _CLONE + "w2, *_ = np.linalg.lstsq(demos.states, demos.actions, rcond=None)\n"
+                                                           "clone_actions = demos.states @ w2\n"},
+    "actions-wrong-sign": {"ex-clone-actions": _CLONE + "clone_actions = -(Phi @ w)\n"},
+    "actions-column-vector": {"ex-clone-actions": _CLONE + "clone_actions = (Phi @ w)[:, None][:5]\n"},
+    # Exercise 6.3: the held-out RMSE
+    "rmse-on-the-demo-states": {"q-rmse-off-band": "rmse_off_band = float(np.sqrt(np.mean((clone_actions - demos.actions) ** 2)))\n"},
+    "rmse-without-sqrt": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean((Phi_test @ w - expert_on_test) ** 2))\n"},
+    "rmse-mean-abs-error": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean(np.abs(Phi_test @ w - expert_on_test)))\n"},
+    "rmse-typed-from-demo-scale": {"q-rmse-off-band": "rmse_off_band = 0.01\n"},
+    # Chapter question
+    "quiz-a": {"q-ch6": 'answer = "a"'},
+    "quiz-b": {"q-ch6": 'answer = "b"'},
+    "quiz-d-uppercase": {"q-ch6": 'answer = "D"'},
+}
