@@ -6,7 +6,8 @@
    solve) on a 500-state MDP with a dense random P.
 3. The calls a widget makes on every slider move, for a sense of "instant".
 
-Times are medians over repeats of time.perf_counter().
+Times are medians over repeats of time.perf_counter(); the two sides of each
+ratio are timed in alternation, so both see the same load on a shared machine.
 """
 
 from __future__ import annotations
@@ -39,6 +40,20 @@ def median_time(fn, repeats):
     return statistics.median(times), result
 
 
+def side_by_side(fn_a, fn_b, repeats):
+    """Median times of two functions timed in alternation, so both see the same machine load."""
+    times_a, times_b = [], []
+    result_a = result_b = None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result_a = fn_a()
+        times_a.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        result_b = fn_b()
+        times_b.append(time.perf_counter() - start)
+    return (statistics.median(times_a), result_a), (statistics.median(times_b), result_b)
+
+
 def python_loop_cliff(epsilon, horizon, n_episodes, seed):
     """The model as stated, in plain Python: one coin per step; once off, stay off."""
     rng = random.Random(seed)
@@ -56,9 +71,9 @@ def python_loop_cliff(epsilon, horizon, n_episodes, seed):
 def bench_cliff():
     epsilon, horizon, n_episodes, n_loop = 0.02, 200, 100_000, 2_000
     exact = l5.expected_cliff_cost(epsilon, horizon)
-    t_vec, (mean, sem) = median_time(
-        lambda: l5.simulate_cliff_cost(epsilon, horizon, n_episodes, rng=np.random.default_rng(0)), 7)
-    t_loop, loop_mean = median_time(lambda: python_loop_cliff(epsilon, horizon, n_loop, seed=0), 3)
+    (t_vec, (mean, sem)), (t_loop, loop_mean) = side_by_side(
+        lambda: l5.simulate_cliff_cost(epsilon, horizon, n_episodes, rng=np.random.default_rng(0)),
+        lambda: python_loop_cliff(epsilon, horizon, n_loop, seed=0), 5)
     t_loop_scaled = t_loop / n_loop * n_episodes
     print(f"cliff cost, eps={epsilon}, H={horizon}: exact {exact:.3f}")
     print(f"  simulate_cliff_cost, {n_episodes:,} episodes: {t_vec * 1e3:8.2f} ms "
@@ -79,8 +94,8 @@ def bench_evaluation():
     rng = np.random.default_rng(0)
     mdp = random_mdp(n_states, n_actions, rng)
     policy = rng.dirichlet(np.ones(n_actions), size=n_states)
-    t_iter, V_iter = median_time(lambda: l5.policy_evaluation(mdp, policy, gamma), 7)
-    t_exact, V_exact = median_time(lambda: l5.evaluate_exact(mdp, policy, gamma), 7)
+    (t_iter, V_iter), (t_exact, V_exact) = side_by_side(
+        lambda: l5.policy_evaluation(mdp, policy, gamma), lambda: l5.evaluate_exact(mdp, policy, gamma), 7)
     _, history = l5.policy_evaluation(mdp, policy, gamma, return_history=True)
     print(f"policy evaluation, {n_states} states x {n_actions} actions, dense random P, gamma={gamma}:")
     print(f"  policy_evaluation (sweeps to tol 1e-10, {len(history) - 1} sweeps): {t_iter * 1e3:8.2f} ms")
