@@ -1,0 +1,435 @@
+"""``lecture5-grade SUBMISSIONS --out OUT``: a batch of submissions to scores, feedback and a CSV.
+
+See docs/ta-guide.md for the TA's walk-through and the trust model. In short:
+
+1. read SUBMISSIONS (folder per student, loose ``<student>_<NN_name>.ipynb`` files, or an
+   LMS zip), keep an untouched read-only copy of every student's files in
+   ``OUT/originals/``;
+2. build the nbgrader course in ``OUT/course`` from the masters (``generate_assignment``),
+   one worker course per worker in ``OUT/work/w<k>``;
+3. probe the sandbox (bubblewrap + prlimit); refuse if it cannot start;
+4. grade students in parallel, one student per worker at a time, one sandboxed kernel per
+   notebook; each finished student is recorded at once in ``OUT/state/`` (so an
+   interrupted run resumes), feedback goes to ``OUT/feedback/<student>/``;
+5. write ``OUT/grades.csv`` (one row per student, always) and print a summary.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fcntl
+import hashlib
+import json
+import os
+import queue
+import shutil
+import sys
+import time
+from pathlib import Path
+
+from . import intake
+from .results import DbStore, StateStore, pending_record, summary, write_csv
+from .worker import ASSIGNMENT, NOT_GRADABLE, PENDING
+
+__all__ = ["main", "parse_args", "shard_of"]
+
+GRADER_VERSION = "1"
+
+
+def _default_course() -> Path:
+    from lecture5.course import COURSE
+
+    return COURSE
+
+
+def _size(text: str) -> int:
+    units = {"k": 1024, "m": 1024**2, "g": 1024**3}
+    text = text.strip().lower().rstrip("ib")
+    if text and text[-1] in units:
+        return int(float(text[:-1]) * units[text[-1]])
+    return int(text)
+
+
+def _shard(text: str) -> tuple[int, int]:
+    try:
+        k, n = (int(x) for x in text.split("/"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--shard wants K/N, for example 1/3, not {text!r}")
+    if not 1 <= k <= n:
+        raise argparse.ArgumentTypeError(f"--shard {text}: K must be between 1 and N")
+    return k, n
+
+
+def shard_of(student: str, n: int) -> int:
+    """The shard (1..n) a student belongs to: a stable hash, the same on every machine."""
+    return int(hashlib.sha256(student.encode()).hexdigest(), 16) % n + 1
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(
+        prog="lecture5-grade",
+        description="Grade a batch of Lecture 5 submissions: scores, feedback and OUT/grades.csv.",
+        epilog="The TA guide: docs/ta-guide.md")
+    p.add_argument("submissions", nargs="?", type=Path,
+                   help="folder (one subfolder per student, or <student>_<NN_name>.ipynb files) or LMS zip")
+    p.add_argument("--out", type=Path, required=True, help="output folder (state, feedback, grades.csv)")
+    p.add_argument("--workers", type=int, default=max(1, min(os.cpu_count() or 1, 8)),
+                   help="students graded at once (default: the number of cores, at most 8)")
+    p.add_argument("--db", metavar="URL", help="gradebook SQLAlchemy URL, e.g. "
+                   "postgresql://user@host/lecture5 (default: one SQLite gradebook per worker in OUT)")
+    p.add_argument("--shard", type=_shard, metavar="K/N", help="grade only share K of N (several machines)")
+    p.add_argument("--course", type=Path, help="nbgrader course folder with nbgrader_config.py and "
+                   "source/lecture5/ (default: the repository's autograder/)")
+    p.add_argument("--timeout", type=int, help="seconds per cell (default: the course's Execute.timeout)")
+    p.add_argument("--notebook-budget", type=int, default=300, help="seconds per notebook in total")
+    p.add_argument("--memory", default="2G", help="memory cap per kernel (default 2G)")
+    p.add_argument("--nproc", type=int, default=128, help="process/thread cap per kernel")
+    p.add_argument("--max-output", type=_size, default=100_000, help="output bytes kept per cell")
+    p.add_argument("--regexp", default=intake.DEFAULT_REGEXP,
+                   help="named regexp (student_id, file_id) for loose files and zip entries")
+    p.add_argument("--regrade", action="append", default=[], metavar="STUDENT",
+                   help="grade this student again even if finished (repeatable)")
+    p.add_argument("--force", action="store_true", help="grade everyone again")
+    p.add_argument("--no-sandbox", action="store_true",
+                   help="run student code without the sandbox (trusted submissions only)")
+    p.add_argument("--export-only", action="store_true",
+                   help="grade nothing; write OUT/grades.csv from the records (all shards with --db)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = p.parse_args(argv)
+    if not args.export_only and args.submissions is None:
+        p.error("SUBMISSIONS is required (unless --export-only)")
+    if args.shard and not args.db:
+        p.error("--shard needs --db: the shards must share one gradebook (PostgreSQL)")
+    if args.workers < 1:
+        p.error("--workers must be at least 1")
+    return args
+
+
+def _hash_files(paths) -> str:
+    h = hashlib.sha256()
+    for path in paths:
+        h.update(path.name.encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()
+
+
+class _Lock:
+    def __init__(self, path: Path):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.fh = open(path, "w")
+
+    def __enter__(self):
+        try:
+            fcntl.flock(self.fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise SystemExit(f"lecture5-grade: another run is using {self.fh.name}; wait for it")
+        return self
+
+    def __exit__(self, *exc):
+        fcntl.flock(self.fh, fcntl.LOCK_UN)
+        self.fh.close()
+
+
+class _DbSetupLock:
+    """Serialize course set-up across processes/machines sharing one PostgreSQL gradebook."""
+
+    def __init__(self, url: str | None):
+        self.url = url if url and url.startswith("postgresql") else None
+
+    def __enter__(self):
+        if self.url:
+            import sqlalchemy as sa
+
+            self.engine = sa.create_engine(self.url)
+            self.conn = self.engine.connect()
+            self.conn.execute(sa.text("SELECT pg_advisory_lock(550501)"))
+        return self
+
+    def __exit__(self, *exc):
+        if self.url:
+            import sqlalchemy as sa
+
+            self.conn.execute(sa.text("SELECT pg_advisory_unlock(550501)"))
+            self.conn.close()
+            self.engine.dispose()
+
+
+def _build_course(course: Path, out: Path, db_url: str | None, settings: dict) -> tuple[Path, str]:
+    """OUT/course: the masters and their release, the gradebook knows the assignment."""
+    masters = sorted((course / "source" / ASSIGNMENT).glob("[0-9][0-9]_*.ipynb"))
+    if not masters:
+        raise SystemExit(f"lecture5-grade: no masters in {course / 'source' / ASSIGNMENT}")
+    config_path = course / "nbgrader_config.py"
+    mhash = _hash_files(masters + ([config_path] if config_path.exists() else []))
+    tmpl = out / "course"
+    stamp = tmpl / ".masters-sha256"
+    db = db_url or "sqlite:///" + str((tmpl / "gradebook.db").resolve())
+    if stamp.exists() and stamp.read_text() == mhash and (tmpl / "release" / ASSIGNMENT).exists() \
+            and not db_url:
+        return tmpl, mhash
+    with _DbSetupLock(db_url):
+        if tmpl.exists():
+            shutil.rmtree(tmpl)
+        src = tmpl / "source" / ASSIGNMENT
+        src.mkdir(parents=True)
+        for m in masters:
+            shutil.copy(m, src / m.name)
+        from nbgrader.converters import GenerateAssignment
+
+        from .worker import Grader, nbgrader_config  # noqa: F401
+
+        c = nbgrader_config(config_path, tmpl, db, settings)
+        from nbgrader.coursedir import CourseDirectory
+
+        coursedir = CourseDirectory(config=c)
+        app = GenerateAssignment(coursedir=coursedir, config=c)
+        app.force = True
+        app.create_assignment = True
+        try:
+            app.start()
+        except Exception as exc:  # noqa: BLE001
+            raise SystemExit(f"lecture5-grade: nbgrader generate_assignment failed: {exc}")
+        if db_url:
+            DbStore(db_url).close()  # create the results table once, under the lock
+    stamp.write_text(mhash)
+    return tmpl, mhash
+
+
+def _worker_course(tmpl: Path, out: Path, k: int, mhash: str, db_url: str | None) -> tuple[Path, str]:
+    root = out / "work" / f"w{k}"
+    stamp = root / ".masters-sha256"
+    if not (stamp.exists() and stamp.read_text() == mhash):
+        if root.exists():
+            shutil.rmtree(root)
+        root.mkdir(parents=True)
+        for step in ("source", "release"):
+            shutil.copytree(tmpl / step, root / step)
+        if not db_url:
+            shutil.copy(tmpl / "gradebook.db", root / "gradebook.db")
+        stamp.write_text(mhash)
+    return root, db_url or "sqlite:///" + str((root / "gradebook.db").resolve())
+
+
+def _sandbox_paths(course: Path, out: Path, submissions: Path | None) -> tuple[list[str], list[str]]:
+    import lecture5
+
+    pkg = Path(lecture5.__file__).resolve().parent
+    hide = {out.resolve(), course.resolve()}
+    repo = pkg.parent
+    if (repo / ".git").exists() or (repo / "autograder").exists():
+        hide.add(repo)
+    if submissions is not None:
+        s = submissions.resolve()
+        hide.add(s if s.is_dir() else s.parent)
+    home = Path.home().resolve()
+    if home != Path("/"):
+        hide.add(home)
+    # drop paths inside other hidden paths, and never hide / or a parent of the venv's python
+    hide = {h for h in hide if h != Path("/")}
+    hide = sorted(h for h in hide if not any(o != h and o in h.parents for o in hide))
+    exe = Path(sys.executable).resolve()
+    binds = [str(Path(sys.prefix).resolve()), str(Path(sys.base_prefix).resolve()),
+             str(exe.parent.parent if exe.parent.name == "bin" else exe.parent), str(pkg)]
+    binds = [b for b in binds if any(Path(h) in Path(b).parents or Path(h) == Path(b) for h in hide)]
+    return [str(h) for h in hide], sorted(set(binds))
+
+
+def main(argv=None) -> int:
+    import faulthandler
+    import signal
+
+    faulthandler.register(signal.SIGUSR1)  # `kill -USR1 <pid>` prints where a run is stuck
+    args = parse_args(argv)
+    bin_dir = str(Path(sys.executable).parent)
+    os.environ["PATH"] = bin_dir + os.pathsep + os.environ.get("PATH", "")  # nbgrader runs alembic
+    out = args.out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    with _Lock(out / ".lock"):
+        try:
+            return _main(args, out, bin_dir)
+        except intake.IntakeError as exc:
+            print(f"lecture5-grade: {exc}", file=sys.stderr)
+            return 1
+
+
+def _export_only(args, out: Path, chapters: list[str]) -> int:
+    records = DbStore(args.db).all() if args.db else StateStore(out).all()
+    if args.submissions is not None:
+        batch, _ = intake.gather(args.submissions, args.regexp)
+        for student in batch:
+            records.setdefault(student, pending_record(student, "no record: not graded by any shard yet"))
+    write_csv(out / "grades.csv", list(records.values()), chapters)
+    print(summary(list(records.values())))
+    print(f"grades: {out / 'grades.csv'}")
+    return 0
+
+
+def _main(args, out: Path, bin_dir: str) -> int:
+    course = (args.course or _default_course()).resolve()
+    settings = {"timeout": args.timeout, "notebook_budget": args.notebook_budget,
+                "max_output_bytes": args.max_output, "sandbox": not args.no_sandbox,
+                "bin_dir": bin_dir, "out": str(out), "memory": _size(args.memory),
+                "nproc": args.nproc, "kernel_data_dir": str(out / "kernels")}
+    chapters = [p.stem for p in sorted((course / "source" / ASSIGNMENT).glob("[0-9][0-9]_*.ipynb"))]
+    if args.export_only:
+        return _export_only(args, out, chapters)
+
+    batch, warnings = intake.gather(args.submissions, args.regexp)
+    for w in warnings:
+        print(f"warning: {w}", file=sys.stderr)
+    if args.shard:
+        k, n = args.shard
+        batch = {s: sub for s, sub in batch.items() if shard_of(s, n) == k}
+    if not batch:
+        print("lecture5-grade: no submissions found", file=sys.stderr)
+
+    tmpl, mhash = _build_course(course, out, args.db, settings)
+    released = {p.stem: json.loads(p.read_text(encoding="utf-8"))
+                for p in sorted((tmpl / "release" / ASSIGNMENT).glob("*.ipynb"))}
+
+    if settings["sandbox"]:
+        from . import sandbox
+
+        hide, binds = _sandbox_paths(course, out, args.submissions)
+        sandbox.install_kernel_spec(out / "kernels", sandbox.SandboxSettings(
+            memory_bytes=settings["memory"], nproc=args.nproc, hide=hide, readonly_binds=binds))
+        uid = sandbox.sandbox_uid(99)
+        try:
+            sandbox.probe(out / "kernels", sandbox.prepare_runtime(out / "work" / "probe-runtime", uid),
+                          sandbox.prepare_scratch(out / "work" / "probe-scratch", uid), uid,
+                          hidden=[str(course / "source"), str(tmpl / "source"), str(out / "originals")],
+                          write_test=str(Path(sys.prefix) / "l5-sandbox-write-test"))
+        except sandbox.SandboxError as exc:
+            print(f"lecture5-grade: refusing to grade: {exc}.\n"
+                  "Student code must run in the sandbox (bubblewrap + prlimit, see docs/ta-guide.md). "
+                  "Install bubblewrap, or pass --no-sandbox only if you trust every submission.",
+                  file=sys.stderr)
+            return 3
+        finally:
+            shutil.rmtree(out / "work" / "probe-scratch", ignore_errors=True)
+
+    store = StateStore(out)
+    dbstore = DbStore(args.db) if args.db else None
+    settings_hash = hashlib.sha256(json.dumps(
+        [GRADER_VERSION, mhash, args.timeout, args.notebook_budget, args.max_output,
+         settings["sandbox"], settings["memory"], args.nproc], sort_keys=True).encode()).hexdigest()
+    todo, records = [], {}
+    for student, sub in sorted(batch.items()):
+        intake.keep_original(sub, out / "originals")
+        fingerprint = hashlib.sha256((sub.fingerprint() + settings_hash).encode()).hexdigest()
+        old = store.get(student)
+        fresh = (old and old.get("fingerprint") == fingerprint and old["status"] != PENDING
+                 and not any("internal grader error" in p for p in old.get("problems", [])))
+        if fresh and not args.force and student not in args.regrade:
+            records[student] = old
+            continue
+        todo.append((student, intake.plan_student(sub, released), fingerprint))
+    unknown = sorted(set(args.regrade) - set(batch))
+    if unknown:
+        print(f"warning: --regrade {', '.join(unknown)}: not in SUBMISSIONS", file=sys.stderr)
+    if records:
+        print(f"{len(records)} students already graded with these files and masters: kept")
+
+    interrupted = False
+    if todo:
+        try:
+            _grade_all(todo, args, out, course, tmpl, mhash, settings, store, dbstore, records)
+        except KeyboardInterrupt:
+            interrupted = True
+    for student in batch:
+        records.setdefault(student, pending_record(
+            student, "not graded yet (the run was interrupted; rerun to resume)"))
+    rows = [records[s] for s in sorted(batch)]
+    write_csv(out / "grades.csv", rows, chapters)
+    text = summary(rows)
+    (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
+    print(text)
+    print(f"grades: {out / 'grades.csv'}   feedback: {out / 'feedback'}/<student>/")
+    if dbstore:
+        dbstore.close()
+    if interrupted:
+        print("interrupted: finished students are kept; run the same command again to resume",
+              file=sys.stderr)
+        return 130
+    return 0
+
+
+def _grade_all(todo, args, out, course, tmpl, mhash, settings, store, dbstore, records) -> None:
+    import multiprocessing as mp
+
+    from tqdm import tqdm
+
+    from .worker import worker_main
+
+    ctx = mp.get_context("spawn")
+    tasks, results = ctx.Queue(), ctx.Queue()
+    n = min(args.workers, len(todo))
+    for item in todo:
+        tasks.put(item)
+    procs, current = {}, {}
+    config_path = course / "nbgrader_config.py"
+
+    def start(k):
+        root, db = _worker_course(tmpl, out, k, mhash, args.db)
+        p = ctx.Process(target=worker_main, name=f"lecture5-grade-w{k}", daemon=True,
+                        args=(k, str(root), str(config_path), db, settings, tasks, results))
+        p.start()
+        procs[k] = p
+
+    for k in range(n):
+        start(k)
+        tasks.put(None)
+    bar = tqdm(total=len(todo), unit="student", desc="grading", disable=args.no_progress,
+               dynamic_ncols=True)
+    left = {s for s, _, _ in todo}
+    problems = 0
+
+    def finish(record):
+        nonlocal problems
+        store.put(record)
+        if dbstore:
+            dbstore.put(record)
+        records[record["student"]] = record
+        left.discard(record["student"])
+        problems += record["status"] != "graded"
+        bar.update(1)
+        bar.set_postfix(problems=problems, refresh=False)
+
+    try:
+        while left:
+            try:
+                kind, k, payload = results.get(timeout=1.0)
+            except queue.Empty:
+                for k, p in list(procs.items()):
+                    if p.is_alive():
+                        continue
+                    student = current.pop(k, None)
+                    if student in left:
+                        finish({"student": student, "status": NOT_GRADABLE, "score": None,
+                                "max_score": None, "chapters": {}, "fingerprint": None,
+                                "problems": [f"the grading worker died while grading {student} "
+                                             f"(exit code {p.exitcode}); rerun to retry"]})
+                    del procs[k]
+                    if left and not tasks.empty():
+                        start(k)
+                        tasks.put(None)
+                if not procs and left:
+                    raise RuntimeError("every grading worker died; see OUT/logs")
+                continue
+            if kind == "fatal":
+                raise RuntimeError(f"grading worker {k} could not start:\n{payload}")
+            if kind == "start":
+                current[k] = payload
+            elif kind == "done":
+                current.pop(k, None)
+                finish(payload)
+    finally:
+        bar.close()
+        for p in procs.values():
+            if p.is_alive():
+                p.terminate()
+        for p in procs.values():
+            p.join(timeout=10)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,244 @@
+"""nbgrader preprocessors of the grader: what happened while a notebook ran, and clean feedback.
+
+* :class:`GradingExecute` is the lead's :class:`~lecture5.grading.integrity.IntegrityExecute`
+  (grade cells must print their completion marker) plus bookkeeping: it remembers which
+  cell was running when the kernel died, which cells timed out, caps the bytes of output
+  kept per cell (a student who prints a gigabyte must not take the grader down), and
+  stops a notebook that overruns its total time budget. Everything it notices goes into
+  :data:`EVENTS`, which the worker turns into named problems.
+* :class:`ScrubHiddenTests` runs in ``generate_feedback`` after nbgrader's
+  ``ClearHiddenTests``: it blanks every output line (tracebacks included, which
+  ClearHiddenTests leaves alone) that quotes a hidden-test line of the master.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import re
+import time
+from pathlib import Path
+
+from nbclient.exceptions import CellTimeoutError, DeadKernelError
+from nbformat.notebooknode import NotebookNode
+from nbgrader import utils
+from nbgrader.preprocessors import NbGraderPreprocessor
+from traitlets import Integer, Unicode
+
+from .integrity import IntegrityExecute
+
+__all__ = ["GradingExecute", "ScrubHiddenTests", "EVENTS", "cell_label", "hidden_lines",
+           "leaked_lines", "ANSI"]
+
+#: What the last notebook run did: dicts with ``kind`` (timeout, died, unresponsive,
+#: output, budget) and ``cell``. Reset at the start of every notebook.
+EVENTS: list[dict] = []
+_CURRENT: dict = {}
+
+ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
+
+
+def cell_label(cell, index: int) -> str:
+    """``ex-return`` for an nbgrader cell, else ``#7`` (the cell's position)."""
+    grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+    return grade_id or f"#{index}"
+
+
+class GradingExecute(IntegrityExecute):
+    """nbgrader's Execute with the integrity marker, an output cap and an event log."""
+
+    max_output_bytes = Integer(
+        100_000, help="output bytes kept per cell; the rest is dropped with a note").tag(config=True)
+    notebook_budget = Integer(
+        300, help="seconds one notebook may run in total; later cells are not run").tag(config=True)
+
+    def preprocess(self, nb, resources=None, km=None):
+        EVENTS.clear()
+        _CURRENT.clear()
+        self._started = time.monotonic()
+        self._budget_spent = False
+        try:
+            return super().preprocess(nb, resources, km)
+        except DeadKernelError:
+            EVENTS.append({"kind": "died", "cell": _CURRENT.get("label"),
+                           "exit": _CURRENT.get("exit", self._exit_status())})
+            raise
+        except CellTimeoutError:
+            EVENTS.append({"kind": "unresponsive", "cell": _CURRENT.get("label")})
+            raise
+
+    async def _async_check_alive(self):
+        try:
+            await super()._async_check_alive()
+        except DeadKernelError:
+            _CURRENT["exit"] = self._exit_status()
+            raise
+
+    def _exit_status(self):
+        try:
+            proc = self.km.provisioner.process
+            return proc.poll() if proc is not None else None
+        except Exception:  # noqa: BLE001 — best effort only
+            return None
+
+    def preprocess_cell(self, cell, resources, index):
+        _CURRENT.update(index=index, label=cell_label(cell, index))
+        self._cell_bytes = 0
+        self._cell_truncated = False
+        if cell.cell_type == "code" and cell.source.strip() and self._over_budget():
+            cell.outputs = [NotebookNode(
+                output_type="error", ename="NotRun",
+                evalue=f"not run: the notebook used up its {self.notebook_budget} s time budget",
+                traceback=[f"NotRun: the notebook used up its {self.notebook_budget} s time budget"])]
+            return cell, resources
+        return super().preprocess_cell(cell, resources, index)
+
+    def _over_budget(self) -> bool:
+        if time.monotonic() - self._started <= self.notebook_budget:
+            return False
+        if not self._budget_spent:
+            self._budget_spent = True
+            EVENTS.append({"kind": "budget", "cell": _CURRENT.get("label")})
+        return True
+
+    async def _async_handle_timeout(self, timeout, cell=None):
+        EVENTS.append({"kind": "timeout", "cell": _CURRENT.get("label")})
+        return await super()._async_handle_timeout(timeout, cell)
+
+    def output(self, outs, msg, display_id, cell_index):
+        size = _content_size(msg.get("content", {}))
+        if self._cell_bytes + size > self.max_output_bytes:
+            if not self._cell_truncated:
+                self._cell_truncated = True
+                EVENTS.append({"kind": "output", "cell": _CURRENT.get("label")})
+                note = NotebookNode(output_type="stream", name="stderr", text=(
+                    f"\n[output truncated by the grader: this cell printed more than "
+                    f"{self.max_output_bytes:,} bytes]\n"))
+                outs.append(note)
+            return None
+        self._cell_bytes += size
+        return super().output(outs, msg, display_id, cell_index)
+
+
+def _content_size(content) -> int:
+    total = 0
+    stack = [content]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            total += len(item)
+        elif isinstance(item, dict):
+            stack.extend(item.values())
+        elif isinstance(item, list):
+            stack.extend(item)
+    return total
+
+
+def hidden_lines(master_path: Path) -> dict[str, list[str]]:
+    """Hidden-test lines per grade cell of a master: ``{grade_id: [stripped lines]}``."""
+    nb = json.loads(Path(master_path).read_text(encoding="utf-8"))
+    out = {}
+    for cell in nb.get("cells", []):
+        grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        source = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
+        lines, inside = [], False
+        for line in source.splitlines():
+            if "BEGIN HIDDEN TESTS" in line:
+                inside = True
+            elif "END HIDDEN TESTS" in line:
+                inside = False
+            elif inside and line.strip():
+                lines.append(line.strip())
+        if lines:
+            out[grade_id or ""] = lines
+    return out
+
+
+def _secret_set(master_path: Path, released_path: Path | None) -> list[str]:
+    """Hidden-test lines worth hiding: not also visible in the student version, not trivial."""
+    visible = set()
+    if released_path and Path(released_path).exists():
+        rel = json.loads(Path(released_path).read_text(encoding="utf-8"))
+        for cell in rel.get("cells", []):
+            src = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
+            visible |= {ln.strip() for ln in src.splitlines()}
+    secret = set()
+    for lines in hidden_lines(master_path).values():
+        secret |= {ln for ln in lines if ln not in visible and len(ln) >= 6
+                   and not ln.startswith("#") and ln not in {"try:", "finally:", "else:", "pass"}}
+    return sorted(secret, key=len, reverse=True)
+
+
+_PREFIX = re.compile(r"^\s*(?:-+>|->)?\s*\d*\s?")
+
+
+def _quotes_secret(line: str, secret: list[str]) -> bool:
+    plain = ANSI.sub("", line)
+    core = _PREFIX.sub("", plain, count=1).strip()
+    if not core:
+        return False
+    for s in secret:
+        if s in plain or (len(core) >= 6 and core in s and len(core) >= 0.6 * len(s)):
+            return True
+    return False
+
+
+def scrub_text(text: str, secret: list[str]) -> tuple[str, int]:
+    """Replace every line of ``text`` that quotes a secret line; return (text, count)."""
+    out, n = [], 0
+    for line in text.split("\n"):
+        if _quotes_secret(line, secret):
+            out.append("[hidden test line]")
+            n += 1
+        else:
+            out.append(line)
+    return "\n".join(out), n
+
+
+class ScrubHiddenTests(NbGraderPreprocessor):
+    """Blank every output line that quotes a hidden test of the master (feedback only)."""
+
+    source_dir = Unicode("", help="folder of the masters (source/<assignment>)").tag(config=True)
+    release_dir = Unicode("", help="folder of the released student notebooks").tag(config=True)
+
+    def preprocess(self, nb, resources):
+        notebook = resources.get("nbgrader", {}).get("notebook")
+        master = Path(self.source_dir) / f"{notebook}.ipynb"
+        self._secret = _secret_set(master, Path(self.release_dir) / f"{notebook}.ipynb") \
+            if master.exists() else []
+        self.scrubbed = 0
+        return super().preprocess(nb, resources)
+
+    def preprocess_cell(self, cell, resources, index):
+        if cell.cell_type != "code" or not self._secret:
+            return cell, resources
+        for out in cell.get("outputs", []):
+            if out.output_type == "stream":
+                out.text, n = scrub_text(out.text, self._secret)
+                self.scrubbed += n
+            elif out.output_type == "error":
+                out.evalue, n = scrub_text(out.evalue, self._secret)
+                tb = []
+                for entry in out.traceback:
+                    entry, m = scrub_text(entry, self._secret)
+                    n += m
+                    tb.append(entry)
+                out.traceback = tb
+                self.scrubbed += n
+            elif out.output_type in ("execute_result", "display_data"):
+                for mime, value in list(out.get("data", {}).items()):
+                    if isinstance(value, str) and mime.startswith("text/"):
+                        out.data[mime], n = scrub_text(value, self._secret)
+                        self.scrubbed += n
+        return cell, resources
+
+
+_TAG = re.compile(r"<[^>]+>")
+
+
+def leaked_lines(html_text: str, master_path: Path, released_path: Path | None = None) -> list[str]:
+    """Hidden-test lines of ``master_path`` that appear in a feedback HTML page."""
+    secret = _secret_set(master_path, released_path)
+    text = html.unescape(_TAG.sub("", html_text))
+    compact = re.sub(r"\s+", "", text)
+    return [s for s in secret if re.sub(r"\s+", "", s) in compact]

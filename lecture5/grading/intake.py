@@ -1,0 +1,266 @@
+"""From whatever the TA downloaded to one plan per student.
+
+SUBMISSIONS may be
+
+* a folder with one subfolder per student: ``alice/03_return.ipynb`` (nested folders
+  inside a student's folder are searched too);
+* a folder of loose notebooks named by student, ``<student>_<file>.ipynb``, for example
+  ``alice_03_return.ipynb`` (the default pattern :data:`DEFAULT_REGEXP`; an LMS that names
+  files differently needs ``--regexp``);
+* a ``.zip`` of either (an LMS download). Zip names are matched with nbgrader's
+  ``FileNameCollectorPlugin``, the collector behind ``nbgrader zip_collect``.
+
+Each student's files are then matched to the released notebooks: by exact name first,
+then by content (the nbgrader cell ids a released notebook carries), then by name
+prefix (``03_return (1).ipynb``). Files that are not notebooks are named, never guessed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import shutil
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+__all__ = ["DEFAULT_REGEXP", "Submission", "NotebookPlan", "gather", "plan_student",
+           "safe_student_id", "read_notebook"]
+
+#: Loose files and zip entries: ``<student>_<file>``; a student id has no underscore.
+DEFAULT_REGEXP = r"^(?:.*/)?(?P<student_id>[^/_]+)_(?P<file_id>[^/]+)$"
+
+_SKIP = re.compile(r"(^|/)(\.ipynb_checkpoints|__MACOSX|\.)")
+_SAFE = re.compile(r"[^A-Za-z0-9._@+-]+")
+
+
+class IntakeError(ValueError):
+    """SUBMISSIONS cannot be read as a batch."""
+
+
+def safe_student_id(raw: str) -> str:
+    """A student id usable as a folder name: ``Doe, Jane`` → ``Doe-Jane``."""
+    sid = _SAFE.sub("-", raw.strip()).strip("-.")
+    if not sid:
+        raise IntakeError(f"cannot make a student id of {raw!r}")
+    return sid
+
+
+@dataclass
+class Submission:
+    """One student's raw files: ``{relative name: bytes}``."""
+
+    student: str
+    files: dict[str, bytes] = field(default_factory=dict)
+    raw_names: set[str] = field(default_factory=set)
+
+    def fingerprint(self) -> str:
+        h = hashlib.sha256()
+        for name in sorted(self.files):
+            h.update(name.encode() + b"\0" + hashlib.sha256(self.files[name]).digest())
+        return h.hexdigest()
+
+
+def _add(batch: dict, raw_student: str, name: str, data: bytes) -> None:
+    sid = safe_student_id(raw_student)
+    sub = batch.setdefault(sid, Submission(sid))
+    sub.raw_names.add(raw_student)
+    if len(sub.raw_names) > 1:
+        raise IntakeError(f"student ids {sorted(sub.raw_names)} collide as {sid!r}")
+    key = name
+    n = 1
+    while key in sub.files and sub.files[key] != data:
+        n += 1
+        key = f"{Path(name).stem} [{n}]{Path(name).suffix}"
+    sub.files[key] = data
+
+
+def _collector(regexp: str):
+    from nbgrader.plugins.zipcollect import FileNameCollectorPlugin
+
+    plugin = FileNameCollectorPlugin(named_regexp=regexp, valid_ext=[".ipynb"])
+    return plugin
+
+
+def gather(path: Path, regexp: str = DEFAULT_REGEXP) -> tuple[dict[str, Submission], list[str]]:
+    """Read SUBMISSIONS; return ``({student: Submission}, [warnings])``."""
+    path = Path(path)
+    warnings: list[str] = []
+    batch: dict[str, Submission] = {}
+    collector = _collector(regexp)
+    if path.is_file() and zipfile.is_zipfile(path):
+        entries = _zip_entries(path)
+    elif path.is_dir():
+        entries = [(p.relative_to(path).as_posix(), p.read_bytes())
+                   for p in sorted(path.rglob("*")) if p.is_file()]
+    else:
+        raise IntakeError(f"{path} is neither a folder nor a zip file")
+    entries = [(n, d) for n, d in entries if not _SKIP.search(n)]
+    # A zip that wraps everything in one top folder ("submissions/…"): look inside it.
+    tops = {n.split("/", 1)[0] for n, _ in entries}
+    if len(tops) == 1 and entries and all("/" in n for n, _ in entries):
+        top = tops.pop() + "/"
+        inner = [(n[len(top):], d) for n, d in entries]
+        loose = [collector._match(n) if "/" not in n else None for n, _ in inner]
+        if any("/" in n for n, _ in inner) or (
+                all(loose) and len({m["student_id"] for m in loose}) >= 2):
+            entries = inner
+    for name, data in entries:
+        if "/" in name:
+            student, rest = name.split("/", 1)
+            _add(batch, student, Path(rest).name, data)
+            continue
+        if not name.endswith(".ipynb"):
+            warnings.append(f"ignored {name!r}: not a notebook and not in a student folder")
+            continue
+        info = collector.collect(name)
+        if not info or not info.get("student_id") or not info.get("file_id"):
+            warnings.append(f"ignored {name!r}: its name does not match {regexp!r}")
+            continue
+        _add(batch, info["student_id"], Path(info["file_id"]).name, data)
+    return batch, warnings
+
+
+def _zip_entries(path: Path) -> list[tuple[str, bytes]]:
+    out = []
+    with zipfile.ZipFile(path) as zf:
+        for info in zf.infolist():
+            if info.is_dir():
+                continue
+            name = info.filename.replace("\\", "/")
+            parts = [p for p in name.split("/") if p not in ("", ".")]
+            if any(p == ".." for p in parts) or name.startswith("/"):
+                continue  # never trust paths in an archive
+            inner = zf.read(info)
+            if name.lower().endswith(".zip") and zipfile.is_zipfile(_BytesFile(inner)):
+                # An LMS sometimes zips each student's upload again.
+                stem = Path(name).stem
+                with zipfile.ZipFile(_BytesFile(inner)) as sub:
+                    for si in sub.infolist():
+                        sname = si.filename.replace("\\", "/")
+                        if si.is_dir() or ".." in sname.split("/"):
+                            continue
+                        out.append((f"{stem}/{Path(sname).name}", sub.read(si)))
+                continue
+            out.append(("/".join(parts), inner))
+    return out
+
+
+def _BytesFile(data: bytes):
+    import io
+
+    return io.BytesIO(data)
+
+
+def read_notebook(data: bytes) -> tuple[dict | None, str | None]:
+    """Parse notebook bytes; return ``(nb, None)`` or ``(None, reason it is not a notebook)``."""
+    import nbformat
+
+    if not data.strip():
+        return None, "is empty"
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        return None, "is not a notebook (not UTF-8 text)"
+    try:
+        raw = json.loads(text)
+    except json.JSONDecodeError:
+        return None, "is not a notebook (invalid JSON)"
+    if not isinstance(raw, dict) or not isinstance(raw.get("cells"), list):
+        return None, "is not a notebook (JSON without notebook cells)"
+    try:
+        nb = nbformat.reads(text, as_version=4)
+    except Exception as exc:  # noqa: BLE001
+        return None, f"is not a notebook ({type(exc).__name__})"
+    return nb, None
+
+
+@dataclass
+class NotebookPlan:
+    """What to grade for one student."""
+
+    use: dict[str, tuple[str, bytes]] = field(default_factory=dict)  # stem -> (file, bytes)
+    unreadable: dict[str, str] = field(default_factory=dict)         # stem -> reason
+    missing: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)                   # problems worth naming
+    renamed: dict[str, str] = field(default_factory=dict)            # stem -> file
+
+
+def _grade_ids(nb) -> set[str]:
+    ids = set()
+    for cell in nb.get("cells", []):
+        gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+        if gid:
+            ids.add(gid)
+    return ids
+
+
+def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
+    """Match a student's files to the released notebooks ``{stem: released nb}``."""
+    plan = NotebookPlan()
+    parsed = {}
+    for name, data in sub.files.items():
+        nb, reason = read_notebook(data) if name.endswith(".ipynb") else (None, "is not a notebook file")
+        parsed[name] = (nb, reason)
+    left = dict(parsed)
+    # 1. exact names
+    for stem in released:
+        name = f"{stem}.ipynb"
+        if name in left:
+            nb, reason = left.pop(name)
+            if nb is None:
+                plan.unreadable[stem] = f"{name} {reason}"
+            else:
+                plan.use[stem] = (name, sub.files[name])
+    # 2. content: the released notebook whose cell ids the file carries
+    wanted = [s for s in released if s not in plan.use and s not in plan.unreadable]
+    ids = {s: _grade_ids(released[s]) for s in wanted}
+    for name, (nb, reason) in sorted(left.items()):
+        if nb is None or not wanted:
+            continue
+        overlap = {s: len(_grade_ids(nb) & ids[s]) for s in wanted}
+        best = max(overlap.values(), default=0)
+        hits = [s for s, n in overlap.items() if n == best]
+        if best > 0 and len(hits) == 1:
+            stem = hits[0]
+            plan.use[stem] = (name, sub.files[name])
+            plan.renamed[stem] = name
+            wanted.remove(stem)
+            left.pop(name)
+    # 3. name prefix: "03_return (1).ipynb", "03_return-Copy1.ipynb"
+    for name, (nb, reason) in sorted(left.items()):
+        for stem in list(wanted):
+            if name.startswith(stem):
+                if nb is None:
+                    plan.unreadable[stem] = f"{name} (submitted for {stem}) {reason}"
+                else:
+                    plan.use[stem] = (name, sub.files[name])
+                    plan.renamed[stem] = name
+                wanted.remove(stem)
+                left.pop(name)
+                break
+    for stem, name in plan.renamed.items():
+        plan.notes.append(f"{stem} was submitted as {name!r}; graded as {stem}.ipynb")
+    plan.missing = [s for s in wanted if s not in plan.use and s not in plan.unreadable]
+    for name, (nb, reason) in sorted(left.items()):
+        what = "not a notebook" if nb is None else "matches no released notebook"
+        plan.notes.append(f"extra file {name!r} ignored ({what})")
+    return plan
+
+
+def keep_original(sub: Submission, originals: Path) -> Path:
+    """Store an untouched, read-only copy of a student's files; never overwrite one."""
+    dest = Path(originals) / sub.student / sub.fingerprint()[:16]
+    if dest.exists():
+        return dest
+    tmp = dest.with_name(dest.name + ".partial")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir(parents=True)
+    for name, data in sub.files.items():
+        target = tmp / name
+        target.write_bytes(data)
+        target.chmod(0o444)
+    tmp.rename(dest)
+    return dest

@@ -1,0 +1,395 @@
+"""One grading worker: nbgrader in-process, one student at a time, in a course of its own.
+
+A worker owns the folder ``OUT/work/w<k>/``: a complete nbgrader course (masters in
+``source/``, ``release/``, and, with the default SQLite gradebook, a ``gradebook.db``
+that no other process opens). It grades the students it is handed, one after the other,
+and hands back one record per student. Nothing of one student touches another:
+each notebook runs in a fresh sandboxed kernel whose only writable folder is an empty
+scratch folder.
+
+Each notebook is autograded on its own (nbgrader's ``--notebook``), so a kernel that
+dies in chapter 5 costs that chapter, not the whole submission; nbgrader removes a
+failed notebook, and the worker names why from :data:`~lecture5.grading.execute.EVENTS`
+and nbgrader's log — a failure is never scored as 0.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import logging
+import os
+import shutil
+import time
+import traceback
+from pathlib import Path
+
+from . import execute as ex
+from .intake import NotebookPlan, read_notebook
+from .scan import scan_tampering, test_cell_changes
+
+__all__ = ["Grader", "ASSIGNMENT", "STATUS_ORDER", "status_of"]
+
+ASSIGNMENT = "lecture5"
+
+GRADED, PROBLEMS, NOT_GRADABLE, MISSING, PENDING = (
+    "graded", "graded-with-problems", "not-gradable", "missing-notebooks", "pending")
+STATUS_ORDER = [GRADED, PROBLEMS, MISSING, NOT_GRADABLE, PENDING]
+
+
+def status_of(chapters: dict, problems: list[str]) -> str:
+    states = {c["state"] for c in chapters.values()}
+    if "failed" in states:
+        return NOT_GRADABLE
+    if "missing" in states:
+        return MISSING
+    return PROBLEMS if problems else GRADED
+
+
+def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: dict):
+    """The lead's nbgrader_config.py, pointed at ``root`` and extended with the grader's parts."""
+    from traitlets.config import Config, PyFileConfigLoader
+
+    loader = PyFileConfigLoader(course_config.name, path=str(course_config.parent))
+    c = loader.load_config() if course_config.exists() else Config()
+    c.CourseDirectory.root = str(root)
+    c.CourseDirectory.course_id = ASSIGNMENT if "course_id" not in c.CourseDirectory \
+        else c.CourseDirectory.course_id
+    c.CourseDirectory.db_url = db_url
+    c.CourseDirectory.assignment_id = ASSIGNMENT
+    execute = "lecture5.grading.execute.GradingExecute"
+    pre = list(c.Autograde.get("autograde_preprocessors", [])) or [
+        "nbgrader.preprocessors.Execute", "nbgrader.preprocessors.IgnorePattern",
+        "nbconvert.preprocessors.ClearMetadataPreprocessor", "nbgrader.preprocessors.LimitOutput",
+        "nbgrader.preprocessors.SaveAutoGrades", "nbgrader.preprocessors.AssignLatePenalties",
+        "nbgrader.preprocessors.CheckCellMetadata"]
+    pre = [execute if str(p).rsplit(".", 1)[-1] in ("Execute", "IntegrityExecute") else p for p in pre]
+    if execute not in pre:
+        pre.insert(0, execute)
+    c.Autograde.autograde_preprocessors = pre
+    fb = list(c.GenerateFeedback.get("preprocessors", [])) or [
+        "nbgrader.preprocessors.GetGrades", "nbgrader.preprocessors.ClearHiddenTests",
+        "nbconvert.preprocessors.CSSHTMLHeaderPreprocessor"]
+    if not any("ClearHiddenTests" in str(p) for p in fb):
+        fb.insert(1, "nbgrader.preprocessors.ClearHiddenTests")
+    fb.insert(fb.index(next(p for p in fb if "ClearHiddenTests" in str(p))) + 1,
+              "lecture5.grading.execute.ScrubHiddenTests")
+    c.GenerateFeedback.preprocessors = fb
+    c.ScrubHiddenTests.source_dir = str(root / "source" / ASSIGNMENT)
+    c.ScrubHiddenTests.release_dir = str(root / "release" / ASSIGNMENT)
+    if settings.get("timeout"):
+        c.Execute.timeout = int(settings["timeout"])
+    c.Execute.interrupt_on_timeout = True
+    c.GradingExecute.notebook_budget = int(settings.get("notebook_budget", 300))
+    c.GradingExecute.max_output_bytes = int(settings.get("max_output_bytes", 100_000))
+    if settings.get("sandbox"):
+        from .sandbox import KERNEL_NAME
+
+        c.Execute.kernel_name = KERNEL_NAME
+        c.KernelManager.transport = "ipc"
+        c.KernelManager.ip = str(root / "runtime" / "kernel")
+        c.KernelManager.connection_file = str(root / "runtime" / "kernel.json")
+    c.Autograde.create_student = True
+    return c
+
+
+class _ListHandler(logging.Handler):
+    def __init__(self):
+        super().__init__(logging.INFO)
+        self.stream = io.StringIO()
+        self.setFormatter(logging.Formatter("[%(levelname)s] %(message)s"))
+
+    def emit(self, record):
+        try:
+            self.stream.write(self.format(record) + "\n")
+        except Exception:  # noqa: BLE001
+            pass
+
+
+class Grader:
+    """Grades students in one worker course. Build once per worker process."""
+
+    def __init__(self, root: Path, course_config: Path, db_url: str, settings: dict,
+                 worker: int = 0):
+        from nbgrader.coursedir import CourseDirectory
+
+        self.root = Path(root)
+        self.worker = worker
+        self.settings = settings
+        self.db_url = db_url
+        self.config = nbgrader_config(Path(course_config), self.root, db_url, settings)
+        self.coursedir = CourseDirectory(config=self.config)
+        self.uid = None
+        if settings.get("sandbox"):
+            from . import sandbox
+
+            self.uid = sandbox.sandbox_uid(worker)
+            sandbox.prepare_runtime(self.root / "runtime", self.uid)
+            data_dir = settings["kernel_data_dir"]
+            os.environ["JUPYTER_PATH"] = data_dir + os.pathsep + os.environ.get("JUPYTER_PATH", "")
+            os.environ["JUPYTER_RUNTIME_DIR"] = str(self.root / "runtime")
+            if self.uid is not None:
+                os.environ["L5_SANDBOX_UID"] = str(self.uid)
+            os.environ["L5_SANDBOX_STDERR"] = str(Path(settings["out"]) / "logs" / f"kernels-w{worker}.log")
+            (Path(settings["out"]) / "logs").mkdir(parents=True, exist_ok=True)
+        self.source = self.root / "source" / ASSIGNMENT
+        self.release = self.root / "release" / ASSIGNMENT
+        self.released = {p.stem: json.loads(p.read_text(encoding="utf-8"))
+                         for p in sorted(self.release.glob("*.ipynb"))}
+        self.master_grade_ids = {}
+        for p in sorted(self.source.glob("*.ipynb")):
+            nb = json.loads(p.read_text(encoding="utf-8"))
+            self.master_grade_ids[p.stem] = {
+                c.get("metadata", {}).get("nbgrader", {}).get("grade_id")
+                for c in nb["cells"] if c.get("metadata", {}).get("nbgrader", {}).get("grade")}
+        self.log = logging.getLogger(f"lecture5.grading.w{worker}")
+        self.log.propagate = False
+        self.log.setLevel(logging.INFO)
+
+    # -- nbgrader steps --------------------------------------------------------------
+    def _run(self, converter_cls, student: str, notebook: str = "*", **attrs) -> tuple[bool, str]:
+        handler = _ListHandler()
+        self.log.addHandler(handler)
+        self.coursedir.student_id = student
+        self.coursedir.notebook_id = notebook
+        self.coursedir.assignment_id = ASSIGNMENT
+        ok = True
+        try:
+            app = converter_cls(coursedir=self.coursedir, config=self.config, log=self.log)
+            app.force = True
+            for key, value in attrs.items():
+                setattr(app, key, value)
+            app.start()
+        except Exception as exc:  # noqa: BLE001 — nbgrader raises NbGraderException after logging
+            ok = False
+            self.log.error("%s: %s", type(exc).__name__, exc)
+        finally:
+            self.log.removeHandler(handler)
+            self.coursedir.student_id = "*"
+            self.coursedir.notebook_id = "*"
+        return ok, handler.stream.getvalue()
+
+    def _clean(self, student: str) -> None:
+        for step in ("submitted", "autograded", "feedback"):
+            path = self.root / step / student
+            if path.exists():
+                shutil.rmtree(path)
+
+    # -- one student -------------------------------------------------------------------
+    def grade(self, student: str, plan: NotebookPlan, out_feedback: Path, log_dir: Path) -> dict:
+        """Grade one student; return the record that becomes their CSV row."""
+        from nbgrader.converters import Autograde, GenerateFeedback
+
+        started = time.monotonic()
+        self._clean(student)
+        submitted = self.root / "submitted" / student / ASSIGNMENT
+        submitted.mkdir(parents=True)
+        problems: list[str] = list(plan.notes)
+        chapters: dict[str, dict] = {}
+        logs: list[str] = []
+        for stem in self.released:
+            if stem in plan.unreadable:
+                chapters[stem] = {"state": "failed", "why": plan.unreadable[stem]}
+            elif stem not in plan.use:
+                chapters[stem] = {"state": "missing", "why": f"{stem}.ipynb is missing"}
+        for stem, (name, data) in plan.use.items():
+            (submitted / f"{stem}.ipynb").write_bytes(data)
+            nb, _ = read_notebook(data)
+            for label, what in scan_tampering(nb, self.master_grade_ids.get(stem, set())):
+                problems.append(f"possible check tampering in {stem} cell {label} ({what})")
+            for change in test_cell_changes(nb, self.released[stem]):
+                problems.append(f"{stem}: {change}")
+
+        for stem in sorted(plan.use):
+            ok, log = self._autograde_one(Autograde, student, stem)
+            logs.append(f"==== autograde {stem}\n{log}")
+            events = list(ex.EVENTS)
+            graded = (self.root / "autograded" / student / ASSIGNMENT / f"{stem}.ipynb").exists()
+            if not graded:
+                chapters[stem] = {"state": "failed", "why": _failure_reason(stem, events, log)}
+                continue
+            chapters[stem] = {"state": "graded"}
+            problems += _event_problems(stem, events)
+            problems += self._output_problems(student, stem)
+
+        self._read_scores(student, chapters)
+        if any(c["state"] == "graded" for c in chapters.values()):
+            ok, log = self._run(GenerateFeedback, student)
+            logs.append(f"==== generate_feedback\n{log}")
+            problems += self._publish_feedback(student, plan, out_feedback)
+        for stem, c in chapters.items():
+            if c["state"] != "graded":
+                problems.append(c["why"])
+        log_dir.mkdir(parents=True, exist_ok=True)
+        (log_dir / f"{student}.log").write_text("\n".join(logs), encoding="utf-8")
+        score = sum(c["score"] for c in chapters.values() if c["state"] == "graded")
+        status = status_of(chapters, problems)
+        record = {
+            "student": student,
+            "status": status,
+            "score": None if status == NOT_GRADABLE else round(score, 4),
+            "max_score": round(sum(c.get("max_score", 0.0) for c in chapters.values()), 4),
+            "problems": problems,
+            "chapters": chapters,
+            "seconds": round(time.monotonic() - started, 2),
+            "worker": self.worker,
+        }
+        _write_student_feedback_summary(out_feedback / student, record)
+        return record
+
+    def _autograde_one(self, Autograde, student: str, stem: str) -> tuple[bool, str]:
+        scratch = self.root / "scratch" / student
+        if self.settings.get("sandbox"):
+            from .sandbox import prepare_scratch
+
+            prepare_scratch(scratch, self.uid)
+            os.environ["L5_SANDBOX_SCRATCH"] = str(scratch)
+        try:
+            return self._run(Autograde, student, stem)
+        finally:
+            if scratch.exists():
+                shutil.rmtree(scratch, ignore_errors=True)
+
+    def _output_problems(self, student: str, stem: str) -> list[str]:
+        path = self.root / "autograded" / student / ASSIGNMENT / f"{stem}.ipynb"
+        nb = json.loads(path.read_text(encoding="utf-8"))
+        out = []
+        for index, cell in enumerate(nb["cells"]):
+            for o in cell.get("outputs", []):
+                if o.get("output_type") != "error":
+                    continue
+                label = ex.cell_label(cell, index)
+                if o.get("ename") == "MemoryError":
+                    out.append(f"out of memory in {stem} cell {label} (memory limit)")
+                elif o.get("ename") == "IntegrityError":
+                    out.append(f"possible check tampering in {stem} cell {label} "
+                               "(the grade cell did not run to its end as written)")
+        return out
+
+    def _read_scores(self, student: str, chapters: dict) -> None:
+        from nbgrader.api import Gradebook, MissingEntry
+
+        with Gradebook(self.db_url, self.coursedir.course_id) as gb:
+            assignment = gb.find_assignment(ASSIGNMENT)
+            maxima = {nb.name: nb.max_score for nb in assignment.notebooks}
+            for stem, c in chapters.items():
+                c["max_score"] = float(maxima.get(stem, 0.0))
+                if c["state"] != "graded":
+                    # Never leave a stale or fake 0 in the gradebook for a notebook we could not grade.
+                    try:
+                        sub = gb.find_submission_notebook(stem, ASSIGNMENT, student)
+                        for grade in sub.grades:
+                            grade.auto_score = None
+                        gb.db.commit()
+                    except MissingEntry:
+                        pass
+                    continue
+                sub = gb.find_submission_notebook(stem, ASSIGNMENT, student)
+                c["score"] = float(sub.score)
+                c["cells"] = {g.name: (None if g.score is None else float(g.score)) for g in sub.grades}
+
+    def _publish_feedback(self, student: str, plan: NotebookPlan, out_feedback: Path) -> list[str]:
+        problems = []
+        src = self.root / "feedback" / student / ASSIGNMENT
+        dest = out_feedback / student
+        if dest.exists():
+            shutil.rmtree(dest)
+        dest.mkdir(parents=True)
+        for page in sorted(src.glob("*.html")):
+            stem = page.stem
+            own = set()
+            if stem in plan.use:
+                nb, _ = read_notebook(plan.use[stem][1])
+                for cell in (nb or {}).get("cells", []):
+                    own |= {ln.strip() for ln in str(cell.get("source", "")).splitlines()}
+            text = page.read_text(encoding="utf-8")
+            leaks = [ln for ln in ex.leaked_lines(text, self.source / f"{stem}.ipynb",
+                                                  self.release / f"{stem}.ipynb") if ln not in own]
+            if leaks:
+                problems.append(f"feedback for {stem} withheld: it would quote {len(leaks)} "
+                                "hidden-test line(s)")
+                continue
+            shutil.copy(page, dest / page.name)
+        return problems
+
+
+def _failure_reason(stem: str, events: list[dict], log: str) -> str:
+    for e in reversed(events):
+        if e["kind"] == "died":
+            how = _exit_words(e.get("exit"))
+            return f"kernel died in {stem} cell {e['cell']}{how}; {stem} could not be graded"
+        if e["kind"] == "unresponsive":
+            return (f"timeout in {stem} cell {e['cell']} and the kernel did not respond to the "
+                    f"interrupt; {stem} could not be graded")
+    lines = [ln for ln in log.splitlines() if "[ERROR]" in ln and "Traceback" not in ln]
+    detail = lines[-1].replace("[ERROR] ", "")[:200] if lines else "see the log"
+    return f"nbgrader could not grade {stem} ({detail})"
+
+
+def _exit_words(code) -> str:
+    if code is None:
+        return ""
+    signals = {-11: "segmentation fault", 139: "segmentation fault", -9: "killed", 137: "killed",
+               -6: "aborted", 134: "aborted"}
+    if code in signals:
+        return f" ({signals[code]})"
+    return f" (exit code {code})"
+
+
+def _event_problems(stem: str, events: list[dict]) -> list[str]:
+    words = {"timeout": "timeout in {stem} cell {cell}",
+             "output": "huge output in {stem} cell {cell} (truncated)",
+             "budget": "{stem} used up its time budget at cell {cell}; later cells were not run"}
+    out = []
+    for e in events:
+        if e["kind"] in words:
+            text = words[e["kind"]].format(stem=stem, cell=e["cell"])
+            if text not in out:
+                out.append(text)
+    return out
+
+
+def _write_student_feedback_summary(folder: Path, record: dict) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    lines = [f"Lecture 5 — grading summary for {record['student']}",
+             f"status: {record['status']}",
+             f"score: {'-' if record['score'] is None else record['score']} / {record['max_score']}", ""]
+    for stem, c in record["chapters"].items():
+        pts = f"{c['score']:g} / {c['max_score']:g}" if c["state"] == "graded" else c["state"]
+        lines.append(f"  {stem}: {pts}")
+    if record["problems"]:
+        lines += ["", "notes from the grader:"] + [f"  - {p}" for p in record["problems"]]
+    (folder / "summary.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def worker_main(worker: int, root: str, course_config: str, db_url: str, settings: dict,
+                tasks, results) -> None:
+    """Process entry: take ``(student, plan)`` tasks until ``None``; put records back."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the main process decides; it terminates us
+    os.environ["PATH"] = settings["bin_dir"] + os.pathsep + os.environ.get("PATH", "")
+    logging.getLogger("traitlets").setLevel(logging.ERROR)
+    try:
+        grader = Grader(Path(root), Path(course_config), db_url, settings, worker)
+    except Exception:  # noqa: BLE001
+        results.put(("fatal", worker, traceback.format_exc()))
+        return
+    results.put(("ready", worker, None))
+    while True:
+        task = tasks.get()
+        if task is None:
+            break
+        student, plan, fingerprint = task
+        results.put(("start", worker, student))
+        try:
+            record = grader.grade(student, plan, Path(settings["out"]) / "feedback",
+                                  Path(settings["out"]) / "logs")
+        except Exception:  # noqa: BLE001 — a grader bug must never look like a score
+            record = {"student": student, "status": NOT_GRADABLE, "score": None,
+                      "max_score": None, "chapters": {},
+                      "problems": ["internal grader error (see the log): "
+                                   + traceback.format_exc().strip().splitlines()[-1]],
+                      "worker": worker, "traceback": traceback.format_exc()}
+        record["fingerprint"] = fingerprint
+        results.put(("done", worker, record))
