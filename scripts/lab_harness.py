@@ -353,6 +353,15 @@ class NotebookPage:
                                      || /Traceback/.test(e.textContent))
                        .map(e => e.textContent.trim().slice(0, 2000))""")
 
+    def error_outputs_in(self, indices) -> list[str]:
+        """Texts of the stderr/error outputs of the cells at ``indices``."""
+        return self.page.eval_on_selector_all(
+            SEL_CELL, """(cells, idx) => idx.flatMap(i => !cells[i] ? [] :
+                 Array.from(cells[i].querySelectorAll('.jp-OutputArea-output'))
+                   .filter(o => o.matches('[data-mime-type="application/vnd.jupyter.stderr"]')
+                                || /Traceback/.test(o.textContent))
+                   .map(o => o.textContent.trim().slice(0, 2000)))""", list(indices))
+
     def widget_errors(self) -> list[str]:
         return self.page.eval_on_selector_all(
             SEL_CELL + " .jp-OutputArea-output",
