@@ -179,6 +179,11 @@ def check_lab(horizons, means, sems, epsilon, n_episodes) -> None:
                     f"got {m.size} means and {s.size} sems.")
     if not (np.isfinite(m).all() and np.isfinite(s).all()):
         fail(label, "some means or sems are not finite numbers.")
+    H = np.asarray(horizons, dtype=float)
+    if np.allclose(m, epsilon * H ** 2, rtol=1e-6):
+        fail(label, "your means are the bound ε·H², a prediction, not a measurement: run your mc_cliff_cost.")
+    if np.allclose(m, epsilon * H, rtol=1e-6):
+        fail(label, "your means are the naive ε·H, a prediction, not a measurement: run your mc_cliff_cost.")
     for h, mean, sem in zip(horizons, m.tolist(), s.tolist()):
         std = cliff_cost_std(epsilon, int(h))
         hint = _diagnose_mean(mean, epsilon, int(h), std / math.sqrt(n_episodes))

@@ -1,0 +1,306 @@
+"""Chapters 8–9: the self-checks hint without revealing, and the hidden tests catch every wrong answer.
+
+The second half runs, in-process and fast, the hidden-test part of every grade
+cell of the two masters: against the master's answers (all must pass) and
+against each wrong answer in ``tests/wrong_answers/`` (the hidden tests of the
+replaced answer's grade cell must fail) — the tests TAs grade on, without the
+self-check in front of them.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import re
+
+import numpy as np
+import pytest
+
+import lecture5 as l5
+from lecture5 import course
+from lecture5.checks import CheckFailed, answer_hash, ch08, ch09
+
+# --------------------------------------------------------------------------- Monte Carlo variants
+
+_GOOD = {
+    "vectorized": '''
+def mc_cliff_cost(epsilon, horizon, n_episodes, rng):
+    lost = np.zeros(n_episodes, dtype=bool)
+    cost = np.zeros(n_episodes)
+    for t in range(1, horizon + 1):
+        lost |= rng.random(n_episodes) < epsilon
+        cost += lost
+    return float(cost.mean()), float(cost.std(ddof=1) / np.sqrt(n_episodes))
+''',
+    "geometric": '''
+def mc_cliff_cost(epsilon, horizon, n_episodes, rng):
+    if epsilon == 0:
+        return 0.0, 0.0
+    first = rng.geometric(epsilon, size=n_episodes)
+    cost = np.clip(horizon - first + 1, 0, None).astype(float)
+    return cost.mean(), cost.std() / np.sqrt(n_episodes)
+''',
+    "loops": '''
+def mc_cliff_cost(epsilon, horizon, n_episodes, rng):
+    costs = []
+    for _ in range(n_episodes):
+        lost, cost = False, 0
+        for t in range(1, horizon + 1):
+            if not lost and rng.random() < epsilon:
+                lost = True
+            cost += lost
+        costs.append(cost)
+    costs = np.array(costs, dtype=float)
+    return costs.mean(), costs.std(ddof=1) / np.sqrt(n_episodes)
+''',
+}
+
+
+def _wrong(stem):
+    path = course.ROOT / "tests" / "wrong_answers" / f"{stem}.py"
+    spec = importlib.util.spec_from_file_location(f"_wrong_{stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.WRONG
+
+
+def _define(src, name):
+    ns = {"np": np, "l5": l5}
+    exec(src, ns)
+    return ns[name]
+
+
+def _message(excinfo):
+    return str(excinfo.value)
+
+
+def _assert_reveals_nothing(msg, *values):
+    for v in values:
+        for text in (f"{v:.1f}", f"{v:.2f}", f"{v:.3f}", repr(round(v, 4))):
+            if text not in ("0.0", "0.00", "0.000", "1.0", "1.00", "1.000"):
+                assert text not in msg, f"the hint reveals {text}: {msg}"
+
+
+@pytest.mark.parametrize("kind", sorted(_GOOD))
+def test_correct_monte_carlo_passes(kind, capsys):
+    ch08.check_mc_cliff_cost(_define(_GOOD[kind], "mc_cliff_cost"))
+    assert "passed" in capsys.readouterr().out
+
+
+_EXPECTED_HINT = {
+    "mc-naive-eps-H": "naive",
+    "mc-never-resets-lost": "reset",
+    "mc-cost-only-at-slip": "only for the step",
+    "mc-off-by-one-steps": "off by one",
+    "mc-charges-before-slipping": "off by one",
+    "mc-sem-is-std": "divided by √n",
+    "mc-sem-over-n": "not by n",
+    "mc-own-fixed-seed": "different seeds",
+    "mc-calls-simulate": "lecture5's own code",
+    "mc-calls-closed-form": "lecture5's own code",
+}
+
+
+@pytest.mark.parametrize("label", sorted(_EXPECTED_HINT))
+def test_each_monte_carlo_mistake_gets_its_own_hint(label):
+    func = _define(_wrong("08_cliff_cost")[label]["ex-mc-cliff"], "mc_cliff_cost")
+    with pytest.raises(CheckFailed) as excinfo:
+        ch08.check_mc_cliff_cost(func)
+    msg = _message(excinfo)
+    assert _EXPECTED_HINT[label] in msg, msg
+    _assert_reveals_nothing(msg, *(l5.expected_cliff_cost(e, h) for e, h, _, _ in ch08._CASES))
+
+
+def test_monte_carlo_check_reports_shape_and_crash_problems():
+    with pytest.raises(CheckFailed, match="pair"):
+        ch08.check_mc_cliff_cost(lambda e, h, n, rng: 1.0)
+    with pytest.raises(CheckFailed, match="return"):
+        ch08.check_mc_cliff_cost(lambda e, h, n, rng: None)
+    with pytest.raises(CheckFailed, match="ZeroDivisionError"):
+        ch08.check_mc_cliff_cost(lambda e, h, n, rng: (1 / 0, 0))
+
+
+def test_monte_carlo_check_on_the_stub_raises_not_implemented():
+    def stub(epsilon, horizon, n_episodes, rng):
+        raise NotImplementedError()
+    with pytest.raises(NotImplementedError):
+        ch08.check_mc_cliff_cost(stub)
+    with pytest.raises(NotImplementedError):
+        ch08.check_mc_cliff_cost(None)
+
+
+def test_edge_cases_are_checked():
+    base = _define(_GOOD["vectorized"], "mc_cliff_cost")
+
+    def bad_at_eps_one(epsilon, horizon, n, rng):
+        mean, sem = base(epsilon, horizon, n, rng)
+        return (mean - 1, sem) if epsilon == 1.0 else (mean, sem)
+    with pytest.raises(CheckFailed, match="ε = 1.0"):
+        ch08.check_mc_cliff_cost(bad_at_eps_one)
+
+
+# --------------------------------------------------------------------------- the lab
+
+_H = [5, 10, 20, 35, 50, 75, 100, 150, 200, 300, 500, 1000, 2000]
+
+
+def _lab(mc):
+    rng = np.random.default_rng(8)
+    pairs = [mc(0.02, h, 1000, rng) for h in _H]
+    return np.array([m for m, _ in pairs]), np.array([s for _, s in pairs])
+
+
+def test_lab_check_passes_a_real_measurement(capsys):
+    means, sems = _lab(_define(_GOOD["vectorized"], "mc_cliff_cost"))
+    ch08.check_lab(_H, means, sems, 0.02, 1000)
+    assert "passed" in capsys.readouterr().out
+
+
+def test_lab_check_rejects_predictions_posing_as_measurements():
+    means, sems = _lab(_define(_GOOD["vectorized"], "mc_cliff_cost"))
+    H = np.array(_H, float)
+    with pytest.raises(CheckFailed, match="naive"):
+        ch08.check_lab(_H, 0.02 * H, sems, 0.02, 1000)
+    with pytest.raises(CheckFailed, match="bound"):
+        ch08.check_lab(_H, 0.02 * H ** 2, sems, 0.02, 1000)
+    with pytest.raises(CheckFailed, match="standard deviation"):
+        ch08.check_lab(_H, means, sems * np.sqrt(1000), 0.02, 1000)
+    exact = l5.expected_cliff_cost(0.02, H)
+    with pytest.raises(CheckFailed, match="closed form"):
+        ch08.check_lab(_H, exact, sems, 0.02, 1000)
+    with pytest.raises(CheckFailed, match="one mean and one sem per horizon"):
+        ch08.check_lab(_H, means[:3], sems[:3], 0.02, 1000)
+    with pytest.raises(NotImplementedError):
+        ch08.check_lab(_H, None, None, 0.02, 1000)
+
+
+# --------------------------------------------------------------------------- ratio and questions
+
+def test_ratio_check_accepts_the_model_and_names_the_usual_mistakes(capsys):
+    model = l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50)
+    for ok in (model, round(model, 1), 8.04):
+        ch08.check_ratio(ok)
+    out = capsys.readouterr().out
+    assert "passed" in out
+    for wrong, word in ((16.0, "bound"), (4.0, "naive"), (1 / model, "Upside down"),
+                        (l5.expected_cliff_cost(0.02, 199) / l5.expected_cliff_cost(0.02, 49), "shifted")):
+        with pytest.raises(CheckFailed) as excinfo:
+            ch08.check_ratio(wrong)
+        assert word in _message(excinfo)
+        _assert_reveals_nothing(_message(excinfo), model)
+    with pytest.raises(CheckFailed):
+        ch08.check_ratio("8.1")
+    with pytest.raises(NotImplementedError):
+        ch08.check_ratio(None)
+
+
+def test_chapter_question_explains_once_right_and_hints_otherwise(capsys):
+    ch08.check_question(" C ")
+    assert "16" in capsys.readouterr().out
+    for letter in "abd":
+        with pytest.raises(CheckFailed) as excinfo:
+            ch08.check_question(letter)
+        assert "(c)" not in _message(excinfo) and " c)" not in _message(excinfo)
+
+
+_SELF_TEST = {  # grade_id: (check, right answer, wrong answers)
+    "st-chain": (ch09.check_chain_value, 0.46, [0.7, 0.8, 0.64, 0.56, 0.40, 1.0, -0.3, 0.5]),
+    "st-iid": (ch09.check_iid, "b", ["a", "c", "d"]),
+    "st-markov": (ch09.check_markov, "a", ["b", "c", "d"]),
+    "st-gamma": (ch09.check_gamma, "c", ["a", "b", "d"]),
+    "st-bound": (ch09.check_bound_ratio, 9, [3, 27, 6, 1 / 9, 12]),
+    "st-return-bound": (ch09.check_return_bound, 20, [19, 0.05, 1, 10, 21]),
+    "st-bc-rl": (ch09.check_bc_vs_rl, "d", ["a", "b", "c"]),
+    "st-dagger": (ch09.check_dagger, "c", ["a", "b", "d"]),
+}
+
+
+@pytest.mark.parametrize("grade_id", sorted(_SELF_TEST))
+def test_self_test_items(grade_id, capsys):
+    check, right, wrongs = _SELF_TEST[grade_id]
+    check(right)
+    assert "passed" in capsys.readouterr().out
+    for wrong in wrongs:
+        with pytest.raises(CheckFailed) as excinfo:
+            check(wrong)
+        msg = _message(excinfo)
+        if isinstance(right, str):
+            assert f"{right})" not in msg and f"'{right}'" not in msg
+        else:
+            assert f"{right:.2f}" not in msg and f" {right} " not in msg, msg
+    with pytest.raises(NotImplementedError):
+        check(None)
+
+
+def test_every_self_test_item_has_a_check_and_a_grade_cell():
+    nb = json.loads((course.SOURCE / "09_cheat_sheet.ipynb").read_text(encoding="utf-8"))
+    metas = [c["metadata"].get("nbgrader", {}) for c in nb["cells"]]
+    answers = [m["grade_id"] for m in metas if m.get("solution")]
+    grades = {m["grade_id"]: m["points"] for m in metas if m.get("grade")}
+    assert sorted(answers) == sorted(ch09.ITEMS) == sorted(_SELF_TEST)
+    for gid, (_, points) in ch09.ITEMS.items():
+        assert grades["test-" + gid] == points
+
+
+def test_hashes_in_the_checks_are_of_the_right_answers():
+    assert answer_hash(0.46, 2) == "d4546aed52e0ea4a"
+    assert answer_hash(round(l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50), 1), 1) \
+        in ch08._RATIO_OK
+    assert answer_hash("c") == ch08._QUESTION
+
+
+# --------------------------------------------------------------------------- hidden tests, in process
+
+_HIDDEN = re.compile(r"### BEGIN HIDDEN TESTS\n(.*?)### END HIDDEN TESTS", re.S)
+
+
+def _cells(stem):
+    return json.loads((course.SOURCE / f"{stem}.ipynb").read_text(encoding="utf-8"))["cells"]
+
+
+def _pairs(cells):
+    out, answer = [], None
+    for cell in cells:
+        meta = cell.get("metadata", {}).get("nbgrader", {})
+        if meta.get("solution"):
+            answer = cell
+        elif meta.get("grade") and answer is not None:
+            hidden = _HIDDEN.search("".join(cell["source"])).group(1)
+            out.append((answer["metadata"]["nbgrader"]["grade_id"], "".join(answer["source"]), hidden))
+            answer = None
+    return out
+
+
+def _run(stem, replacements):
+    """Exec the setup and every answer (replaced where asked), then each hidden test; return failures."""
+    cells = _cells(stem)
+    ns = {"__name__": "__main__"}
+    setup = "".join(next(c for c in cells if c["cell_type"] == "code")["source"])
+    exec("\n".join(ln for ln in setup.splitlines() if not ln.startswith("%")), ns)
+    failed = set()
+    for grade_id, src, hidden in _pairs(cells):
+        src = replacements.get(grade_id, src)
+        try:
+            exec(src, ns)
+            exec(hidden, ns)
+        except Exception:  # noqa: BLE001 - any failure counts
+            failed.add(grade_id)
+    return failed
+
+
+@pytest.mark.parametrize("stem", ["08_cliff_cost", "09_cheat_sheet"])
+def test_hidden_tests_pass_on_the_master(stem):
+    assert _run(stem, {}) == set()
+
+
+@pytest.mark.parametrize("stem,label", [(s, label) for s in ("08_cliff_cost", "09_cheat_sheet")
+                                        for label in sorted(_wrong(s))])
+def test_hidden_tests_catch_each_wrong_answer(stem, label):
+    replacements = _wrong(stem)[label]
+    failed = _run(stem, replacements)
+    assert set(replacements) <= failed, f"hidden tests pass the wrong answer {label}"
+
+
+def test_hidden_tests_pass_other_correct_implementations():
+    for kind in ("geometric", "loops"):
+        assert _run("08_cliff_cost", {"ex-mc-cliff": _GOOD[kind]}) == set(), kind
