@@ -1,0 +1,110 @@
+"""Callback times of chapter 8's cliff-cost widget (ε slider, episodes dropdown, Resample button).
+
+For each control it prints the median and 90th percentile of one callback as the
+student triggers it (Monte Carlo at 13 horizons + in-place artist update +
+blitted PNG), split into its parts, next to what the same redraw costs without
+blitting (a full ``savefig`` of the figure) and what rebuilding the widget
+from scratch costs, all measured side by side in the same run. Chapter 9 has
+no widget; its static ladder figure is timed for completeness.
+Target (docs/authoring.md): median redraw under 50 ms.
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+
+from lecture5 import cliff_sims  # noqa: E402
+from lecture5.plotting import style  # noqa: E402
+from lecture5.plotting.cliff_cost import update_cliff_cost_figure  # noqa: E402
+from lecture5.plotting.ladder import draw_ladder  # noqa: E402
+from lecture5.widgets.cliff_cost import cliff_cost_widget  # noqa: E402
+
+
+def _times(fn, repeats):
+    out = []
+    for i in range(repeats):
+        t0 = time.perf_counter()
+        fn(i)
+        out.append((time.perf_counter() - t0) * 1e3)
+    return out
+
+
+def _line(name, ms):
+    ms = sorted(ms)
+    p90 = ms[int(0.9 * (len(ms) - 1))]
+    print(f"{name:56s} median {statistics.median(ms):7.2f} ms   p90 {p90:7.2f} ms   (n={len(ms)})")
+    return statistics.median(ms)
+
+
+def bench_cliff_widget(repeats=30):
+    box = cliff_cost_widget(epsilon=0.02, n_episodes=1000)
+    eps = np.geomspace(0.003, 0.25, repeats)
+    horizons = box.curves.h_measured
+
+    def slider(i):
+        box.epsilon_slider.value = float(eps[i])
+
+    def maths(i):
+        cliff_sims.cliff_curves(float(eps[i]), horizons, 1000, rng=np.random.default_rng(0))
+
+    def artists(i):
+        update_cliff_cost_figure(box.artists, cliff_sims.cliff_curves(float(eps[i]), horizons, 1000,
+                                                                      rng=np.random.default_rng(0)))
+
+    def blit(i):
+        box.image.refresh()
+
+    def full(i):
+        box.image.full_refresh()
+
+    print("Chapter 8 · cliff-cost widget (13 horizons, two panels)")
+    med = _line("ε slider callback (maths + artists + blitted PNG)", _times(slider, repeats))
+    _line("  maths only (Monte Carlo + exact curves)", _times(maths, repeats))
+    _line("  maths + in-place artist update", _times(artists, repeats))
+    _line("  blitted PNG only", _times(blit, repeats))
+    full_ms = _line("  full re-render instead (savefig, no blitting)", _times(full, max(repeats // 3, 5)))
+    box.image.refresh()
+    episodes = [10000, 1000, 100] * (repeats // 3)
+    _line("episodes dropdown callback (100 / 1000 / 10000 per dot)",
+          _times(lambda i: setattr(box.episodes_dropdown, "value", episodes[i]), len(episodes)))
+    box.episodes_dropdown.value = 1000
+    _line("Resample button callback (a new Monte Carlo draw)", _times(lambda i: box.resample_button.click(), repeats))
+
+    def rebuild(i):
+        fresh = cliff_cost_widget(epsilon=float(eps[i]))
+        plt.close(fresh.figure)
+
+    rebuild_ms = _line("rebuild the whole widget instead", _times(rebuild, 4))
+    print(f"ratio full re-render / blitted callback: {full_ms / med:5.1f}x;  rebuild / callback: "
+          f"{rebuild_ms / med:5.1f}x;  target median < 50 ms: {'met' if med < 50 else 'NOT met'}")
+    plt.close(box.figure)
+
+
+def bench_ladder(repeats=5):
+    def draw(i):
+        fig, ax = style.new_figure(7.5, 6.2)
+        draw_ladder(ax)
+        fig.canvas.draw()
+        plt.close(fig)
+
+    print("Chapter 9 · ladder figure (static)")
+    _line("draw the ladder figure once", _times(draw, repeats))
+
+
+if __name__ == "__main__":
+    bench_cliff_widget()
+    bench_ladder()
