@@ -343,3 +343,21 @@ def test_the_practice_mdp_needs_terminal_values_held_at_zero():
     V = np.array([1.0, -2.0, 0.5, 1.5])
     held = l5.bellman_backup(mdp, policy, V, 0.7)
     assert held[3] == 0.0 and _vec_backup(mdp, policy, V, 0.7, hold=False)[3] != 0.0
+
+
+def test_policy_evaluation_is_checked_with_a_correct_backup_swapped_in(capsys):
+    namespace = {"np": np}
+    exec("def bellman_backup(mdp, policy, V, gamma):\n    return np.asarray(V) * 0.0 + 42.0\n"
+         "def policy_evaluation(mdp, policy, gamma, tol=1e-10):\n"
+         "    V = np.zeros(mdp.n_states)\n"
+         "    while True:\n"
+         "        V_new = bellman_backup(mdp, policy, V, gamma)\n"
+         "        if np.max(np.abs(V_new - V)) < tol:\n"
+         "            return V_new\n"
+         "        V = V_new\n", namespace)
+    broken = namespace["bellman_backup"]
+    ch05.check_policy_evaluation(namespace["policy_evaluation"])
+    assert "passed" in capsys.readouterr().out
+    assert namespace["bellman_backup"] is broken, "the student's own backup is put back afterwards"
+    with pytest.raises(CheckFailed):
+        ch05.check_backup(broken)

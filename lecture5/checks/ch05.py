@@ -6,6 +6,7 @@ A failing check names the likely mistake; no message contains an expected value.
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import numpy as np
@@ -18,7 +19,7 @@ from . import CheckFailed, check_choice, check_number, fail, passed, require
 from .ch03 import call_student, library_calls
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
-           "FORBIDDEN_MODULES", "practice_mdp"]
+           "FORBIDDEN_MODULES", "practice_mdp", "reference_backup_for"]
 
 #: Library modules the code lab must not call.
 FORBIDDEN_MODULES = ("lecture5.evaluation", "lecture5.value_sims")
@@ -200,10 +201,43 @@ def check_backup(bellman_backup) -> None:
 # ---------------------------------------------------------------------------
 # Exercise 5.3: policy_evaluation(mdp, policy, gamma, tol)
 
+def _reference_backup(mdp, policy, V, gamma):
+    """A correct synchronous sweep (numpy only), swapped in while Exercise 5.3 is checked."""
+    policy = np.asarray(policy, dtype=float)
+    V = np.asarray(V, dtype=float)
+    out = np.einsum("sa,sa->s", policy, mdp.R) + gamma * np.einsum("sa,sat,t->s", policy, mdp.P, V)
+    out[mdp.terminal] = 0.0
+    return out
+
+
+@contextlib.contextmanager
+def reference_backup_for(func):
+    """While active, the name ``bellman_backup`` seen by ``func`` is a correct backup.
+
+    So Exercise 5.3 is checked on its sweeping logic alone, and a slip in 5.2
+    is not counted twice.
+    """
+    namespace = getattr(func, "__globals__", None)
+    if namespace is None or "bellman_backup" not in namespace:
+        yield
+        return
+    saved = namespace["bellman_backup"]
+    namespace["bellman_backup"] = _reference_backup
+    try:
+        yield
+    finally:
+        namespace["bellman_backup"] = saved
+
+
 def check_policy_evaluation(policy_evaluation) -> None:
-    """Check that ``policy_evaluation`` sweeps to the fixed point V^π."""
+    """Check that ``policy_evaluation`` sweeps to the fixed point V^π (with a correct backup swapped in)."""
     label = "Exercise 5.3"
     require(policy_evaluation, label)
+    with reference_backup_for(policy_evaluation):
+        _check_policy_evaluation(label, policy_evaluation)
+
+
+def _check_policy_evaluation(label, policy_evaluation) -> None:
     m10 = hallway(10)
     pm = practice_mdp()
     cases = [
@@ -225,9 +259,9 @@ def check_policy_evaluation(policy_evaluation) -> None:
             if np.allclose(out, history[k], atol=1e-9, rtol=0):
                 fail(label, f"{context}: your values are those after a fixed {k} sweep(s), short of the "
                             "fixed point. Repeat until the largest change of a sweep is below tol.")
-        fail(label, f"{context}: your values are not the fixed point of the backup. Check your "
-                    "bellman_backup first, then that you feed each sweep's output into the next one "
-                    "and stop only when max |V_new − V| < tol.")
+        fail(label, f"{context}: your values are not the fixed point of the backup (this check runs your "
+                    "function with a correct bellman_backup). Check that you start from V = 0, feed each "
+                    "sweep's output into the next one, and stop only when max |V_new − V| < tol.")
     lean = lean_toward_dock(m10, 0.8)
     loose = _as_vector(label, call_student(label, policy_evaluation, m10, lean, 0.9, 0.05,
                                            what="policy_evaluation with tol = 0.05"), 10, "tol = 0.05")
