@@ -21,7 +21,7 @@ from ._validate import check_gamma
 from .mdp import RIGHT, hallway
 
 __all__ = ["trip_rewards", "discounted_rewards", "go_return", "stay_return", "go_return_curve",
-           "TripComparison", "compare_trip"]
+           "TripComparison", "compare_trip", "signed"]
 
 
 def _check_start(start, n_tiles):
@@ -110,6 +110,17 @@ def go_return_curve(gammas, start: int = 0, n_tiles: int = 6, step_cost: float =
     return powers @ rewards
 
 
+def signed(x: float, decimals: int = 3) -> str:
+    """``x`` with a sign and ``decimals`` decimals, never showing "-0.000".
+
+    Examples
+    --------
+    >>> signed(-0.00004), signed(0.3125)
+    ('+0.000', '+0.312')
+    """
+    return f"{round(float(x), decimals) + 0.0:+.{decimals}f}"
+
+
 @dataclass(frozen=True)
 class TripComparison:
     """Everything chapter 0's figure shows for one discount and one start tile."""
@@ -134,7 +145,8 @@ class TripComparison:
     @property
     def verdict_text(self) -> str:
         """One sentence saying which choice wins, and by what score."""
-        head = f"γ = {self.gamma:.2f}, from tile {self.start}: the trip scores {self.go:+.3f}, staying scores {self.stay:+.3f}."
+        head = (f"γ = {self.gamma:.2f}, from tile {self.start}: the trip scores {signed(self.go)}, "
+                f"staying scores {signed(self.stay)}.")
         tail = {"go": "The trip pays: the dock's reward outweighs the discounted step costs.",
                 "stay": "Staying put wins: the far-off dock looks too small next to the step costs.",
                 "tie": "A tie: this γ is exactly where the trip starts to pay."}[self.verdict]

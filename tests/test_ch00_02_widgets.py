@@ -147,3 +147,13 @@ def test_widgets_do_nothing_while_autograding(monkeypatch):
     monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
     assert show(lambda: built.append(1)) is None
     assert not built
+
+
+def test_fast_png_encoder_is_lossless():
+    from PIL import Image
+
+    from lecture5.widgets._blit import encode_png
+
+    rgb = np.random.default_rng(0).integers(0, 256, size=(7, 5, 3), dtype=np.uint8)
+    back = np.asarray(Image.open(io.BytesIO(encode_png(rgb))).convert("RGB"))
+    assert back.shape == rgb.shape and np.array_equal(back, rgb)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import FancyArrowPatch, Rectangle
 
+from ..trips import signed
 from .style import COLORS, caption, new_figure
 
 __all__ = ["draw_hallway", "update_hallway", "draw_step_bars", "update_step_bars",
@@ -51,8 +52,8 @@ def update_hallway(artists, comparison):
     win = comparison.verdict
     text = {"go": "the trip pays: go to the dock", "stay": "staying put wins",
             "tie": "a tie: the break-even discount"}[win]
-    artists["verdict"].set_text(f"γ = {comparison.gamma:.2f}:  go {comparison.go:+.3f}  vs  stay "
-                                f"{comparison.stay:+.3f}  →  {text}")
+    artists["verdict"].set_text(f"γ = {comparison.gamma:.2f}:  go {signed(comparison.go)}  vs  stay "
+                                f"{signed(comparison.stay)}  →  {text}")
     artists["verdict"].set_color(COLORS["blue"] if win == "go" else COLORS["vermillion"])
     return artists
 
@@ -93,7 +94,7 @@ def update_step_bars(artists, comparison):
             raw.set_height(comparison.rewards[t])
             w.set_height(comparison.weighted[t])
             w.set_color(COLORS["blue"] if comparison.weighted[t] >= 0 else COLORS["vermillion"])
-    artists["total"].set_text(f"total score G = Σₜ γᵗ rₜ = {comparison.go:+.3f}")
+    artists["total"].set_text(f"total score G = Σₜ γᵗ rₜ = {signed(comparison.go)}")
     return artists
 
 

@@ -7,47 +7,16 @@ import numpy as np
 
 from .. import trips
 from ..plotting import hallway as hallway_plot
+from ._blit import blit_refresh
 from ._common import figure_image
 
-__all__ = ["hallway_widget", "blit_refresh"]
+__all__ = ["hallway_widget"]
 
 
 def _moving_artists(artists):
+    """The artists that change with γ alone; the others change only with the start tile."""
     h, b, c = artists["hallway"], artists["bars"], artists["curve"]
-    return ([h["robot"], h["arrow"], h["verdict"], b["total"], c["title"], c["go_line"], c["vline"],
-             c["marker"]] + list(b["raw"]) + list(b["weighted"]))
-
-
-def blit_refresh(fig, image, moving, dpi: int = 80):
-    """A faster ``image.refresh``: render the still parts once, then redraw only ``moving``.
-
-    The figure is drawn once by Agg without the ``moving`` artists (they are
-    marked animated) and that background is cached. Each refresh restores the
-    background, draws the moving artists over it and encodes the PNG with light
-    compression. The figure's layout must not change afterwards.
-    """
-    import io
-
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image
-
-    fig.set_dpi(dpi)
-    canvas = FigureCanvasAgg(fig)
-    for artist in moving:
-        artist.set_animated(True)
-    canvas.draw()
-    background = canvas.copy_from_bbox(fig.bbox)
-
-    def refresh():
-        canvas.restore_region(background)
-        for artist in moving:
-            fig.draw_artist(artist)
-        buf = io.BytesIO()
-        Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3]).save(buf, format="png", compress_level=1)
-        image.value = buf.getvalue()
-
-    refresh()
-    return refresh
+    return [h["verdict"], b["total"], c["vline"], c["marker"]] + list(b["weighted"])
 
 
 def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: int = 80):
@@ -72,7 +41,7 @@ def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: in
                                        continuous_update=True,
                                        style={"description_width": "initial"})
     start_slider = widgets.IntSlider(value=start, min=0, max=n_tiles - 2, step=1,
-                                     description="start tile", continuous_update=True,
+                                     description="start tile", continuous_update=False,
                                      style={"description_width": "initial"})
     verdict = widgets.HTML()
     output = widgets.Output()
@@ -96,6 +65,8 @@ def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: in
             hallway_plot.update_hallway_figure(artists, c, gammas, curve)
             box.comparison = c
             set_verdict(c)
+            if curve is not None:  # the start tile moved: the still parts changed too
+                image.refresh.rebackground()
             image.refresh()
 
     set_verdict(comparison)

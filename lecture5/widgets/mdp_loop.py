@@ -6,6 +6,7 @@ import ipywidgets as widgets
 
 from ..plotting import mdp_loop as loop_plot
 from ..plotting.style import caption, new_figure
+from ._blit import agg_refresh
 from ._common import figure_image
 
 __all__ = ["EXPLANATIONS", "mdp_loop_widget"]
@@ -41,6 +42,8 @@ def mdp_loop_widget(selected: str | None = None, dpi: int = 90):
     artists = loop_plot.draw_mdp_loop(ax)
     caption(fig, "Follow the ring: the transition's output is the next state; the reward only keeps score.")
     image = figure_image(fig, dpi=dpi)
+    fig.set_layout_engine("none")  # laid out by the first render; clicks only recolour
+    image.refresh = agg_refresh(fig, image, dpi=dpi)
     explanation = widgets.HTML("Click a piece above.")
     output = widgets.Output()
     buttons = {}
