@@ -175,3 +175,65 @@ def test_quiz7_wrong_letters_hint_without_naming_the_answer(letter):
 def test_quiz_hashes_are_the_right_letters():
     from lecture5.checks import answer_hash
     assert ch06._QUIZ == answer_hash("c") and ch07._QUIZ == answer_hash("d")
+
+
+# --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
+
+import importlib.util  # noqa: E402
+import json  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _wrong(stem):
+    spec = importlib.util.spec_from_file_location(f"wrong_{stem}", ROOT / "tests" / "wrong_answers" / f"{stem}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.WRONG
+
+
+def _hidden_scores(stem, replacements=None, monkeypatch=None):
+    """Run the master's code in one namespace; score each grade cell on its hidden tests only."""
+    nb = json.loads((ROOT / "autograder" / "source" / "lecture5" / f"{stem}.ipynb").read_text())
+    ns, scores, checked_by, pending = {"__name__": "__main__"}, {}, {}, None
+    for cell in nb["cells"]:
+        if cell["cell_type"] != "code":
+            continue
+        meta = cell["metadata"].get("nbgrader", {})
+        src = "".join(cell["source"])
+        if replacements and meta.get("grade_id") in replacements:
+            src = replacements[meta["grade_id"]]
+        src = "\n".join(line for line in src.splitlines() if not line.startswith("%"))
+        if not meta and ("new_figure" in src or "widgets.show" in src):
+            continue   # drawing only
+        if meta.get("solution"):
+            pending = meta["grade_id"]
+        if meta.get("grade"):
+            checked_by[pending] = meta["grade_id"]
+            hidden = src.split("### BEGIN HIDDEN TESTS", 1)[1]
+            try:
+                exec(hidden, ns)
+                scores[meta["grade_id"]] = meta["points"]
+            except Exception:  # noqa: BLE001 - a failing hidden test scores 0
+                scores[meta["grade_id"]] = 0
+            continue
+        try:
+            exec(src, ns)
+        except Exception:  # noqa: BLE001 - a broken answer cell is the student's loss
+            if not meta.get("solution"):
+                raise
+    return scores, checked_by
+
+
+@pytest.mark.parametrize("stem", ["06_behavior_cloning", "07_not_iid"])
+def test_hidden_tests_pass_the_master_and_fail_every_wrong_answer(stem, monkeypatch):
+    monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+    full, checked_by = _hidden_scores(stem)
+    assert all(full.values()), full
+    for label, replacements in _wrong(stem).items():
+        scores, _ = _hidden_scores(stem, replacements)
+        assert sum(scores.values()) < sum(full.values()), f"{label} earns full marks"
+        for grade_id in replacements:
+            test_id = checked_by[grade_id]
+            assert scores[test_id] == 0, f"{label}: the hidden tests of {test_id} pass a wrong answer"
