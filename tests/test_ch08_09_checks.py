@@ -98,6 +98,7 @@ _EXPECTED_HINT = {
     "mc-own-fixed-seed": "different seeds",
     "mc-calls-simulate": "lecture5's own code",
     "mc-calls-closed-form": "lecture5's own code",
+    "mc-runs-library-code-as-its-own": "lecture5's own code",
 }
 
 

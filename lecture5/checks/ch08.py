@@ -53,12 +53,19 @@ def _pair(label, out, what):
 
 def _library_calls(func, args):
     """Run ``func(*args)``; return its result and the lecture5 functions it called (checks excluded)."""
+    import os
+
+    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__))) + os.sep
+    checks = os.path.dirname(os.path.abspath(__file__)) + os.sep
     seen = []
 
     def spy(frame, event, arg):
         if event == "call":
             mod = frame.f_globals.get("__name__", "")
-            if (mod == "lecture5" or mod.startswith("lecture5.")) and not mod.startswith("lecture5.checks"):
+            path = frame.f_code.co_filename
+            if path.startswith(checks) or mod.startswith("lecture5.checks"):
+                return
+            if mod == "lecture5" or mod.startswith("lecture5.") or path.startswith(package):
                 seen.append(f"{mod}.{frame.f_code.co_name}")
 
     old = sys.getprofile()

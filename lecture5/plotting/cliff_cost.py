@@ -80,6 +80,7 @@ def draw_cliff_cost(ax, curves, *, log: bool = False) -> dict:
         ax.set_yscale("log")
         ax.set_xlim(0.8, max(h.max(), 1000) * 1.25)
         ax.set_ylim(*LOG_Y_LIMITS)
+        ax.minorticks_off()  # decade ticks are enough to read slopes, and a third cheaper to draw
         ax.set_title("log–log: slope 2 (quadratic), then slope 1 (linear)", fontsize=10)
     else:
         ax.set_xlim(0, LINEAR_H_MAX)

@@ -50,6 +50,10 @@ WRONG = {
                           + _BODY.format(steps="range(1, horizon + 1)", update=_UPDATE, sem=_SEM)},
     "mc-calls-simulate": {"ex-mc-cliff": _DEF + "    import lecture5\n"
                           "    return lecture5.simulate_cliff_cost(epsilon, horizon, n_episodes, rng)\n"},
+    "mc-runs-library-code-as-its-own": {"ex-mc-cliff": _DEF + (
+        "    import types, lecture5.cliff as _c\n"
+        "    _f = types.FunctionType(_c.simulate_cliff_cost.__code__, dict(vars(_c), __name__='__main__'))\n"
+        "    return _f(epsilon, horizon, n_episodes, rng)\n")},
     "mc-calls-closed-form": {"ex-mc-cliff": _DEF + (
         "    import lecture5\n"
         "    from lecture5.cliff_sims import cliff_cost_std\n"
