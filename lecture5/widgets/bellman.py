@@ -42,9 +42,11 @@ def backup_stepper_widget(n_tiles: int = 10, gamma: float = 0.9, policy=None):
     moving = list(artists["bars"]) + [artists["targets"]] + list(artists["labels"]) + [artists["counter"]]
     image.refresh = blit_refresh(fig, image, moving, dpi=90)
     backup = widgets.Button(description="Backup (1 sweep)", button_style="primary", icon="step-forward",
+                            layout=widgets.Layout(width="auto"),
                             tooltip="Apply one Bellman backup to every tile at once: "
                                     "V(s) ← r + γ·V(next tile)")
-    reset = widgets.Button(description="Reset", icon="undo", tooltip="Set every value back to 0")
+    reset = widgets.Button(description="Reset", icon="undo", tooltip="Set every value back to 0",
+                           layout=widgets.Layout(width="auto"))
     status = widgets.Label()
     output = widgets.Output()
 
