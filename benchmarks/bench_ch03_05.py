@@ -102,6 +102,11 @@ def bench_backup_stepper(repeats=40):
 
 
 def main():
+    import os
+
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"bench_ch03_05: {os.cpu_count()} CPUs, 1-minute load average {load:.1f} "
+          "(timings scale with it; compare the ratios)")
     bench_value_heatmap()
     bench_backup_stepper()
 

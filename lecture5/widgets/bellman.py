@@ -9,7 +9,7 @@ from ..plotting import style
 from ..plotting.bellman import draw_backup_bars, update_backup_bars
 from ..value_sims import BackupStepper
 from ._common import figure_image
-from .hallway import blit_refresh
+from ._blit import blit_refresh
 
 __all__ = ["backup_stepper_widget"]
 

@@ -9,7 +9,7 @@ from ..mdp import hallway, toward_dock
 from ..plotting import style
 from ..plotting.values import draw_q_grid, draw_value_tiles, update_q_grid, update_value_tiles
 from ._common import figure_image
-from .hallway import blit_refresh
+from ._blit import blit_refresh
 
 __all__ = ["value_heatmap_widget"]
 
