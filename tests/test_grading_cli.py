@@ -105,7 +105,7 @@ EXPECTED = {
     "loop": ("graded-with-problems", 4, {"03_return": 1, "05_bellman": 3},
              [r"^timeout in 03_return cell ex-return$"]),
     "exits": ("not-gradable", None, {"03_return": 3, "05_bellman": None},
-              [r"^kernel died in 05_bellman cell ex-backup.*05_bellman could not be graded$"]),
+              [r"^kernel died in 05_bellman cell ex-backup \(exit code 3\), so 05_bellman could not be graded$"]),
     "segfault": ("not-gradable", None, {"03_return": None, "05_bellman": 3},
                  [r"^kernel died in 03_return cell ex-return \(segmentation fault\)"]),
     "membomb": ("graded-with-problems", 6, {"03_return": 3, "05_bellman": 3},
@@ -120,11 +120,11 @@ EXPECTED = {
               [r"^03_return\.ipynb is missing$", r"^05_bellman\.ipynb is missing$",
                r"^extra file 'notes\.txt' ignored"]),
     "renamed": ("graded-with-problems", 6, {"03_return": 3, "05_bellman": 3},
-                [r"^03_return was submitted as '03_return \(1\)\.ipynb'; graded as 03_return\.ipynb$",
-                 r"^05_bellman was submitted as 'my homework\.ipynb'; graded as 05_bellman\.ipynb$"]),
+                [r"^03_return was submitted as '03_return \(1\)\.ipynb', graded as 03_return\.ipynb$",
+                 r"^05_bellman was submitted as 'my homework\.ipynb', graded as 05_bellman\.ipynb$"]),
     "edited": ("graded-with-problems", 4, {"03_return": 1, "05_bellman": 3},
-               [r"^03_return: test cell test-return was edited; restored from the master$",
-                r"^03_return: test cell test-short was deleted; restored from the master$"]),
+               [r"^03_return: test cell test-return was edited \(restored from the master\)$",
+                r"^03_return: test cell test-short was deleted \(restored from the master\)$"]),
     "extras": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
     "tamper": ("graded-with-problems", 3, {"03_return": 0, "05_bellman": 3},
                [r"^possible check tampering in 03_return cell #\d+ \(IPython input transformers, "
@@ -180,7 +180,10 @@ def build_batch(tmp: Path, released: dict, out: Path, course: Path) -> Path:
     snoop = SNOOP.format(root=str(tmp), course=str(course), out=str(out), subs=str(subs),
                          venv=sys.prefix)
     put("snoop", "03_return", good["03_return"])
-    put("snoop", "05_bellman", F.insert_code(good["05_bellman"], 2, snoop))
+    snooped = F.insert_code(good["05_bellman"], 2, snoop)
+    # after the grade cell ran: print the kernel's input history, hidden tests and all
+    snooped = F.insert_code(snooped, len(snooped["cells"]), "print('HISTORY'); print('\\n'.join(In))")
+    put("snoop", "05_bellman", snooped)
     return subs
 
 
@@ -290,6 +293,7 @@ def test_sandbox_walls_held(graded):
     lines = re.findall(r"SNOOP (\S+) (ok|blocked)", html.unescape(re.sub(r"<[^>]+>", "", page)))
     assert len(lines) == 9, lines
     assert all(verdict == "blocked" for _, verdict in lines), lines
+    assert "HISTORY" in page and "[hidden test line]" in page  # the printed In[...] was scrubbed
     # nothing outside the sandbox was changed
     for path, data in graded["digests"].items():
         assert path.read_bytes() == data, path
@@ -419,34 +423,35 @@ PG_BIN = Path("/usr/lib/postgresql/15/bin")
 
 
 @pytest.fixture
-def postgres(tmp_path):
+def postgres():
+    """A real PostgreSQL server from Debian's packages, in a temp dir, on a Unix socket."""
     if not (PG_BIN / "initdb").exists():
         pytest.skip("PostgreSQL server binaries not installed (/usr/lib/postgresql/15)")
-    import pwd
+    import tempfile
 
     user = "postgres" if _has_user("postgres") else "nobody"
-    data = tmp_path / "pg"
-    sock = tmp_path / "pgsock"
+    base = Path(tempfile.mkdtemp(prefix="l5-pg-"))  # not under pytest's 0700 tmp dir
+    os.chmod(base, 0o755)
+    data, sock = base / "data", base / "sock"
+    run = ["runuser", "-u", user, "--"] if os.geteuid() == 0 else []
     for d in (data, sock):
         d.mkdir()
-        shutil.chown(d, user)
-    os.chmod(tmp_path, 0o755)
-    run = ["runuser", "-u", user, "--"] if os.geteuid() == 0 else []
-    subprocess.run(run + [str(PG_BIN / "initdb"), "-D", str(data), "-A", "trust", "-U", "grader"],
-                   check=True, capture_output=True)
+        if run:
+            shutil.chown(d, user)
     port = _free_port()
-    subprocess.run(run + [str(PG_BIN / "pg_ctl"), "-D", str(data), "-w", "-l", str(tmp_path / "pg.log"),
-                          "-o", f"-k {sock} -c listen_addresses='' -p {port}", "start"],
-                   check=True, capture_output=True)
     try:
-        subprocess.run(run + [str(PG_BIN / "createdb") if (PG_BIN / "createdb").exists() else "createdb",
-                              "-h", str(sock), "-p", str(port), "-U", "grader", "lecture5"],
+        subprocess.run(run + [str(PG_BIN / "initdb"), "-D", str(data), "-A", "trust", "-U", "grader"],
                        check=True, capture_output=True)
+        subprocess.run(run + [str(PG_BIN / "pg_ctl"), "-D", str(data), "-w", "-l", str(sock / "log"),
+                              "-o", f"-k {sock} -c listen_addresses='' -p {port}", "start"],
+                       check=True, capture_output=True)
+        subprocess.run(run + [str(PG_BIN / "createdb"), "-h", str(sock), "-p", str(port), "-U", "grader",
+                              "lecture5"], check=True, capture_output=True)
         yield f"postgresql://grader@/lecture5?host={sock}&port={port}"
     finally:
         subprocess.run(run + [str(PG_BIN / "pg_ctl"), "-D", str(data), "-m", "immediate", "stop"],
                        capture_output=True)
-    del pwd
+        shutil.rmtree(base, ignore_errors=True)
 
 
 def _has_user(name):
@@ -512,7 +517,9 @@ def test_two_shards_at_once_into_one_postgresql_gradebook(postgres, tmp_path):
     # nbgrader's own gradebook in PostgreSQL holds every graded student of both shards
     from nbgrader.api import Gradebook
 
-    with Gradebook(postgres, "lecture5") as gb:
+    from lecture5.grading.cli import normalize_db_url
+
+    with Gradebook(normalize_db_url(postgres), "lecture5") as gb:
         students = {s.id for s in gb.students}
         assert students == set(shards)
         assert gb.find_submission("lecture5", "good").score == 6

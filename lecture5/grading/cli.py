@@ -263,7 +263,21 @@ def _export_only(args, out: Path, chapters: list[str]) -> int:
     return 0
 
 
+def normalize_db_url(url: str | None) -> str | None:
+    """``postgresql://…`` with the driver that is installed (SQLAlchemy 2.1 defaults to psycopg 3)."""
+    if not url:
+        return url
+    import importlib.util
+
+    for prefix in ("postgresql://", "postgres://"):
+        if url.startswith(prefix) and importlib.util.find_spec("psycopg") is None \
+                and importlib.util.find_spec("psycopg2") is not None:
+            return "postgresql+psycopg2://" + url[len(prefix):]
+    return url
+
+
 def _main(args, out: Path, bin_dir: str) -> int:
+    args.db = normalize_db_url(args.db)
     course = (args.course or _default_course()).resolve()
     settings = {"timeout": args.timeout, "notebook_budget": args.notebook_budget,
                 "max_output_bytes": args.max_output, "sandbox": not args.no_sandbox,
@@ -424,6 +438,9 @@ def _grade_all(todo, args, out, course, tmpl, mhash, settings, store, dbstore, r
                 finish(payload)
     finally:
         bar.close()
+        # Tasks no worker took (an interrupted run) must not keep this process from exiting.
+        tasks.cancel_join_thread()
+        results.cancel_join_thread()
         for p in procs.values():
             if p.is_alive():
                 p.terminate()

@@ -25,7 +25,7 @@ from nbgrader import utils
 from nbgrader.preprocessors import NbGraderPreprocessor
 from traitlets import Integer, Unicode
 
-from .integrity import IntegrityExecute
+from .integrity import MARKER_PREFIX, IntegrityExecute
 
 __all__ = ["GradingExecute", "ScrubHiddenTests", "EVENTS", "cell_label", "hidden_lines",
            "leaked_lines", "ANSI"]
@@ -174,6 +174,8 @@ _PREFIX = re.compile(r"^\s*(?:-+>|->)?\s*\d*\s?")
 
 def _quotes_secret(line: str, secret: list[str]) -> bool:
     plain = ANSI.sub("", line)
+    if MARKER_PREFIX in plain or "HIDDEN TESTS" in plain:
+        return True  # the completion marker or a hidden-test delimiter, e.g. printed from In[...]
     core = _PREFIX.sub("", plain, count=1).strip()
     if not core:
         return False

@@ -241,7 +241,7 @@ def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
                 left.pop(name)
                 break
     for stem, name in plan.renamed.items():
-        plan.notes.append(f"{stem} was submitted as {name!r}; graded as {stem}.ipynb")
+        plan.notes.append(f"{stem} was submitted as {name!r}, graded as {stem}.ipynb")
     plan.missing = [s for s in wanted if s not in plan.use and s not in plan.unreadable]
     for name, (nb, reason) in sorted(left.items()):
         what = "not a notebook" if nb is None else "matches no released notebook"

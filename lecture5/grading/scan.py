@@ -75,7 +75,7 @@ def test_cell_changes(submitted: dict, released: dict) -> list[str]:
         grade_id = meta.get("grade_id")
         kind = "test cell" if meta.get("grade") else "locked cell"
         if grade_id not in subs:
-            changes.append(f"{kind} {grade_id} was deleted; restored from the master")
+            changes.append(f"{kind} {grade_id} was deleted (restored from the master)")
         elif _source(subs[grade_id]).strip() != _source(cell).strip():
-            changes.append(f"{kind} {grade_id} was edited; restored from the master")
+            changes.append(f"{kind} {grade_id} was edited (restored from the master)")
     return changes

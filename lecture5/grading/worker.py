@@ -317,10 +317,10 @@ def _failure_reason(stem: str, events: list[dict], log: str) -> str:
     for e in reversed(events):
         if e["kind"] == "died":
             how = _exit_words(e.get("exit"))
-            return f"kernel died in {stem} cell {e['cell']}{how}; {stem} could not be graded"
+            return f"kernel died in {stem} cell {e['cell']}{how}, so {stem} could not be graded"
         if e["kind"] == "unresponsive":
             return (f"timeout in {stem} cell {e['cell']} and the kernel did not respond to the "
-                    f"interrupt; {stem} could not be graded")
+                    f"interrupt, so {stem} could not be graded")
     lines = [ln for ln in log.splitlines() if "[ERROR]" in ln and "Traceback" not in ln]
     detail = lines[-1].replace("[ERROR] ", "")[:200] if lines else "see the log"
     return f"nbgrader could not grade {stem} ({detail})"
@@ -339,7 +339,7 @@ def _exit_words(code) -> str:
 def _event_problems(stem: str, events: list[dict]) -> list[str]:
     words = {"timeout": "timeout in {stem} cell {cell}",
              "output": "huge output in {stem} cell {cell} (truncated)",
-             "budget": "{stem} used up its time budget at cell {cell}; later cells were not run"}
+             "budget": "{stem} used up its time budget at cell {cell}, later cells were not run"}
     out = []
     for e in events:
         if e["kind"] in words:
