@@ -108,7 +108,7 @@ def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool 
                        "and under-steers against the shoulder.")
 
     epsilon_slider = widgets.FloatSlider(value=epsilon, min=0.0, max=0.3, step=0.01, readout_format=".2f",
-                                         description="per-step error ε", continuous_update=False,
+                                         description="per-step error ε", continuous_update=True,
                                          style={"description_width": "initial"})
     seed_box = widgets.IntText(value=seed, description="seed", layout=widgets.Layout(width="150px"))
     run_button = widgets.Button(description="Run", icon="play", button_style="primary",
