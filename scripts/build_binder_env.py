@@ -163,10 +163,24 @@ def env_key() -> str:
 
 
 def sync_repo_copy(dest: Path) -> None:
-    """Make ``dest`` a fresh copy of the working tree (minus environments and outputs)."""
-    if dest.exists():
-        shutil.rmtree(dest)
-    shutil.copytree(ROOT, dest, ignore=_IGNORE, symlinks=True)
+    """Make ``dest`` a copy of the working tree (minus environments and outputs).
+
+    An existing copy is updated in place (files overwritten, vanished ones
+    removed) rather than deleted first, so that a server still running from
+    it in another session keeps its ``lecture5`` importable.
+    """
+    if not dest.exists():
+        shutil.copytree(ROOT, dest, ignore=_IGNORE, symlinks=True)
+        return
+    shutil.copytree(ROOT, dest, ignore=_IGNORE, symlinks=True, dirs_exist_ok=True)
+    for path in sorted(dest.rglob("*"), reverse=True):  # children before their folders
+        rel = path.relative_to(dest)
+        if "__pycache__" in rel.parts or (ROOT / rel).exists() or (ROOT / rel).is_symlink():
+            continue
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path, ignore_errors=True)
+        else:
+            path.unlink(missing_ok=True)
 
 
 def _run(cmd, log, **kw):
@@ -198,11 +212,16 @@ def build(dest: Path, log) -> None:
     # run from the repository root. We keep pip's download cache, which changes nothing that is installed.
     _run([venv / "bin" / "pip", "install", "--disable-pip-version-check", "--progress-bar", "off",
           "-r", "binder/requirements.txt"], log, cwd=repo, env=env)
+    run_post_build(dest, log)
+
+
+def run_post_build(dest: Path, log) -> None:
+    """repo2docker: `RUN chmod +x binder/postBuild` then `RUN ./binder/postBuild`, from the repository root."""
+    repo = dest / "repo"
     post_build = repo / "binder" / "postBuild"
     if post_build.exists():
-        # repo2docker: `RUN chmod +x binder/postBuild` then `RUN ./binder/postBuild`, from the repository root.
         post_build.chmod(post_build.stat().st_mode | 0o111)
-        _run(["./binder/postBuild"], log, cwd=repo, env=env)
+        _run(["./binder/postBuild"], log, cwd=repo, env=env_vars(dest / "venv"))
 
 
 def ensure_env(verbose: bool = False) -> Path:
@@ -240,8 +259,10 @@ def ensure_env(verbose: bool = False) -> Path:
             for old in root.iterdir():  # environments of older binder/ or pins
                 if old.is_dir() and old != dest:
                     shutil.rmtree(old, ignore_errors=True)
-        else:
+        else:  # a fresh copy of the working tree, as postBuild leaves it (it is idempotent)
             sync_repo_copy(dest / "repo")
+            with open(dest / "refresh.log", "w") as log:
+                run_post_build(dest, log)
     return dest
 
 

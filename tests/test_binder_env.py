@@ -175,6 +175,13 @@ def test_env_has_the_jupyterlab_overrides(env):
     assert notification == {"checkForUpdates": False, "fetchNews": "false"}
 
 
+def test_binder_copy_holds_no_solutions(env):
+    """On Binder the file browser shows the repository: the masters must not be in it."""
+    assert (ROOT / "autograder" / "source").exists()
+    assert not (env / "repo" / "autograder" / "source").exists(), "binder/postBuild left the masters in place"
+    assert (env / "repo" / "notebooks").is_dir() and (env / "repo" / "lecture5").is_dir()
+
+
 def test_start_script_caps_threads(env):
     probe = _run(env, env / "repo" / "binder" / "start", env / "venv" / "bin" / "python", "-c",
                  "import os; print(os.environ['OMP_NUM_THREADS'], os.environ['OPENBLAS_NUM_THREADS'])")

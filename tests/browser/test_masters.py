@@ -60,7 +60,7 @@ class Exerciser:
         self.nb, self.cell, self.shots, self.name = nb, cell, shots, name
         self.area = nb.output_area(cell)
         self.problems: list[str] = []
-        self.actions = 0
+        self.log: list[str] = []  # "what: seconds until the change (or 'no change')"
 
     def _errors(self) -> list[str]:
         return self.nb.cells().nth(self.cell).evaluate(
@@ -76,15 +76,17 @@ class Exerciser:
         """
         errors_before = len(self._errors())
         before = self.nb.snapshot(self.cell)
+        t0 = time.perf_counter()
         act()
-        self.actions += 1
         if moved is not None:
             deadline = time.monotonic() + 1.5
             while not moved() and time.monotonic() < deadline:
                 self.nb.page.wait_for_timeout(50)
             if not moved():
+                self.log.append(f"{what}: control did not move")
                 return False
         changed = self.nb.wait_changed(self.cell, before)
+        self.log.append(f"{what}: {time.perf_counter() - t0:.2f} s" + ("" if changed else " (no change)"))
         errors = self._errors()[errors_before:]
         if errors:
             self.problems.append(f"{what}: an error appeared in the widget's output:\n{errors[0]}")
@@ -277,7 +279,9 @@ def test_master_runs_and_every_control_works(name, open_notebook, artifacts):
         old.unlink()
     nb = open_notebook(f"masters/{name}")
     console_before = len(nb.console)
+    t0 = time.perf_counter()
     nb.run_all()
+    print(f"{name}: opened; Run All Cells took {time.perf_counter() - t0:.1f} s")
     nb.page.screenshot(path=str(shots / "notebook-after-run-all.png"), full_page=False)
 
     errors = nb.error_outputs()
@@ -299,6 +303,7 @@ def test_master_runs_and_every_control_works(name, open_notebook, artifacts):
         ex.buttons()
         ex.others()
         problems += [f"cell {cell}: {p}" for p in ex.problems]
+        print(f"{name} cell {cell}: " + "; ".join(ex.log))
     errors = nb.error_outputs()
     assert not errors, f"{name}: error output after using the widgets:\n" + "\n---\n".join(errors)
     assert not problems, f"{name}:\n" + "\n".join(problems)

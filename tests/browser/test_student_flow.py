@@ -97,16 +97,20 @@ def _shot(nb, index: int, path: Path) -> None:
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
-def test_student_sees_hint_then_pass(name, open_notebook, artifacts):
+def test_student_sees_hint_then_pass(name, open_notebook, artifacts, lab_root):
     stem = Path(name).stem
     wrong_file = WRONG_DIR / f"{stem}.py"
-    assert (MASTERS / name).exists(), f"notebooks/{name} has no master in {MASTERS.relative_to(ROOT)}"
+    # the copies the server serves (the repo's files may be regenerated while the session runs)
+    student, master = lab_root / "notebooks" / name, lab_root / "masters" / name
+    assert master.exists(), f"notebooks/{name} has no master in {MASTERS.relative_to(ROOT)}"
     assert wrong_file.exists(), f"{name}: no wrong answers in {wrong_file.relative_to(ROOT)}"
     wrong = runpy.run_path(str(wrong_file))["WRONG"]
-    right = right_answers(MASTERS / name)
-    found = exercises(STUDENT / name)
+    right = right_answers(master)
+    found = exercises(student)
     assert found, f"{name}: no exercise (answer cell followed by a check cell) found"
-    targets = [ex for ex in _chosen(found) if wrong_variants(wrong, ex[1])]
+    missing = [gid for _, gid, _ in found if gid not in right]
+    assert not missing, f"{name}: answer cells {missing} have no solution in the master"
+    targets = _chosen([ex for ex in found if wrong_variants(wrong, ex[1])])
     assert targets, f"{name}: none of the chosen exercises has a single-cell wrong answer in {wrong_file.name}"
     shots = artifacts / f"student-{stem}"
     shots.mkdir(parents=True, exist_ok=True)
