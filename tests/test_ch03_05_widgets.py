@@ -190,3 +190,34 @@ def test_widgets_are_skipped_while_autograding(monkeypatch):
     monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
     assert l5.widgets.show(backup_stepper_widget) is None
     assert l5.widgets.show(value_heatmap_widget) is None
+
+
+def test_policy_menu_of_the_heatmap_switches_to_the_stochastic_policy():
+    box = value_heatmap_widget(gamma=0.9)
+    assert list(box.policy_menu.options) == ["always toward the dock", "right 80% / left 20%"]
+    deterministic = _strip(box)
+    box.policy_menu.value = "right 80% / left 20%"
+    mdp = l5.hallway(6)
+    lean = value_sims.lean_toward_dock(mdp, 0.8)
+    np.testing.assert_allclose(_strip(box), l5.evaluate_exact(mdp, lean, 0.9))
+    assert np.all(_strip(box)[:5] < deterministic[:5])  # stepping back costs value
+    box.gamma_slider.value = 0.5  # the slider now moves the stochastic policy's values
+    np.testing.assert_allclose(_strip(box), l5.evaluate_exact(mdp, lean, 0.5))
+    np.testing.assert_array_equal(box.policy, lean)
+    assert not box.output.outputs
+
+
+def test_policy_menu_of_the_stepper_starts_over_with_new_fixed_point_ticks():
+    box = backup_stepper_widget(n_tiles=10, gamma=0.9)
+    for _ in range(4):
+        box.backup_button.click()
+    box.policy_menu.value = "right 80% / left 20%"
+    mdp = l5.hallway(10)
+    lean = value_sims.lean_toward_dock(mdp, 0.8)
+    assert np.all(_bar_heights(box) == 0.0) and box.stepper.sweeps == 0
+    assert box.artists["counter"].get_text() == "sweep 0"
+    np.testing.assert_allclose(box.artists["targets"].get_ydata(), l5.evaluate_exact(mdp, lean, 0.9))
+    box.backup_button.click()
+    box.backup_button.click()
+    np.testing.assert_allclose(_bar_heights(box), l5.evaluation_sweeps(mdp, lean, 0.9, n_sweeps=2)[2])
+    assert not box.output.outputs

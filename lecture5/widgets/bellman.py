@@ -7,7 +7,7 @@ import ipywidgets as widgets
 from ..mdp import hallway, toward_dock
 from ..plotting import style
 from ..plotting.bellman import draw_backup_bars, update_backup_bars
-from ..value_sims import BackupStepper
+from ..value_sims import BackupStepper, lean_toward_dock
 from ._common import figure_image
 from ._blit import blit_refresh
 
@@ -20,18 +20,25 @@ def backup_stepper_widget(n_tiles: int = 10, gamma: float = 0.9, policy=None):
     Each click on Backup applies one synchronous sweep V ← r_π + γ P_π V
     (:class:`lecture5.value_sims.BackupStepper`) and updates the bar heights,
     labels, colours and the sweep counter in place. Under "always toward the
-    dock" the dock's reward reaches one more tile per sweep.
+    dock" the dock's reward reaches one more tile per sweep. A policy menu
+    switches to the stochastic "right 80% / left 20%" (and starts over from
+    zeros); pass ``policy`` to offer only that one.
 
     Returns
     -------
     ipywidgets.VBox
-        With attributes ``backup_button``, ``reset_button``, ``status``
-        (a Label repeating the sweep counter), ``image``, ``figure``,
-        ``artists``, ``stepper`` and ``output``.
+        With attributes ``backup_button``, ``reset_button``, ``policy_menu``,
+        ``status`` (a Label repeating the sweep counter), ``image``,
+        ``figure``, ``artists``, ``stepper`` (the current
+        :class:`~lecture5.value_sims.BackupStepper`) and ``output``.
     """
     mdp = hallway(n_tiles=n_tiles)
-    policy = toward_dock(mdp) if policy is None else policy
-    stepper = BackupStepper(mdp, policy, gamma)
+    if policy is None:
+        policies = {"always toward the dock": toward_dock(mdp),
+                    "right 80% / left 20%": lean_toward_dock(mdp, 0.8)}
+    else:
+        policies = {"the given policy": policy}
+    stepper = BackupStepper(mdp, next(iter(policies.values())), gamma)
     fig, ax = style.new_figure(7.5, 3.4)
     artists = draw_backup_bars(ax, stepper.V, mdp.state_names, stepper.exact)
     style.caption(fig, "Each sweep the dock's +1 reaches one more tile to the left; "
@@ -47,29 +54,39 @@ def backup_stepper_widget(n_tiles: int = 10, gamma: float = 0.9, policy=None):
                                     "V(s) ← r + γ·V(next tile)")
     reset = widgets.Button(description="Reset", icon="undo", tooltip="Set every value back to 0",
                            layout=widgets.Layout(width="auto"))
+    menu = widgets.Dropdown(options=list(policies), description="policy π",
+                            style={"description_width": "initial"}, layout=widgets.Layout(width="280px"))
     status = widgets.Label()
     output = widgets.Output()
 
     def redraw():
-        update_backup_bars(artists, stepper.V, stepper.sweeps, stepper.change)
-        status.value = (f"sweep {stepper.sweeps} · largest distance to the fixed point "
-                        f"{stepper.max_error:.3g}")
+        st = box.stepper
+        update_backup_bars(artists, st.V, st.sweeps, st.change)
+        status.value = f"sweep {st.sweeps} · largest distance to the fixed point {st.max_error:.3g}"
         image.refresh()
 
     def on_backup(_):
         with output:
-            stepper.step()
+            box.stepper.step()
             redraw()
 
     def on_reset(_):
         with output:
-            stepper.reset()
+            box.stepper.reset()
+            redraw()
+
+    def on_policy(change):
+        with output:
+            box.stepper = BackupStepper(mdp, policies[change["new"]], gamma)
+            artists["exact"] = box.stepper.exact
+            artists["targets"].set_ydata(box.stepper.exact)
             redraw()
 
     backup.on_click(on_backup)
     reset.on_click(on_reset)
+    menu.observe(on_policy, names="value")
     status.value = f"sweep 0 · largest distance to the fixed point {stepper.max_error:.3g}"
-    box = widgets.VBox([widgets.HBox([backup, reset, status]), image, output])
-    box.backup_button, box.reset_button, box.status = backup, reset, status
+    box = widgets.VBox([widgets.HBox([backup, reset, menu, status]), image, output])
+    box.backup_button, box.reset_button, box.policy_menu, box.status = backup, reset, menu, status
     box.image, box.figure, box.artists, box.stepper, box.output = image, fig, artists, stepper, output
     return box

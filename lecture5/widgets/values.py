@@ -6,6 +6,7 @@ import ipywidgets as widgets
 
 from ..evaluation import evaluate_exact, q_values
 from ..mdp import hallway, toward_dock
+from ..value_sims import lean_toward_dock
 from ..plotting import style
 from ..plotting.values import draw_q_grid, draw_value_tiles, update_q_grid, update_value_tiles
 from ._common import figure_image
@@ -15,21 +16,29 @@ __all__ = ["value_heatmap_widget"]
 
 
 def value_heatmap_widget(n_tiles: int = 6, gamma: float = 0.9, policy=None):
-    """A γ slider over a heat strip of V^π(s) and a grid of Q^π(s, a) for the hallway.
+    """A γ slider and a policy menu over a heat strip of V^π(s) and a grid of Q^π(s, a) for the hallway.
 
-    The figure is drawn once; moving the slider re-solves V^π exactly
+    The figure is drawn once; each change re-solves V^π exactly
     (:func:`lecture5.evaluate_exact`), derives Q^π (:func:`lecture5.q_values`)
-    and updates the image data and the printed numbers in place.
+    and updates the image data and the printed numbers in place. The menu
+    offers "always toward the dock" (the default) and the stochastic
+    "right 80% / left 20%"; pass ``policy`` to show only that one.
 
     Returns
     -------
     ipywidgets.VBox
-        With attributes ``gamma_slider``, ``image`` (``image.refresh()``
-        re-renders), ``figure``, ``artists`` (``{"V": ..., "Q": ...}``),
-        ``mdp``, ``policy`` and ``output`` (errors raised in the callback).
+        With attributes ``gamma_slider``, ``policy_menu``, ``image``
+        (``image.refresh()`` re-renders), ``figure``, ``artists``
+        (``{"V": ..., "Q": ...}``), ``mdp``, ``policy`` (the one shown) and
+        ``output`` (errors raised in the callbacks).
     """
     mdp = hallway(n_tiles=n_tiles)
-    policy = toward_dock(mdp) if policy is None else policy
+    if policy is None:
+        policies = {"always toward the dock": toward_dock(mdp),
+                    "right 80% / left 20%": lean_toward_dock(mdp, 0.8)}
+    else:
+        policies = {"the given policy": policy}
+    policy = next(iter(policies.values()))
     fig, (ax_v, ax_q) = style.new_figure(7.5, 4.4, nrows=2, height_ratios=(1, 2.2))
     V = evaluate_exact(mdp, policy, gamma)
     artists = {"V": draw_value_tiles(ax_v, V, mdp.state_names),
@@ -47,18 +56,22 @@ def value_heatmap_widget(n_tiles: int = 6, gamma: float = 0.9, policy=None):
                                  readout=True, readout_format=".2f", continuous_update=True,
                                  style={"description_width": "initial"},
                                  layout=widgets.Layout(width="420px"))
+    menu = widgets.Dropdown(options=list(policies), description="policy π",
+                            style={"description_width": "initial"}, layout=widgets.Layout(width="300px"))
     output = widgets.Output()
 
-    def on_gamma(change):
+    def redraw():
         with output:
-            g = float(change["new"])
-            V_new = evaluate_exact(mdp, policy, g)
+            g = float(slider.value)
+            box.policy = policies[menu.value]
+            V_new = evaluate_exact(mdp, box.policy, g)
             update_value_tiles(artists["V"], V_new)
             update_q_grid(artists["Q"], q_values(mdp, V_new, g))
             image.refresh()
 
-    slider.observe(on_gamma, names="value")
-    box = widgets.VBox([slider, image, output])
-    box.gamma_slider, box.image, box.figure, box.artists = slider, image, fig, artists
+    slider.observe(lambda change: redraw(), names="value")
+    menu.observe(lambda change: redraw(), names="value")
+    box = widgets.VBox([widgets.HBox([slider, menu]), image, output])
+    box.gamma_slider, box.policy_menu, box.image, box.figure, box.artists = slider, menu, image, fig, artists
     box.mdp, box.policy, box.output = mdp, policy, output
     return box
