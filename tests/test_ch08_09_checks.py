@@ -305,3 +305,13 @@ def test_hidden_tests_catch_each_wrong_answer(stem, label):
 def test_hidden_tests_pass_other_correct_implementations():
     for kind in ("geometric", "loops"):
         assert _run("08_cliff_cost", {"ex-mc-cliff": _GOOD[kind]}) == set(), kind
+
+
+def test_model_ratio_is_revealed_only_after_the_exercise(capsys):
+    model = l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50)
+    for not_yet in (None, 16.0, "8.1", 4):
+        ch08.reveal_model_ratio(not_yet)
+        out = capsys.readouterr().out
+        assert "once Exercise 8.3 is right" in out and f"{model:.1f}" not in out
+    ch08.reveal_model_ratio(model)
+    assert f"{model:.2f}x" in capsys.readouterr().out

@@ -17,7 +17,7 @@ from ..cliff import expected_cliff_cost
 from ..cliff_sims import cliff_cost_std
 from . import CheckFailed, answer_hash, check_choice, fail, passed, require
 
-__all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "check_question", "Z_TOL"]
+__all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "reveal_model_ratio", "check_question", "Z_TOL"]
 
 #: How many standard errors a Monte Carlo mean may be away from the closed form.
 Z_TOL = 4.5
@@ -234,19 +234,38 @@ def check_ratio(ratio) -> None:
                                     "1 decimal."))
 
 
+def reveal_model_ratio(ratio) -> None:
+    """Print the model's growth from H = 50 to 200 (computed by the library) once Exercise 8.3 is right.
+
+    Before that it prints a reminder instead, so the answer of Exercise 8.3 is
+    never shown to a student who has not found it. Never raises.
+    """
+    try:
+        from . import _as_number
+
+        ok = ratio is not None and answer_hash(_as_number(ratio, "ratio"), 1) in _RATIO_OK
+    except CheckFailed:
+        ok = False
+    if not ok:
+        print("  the model's own ratio appears here once Exercise 8.3 is right.")
+        return
+    model = expected_cliff_cost(0.02, 200) / expected_cliff_cost(0.02, 50)
+    print(f"  the model's cost grows {model:.2f}x (closed form; your Exercise 8.3 gave {float(ratio):.2f})")
+
+
 _QUESTION = "80e24f9eebe3cd90"
 _QUESTION_HINTS = {
     "a": "4× is what you get by counting mistakes only (ε·H). In this model a slip leaves the policy lost, "
          "and every later step costs too, so the cost grows faster than H.",
     "b": "16× is the ratio of the bound ε·H². The bound describes the growth while εH ≪ 1; at ε = 0.02 the "
-         "horizon 200 has εH = 4, and the measured ratio above is not 16.",
+         "horizon 200 has εH = 4, and the model measures far less than 16× there.",
     "d": "Lost steps are not free: each step spent off the expert's states costs 1, and a longer episode has "
          "more of them.",
 }
 _QUESTION_EXPLANATION = (
     "Both numbers matter. The ε·H² bound (Ross & Bagnell 2010) predicts 16×, and it is the right picture "
-    "while εH ≪ 1: a slip then leaves most of the episode to be lost. The model measures much less (the "
-    "ratio printed above), because the cost can never exceed H: at εH = 4 almost every episode is lost "
+    "while εH ≪ 1: a slip then leaves most of the episode to be lost. The model measures much less (your "
+    "Exercise 8.3), because the cost can never exceed H: at εH = 4 almost every episode is lost "
     "early, and each extra step adds about 1 — the curve has bent back to linear growth.")
 
 
