@@ -89,7 +89,7 @@ def check_sample_trajectory(sample_trajectory) -> None:
     if run(toward_dock(mdp), 5, 4) != [5]:
         fail(label, "starting on the dock, the trajectory is just [5]: nothing happens after a terminal state.")
     p08 = right_left_policy(mdp)
-    if run(p08, 3, 6, seed=1) != run(p08, 3, 6, seed=1):
+    if any(run(p08, 0, 12, seed=k) != run(p08, 0, 12, seed=k) for k in range(10)):
         fail(label, "two calls with the same seed gave different trajectories: draw every random "
                     "number from the rng argument, never from np.random directly.")
     if len({tuple(run(p08, 3, 6, seed=s)) for s in range(20)}) == 1:
