@@ -40,13 +40,14 @@ def _blit_refresh(image, fig, dynamic, dpi: int = 90):
     """Make ``image.refresh()`` redraw only the ``dynamic`` artists over a cached background.
 
     The static road (band, edges, legend, labels) is rendered once; each refresh
-    restores it, draws the paths, dots and title, and encodes the PNG with fast
-    zlib settings. Call ``image.refresh_all()`` after changing a static artist.
+    restores it, draws the paths, dots and title, and encodes the PNG with the
+    unfiltered encoder of :mod:`lecture5.widgets._blit`. Call
+    ``image.refresh_all()`` after changing a static artist.
     """
-    import io
-
+    import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image
+
+    from ._blit import encode_png
 
     fig.set_dpi(dpi)
     canvas = FigureCanvasAgg(fig)
@@ -67,11 +68,7 @@ def _blit_refresh(image, fig, dynamic, dpi: int = 90):
         canvas.restore_region(cache["background"])
         for artist in dynamic:
             fig.draw_artist(artist)
-        width, height = canvas.get_width_height(physical=True)
-        frame = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
-        buf = io.BytesIO()
-        frame.save(buf, format="png", compress_level=1)
-        image.value = buf.getvalue()
+        image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
 
     image.refresh, image.refresh_all = refresh, refresh_all
     refresh_all()
