@@ -50,8 +50,10 @@ def median_ms(fn, repeat: int = 15) -> Timing:
 
 def main() -> None:
     t0 = time.perf_counter()
+    cliff_walk_widget(epsilon=0.05, seed=2)   # the first one also imports pyplot and builds font caches
+    first = 1000.0 * (time.perf_counter() - t0)
+    build = median_ms(lambda i: cliff_walk_widget(epsilon=0.05, seed=2, show_recovery=True), repeat=3)
     box = cliff_walk_widget(epsilon=0.05, seed=2, show_recovery=True)
-    build = 1000.0 * (time.perf_counter() - t0)
 
     def slide(i):
         box.step_slider.value = (37 * i + 11) % 201
@@ -76,7 +78,7 @@ def main() -> None:
     compare = median_ms(lambda i: cliffwalk.compare_recovery(world, epsilons=(0.01, 0.02, 0.05, 0.1, 0.2),
                                                              n_episodes=300), repeat=3)
 
-    print(f"cliff walk widget build: {build:.0f} ms wall")
+    print(f"cliff walk widget build: first {first:.0f} ms wall (with imports), then median {build}")
     print(f"cliff walk step-slider redraw (blitted), median: {redraw} (target < 50 ms)")
     print(f"cliff walk full savefig of the same figure, median: {full} "
           f"(blitting is {full.cpu / redraw.cpu:.1f}x less CPU)")
