@@ -15,17 +15,17 @@ def grading_mode() -> bool:
 def show(builder, *args, **kwargs):
     """Build a widget with ``builder(*args, **kwargs)`` and display it, unless autograding.
 
-    Under nbgrader the heavy work is skipped entirely and ``None`` is returned,
-    so no graded value can ever depend on a widget.
+    Returns ``None`` (so that, as the last line of a cell, the widget is not
+    shown twice). Under nbgrader the heavy work is skipped entirely, so no
+    graded value can ever depend on a widget. Tests call the builders directly.
     """
     if grading_mode():
         print("(interactive simulation skipped while autograding)")
         return None
     from IPython.display import display
 
-    widget = builder(*args, **kwargs)
-    display(widget)
-    return widget
+    display(builder(*args, **kwargs))
+    return None
 
 
 def figure_image(fig, dpi: int = 90):
@@ -36,16 +36,19 @@ def figure_image(fig, dpi: int = 90):
     rebuilt, only re-rendered by Agg into the same widget. The figure is kept
     as ``image.figure`` so that tests can read its artists.
     """
-    import io
-
     import ipywidgets as widgets
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from ._blit import encode_png
 
     image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%", height="auto"))
+    fig.set_dpi(dpi)
+    canvas = FigureCanvasAgg(fig)
 
     def refresh():
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=dpi)
-        image.value = buf.getvalue()
+        canvas.draw()
+        image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
 
     image.figure = fig
     image.refresh = refresh
