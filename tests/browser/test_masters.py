@@ -10,7 +10,7 @@ a student would:
   handle) and by typing a value into its readout;
 * every button is clicked (one that changes nothing the first time, such as
   Reset, is clicked again after the others have changed the state);
-* every dropdown, toggle button and checkbox is switched;
+* every dropdown, toggle button, checkbox and number box is switched or retyped;
 
 and each time the figure (an ``<img>`` whose ``src`` changes) or the text of
 the outputs must change, with no new error. Sliders and buttons must carry a
@@ -48,6 +48,15 @@ def _label_of_button(button) -> str:
     return button.evaluate("b => (b.textContent || b.getAttribute('aria-label') || b.title || '').trim()")
 
 
+def _label_of_control(box) -> str:
+    """The description of a dropdown, checkbox or text box (its label element, or an aria-label)."""
+    return box.evaluate("""b => {
+        const texts = Array.from(b.querySelectorAll('.widget-label, .widget-label-basic, label'))
+          .map(l => l.textContent.replace(/[\u200b\s]+/g, ' ').trim()).filter(Boolean);
+        const i = b.querySelector('input, select');
+        return (texts.sort((x, y) => y.length - x.length)[0] || (i && i.getAttribute('aria-label')) || '').trim(); }""")
+
+
 def _truncated(element) -> bool:
     """The text of ``element`` does not fit in it (shown with an ellipsis, or clipped)."""
     return element.evaluate("e => e.scrollWidth > e.clientWidth + 1")
@@ -68,7 +77,7 @@ class Exerciser:
                  o.matches('[data-mime-type="application/vnd.jupyter.stderr"]') || /Traceback/.test(o.textContent))
                .map(o => o.textContent.trim().slice(0, 1500))""")
 
-    def expect_change(self, what: str, act, moved=None) -> bool:
+    def expect_change(self, what: str, act, moved=None, timeout_ms: int = 6_000) -> bool:
         """Do ``act`` and wait for the figure or the output to change; record new errors.
 
         ``moved``, if given, tells whether the control itself reacted; when it
@@ -85,7 +94,7 @@ class Exerciser:
             if not moved():
                 self.log.append(f"{what}: control did not move")
                 return False
-        changed = self.nb.wait_changed(self.cell, before)
+        changed = self.nb.wait_changed(self.cell, before, timeout_ms=timeout_ms)
         self.log.append(f"{what}: {time.perf_counter() - t0:.2f} s" + ("" if changed else " (no change)"))
         errors = self._errors()[errors_before:]
         if errors:
@@ -222,6 +231,8 @@ class Exerciser:
         selects = self.area.locator(".widget-dropdown select")
         for i in range(selects.count()):
             select = selects.nth(i)
+            if not _label_of_control(self.area.locator(".widget-dropdown").nth(i)):
+                self.problems.append(f"dropdown #{i} has no label (description)")
             options = select.locator("option")
             if options.count() < 2:
                 continue
@@ -230,10 +241,33 @@ class Exerciser:
                          if v != current)
             if not self.expect_change(f"dropdown → {other}", lambda: select.select_option(other)):
                 self.problems.append(f"dropdown: choosing {other!r} changed neither the figure nor the output")
-        boxes = self.area.locator(".widget-checkbox input[type=checkbox]")
+        boxes = self.area.locator(".widget-checkbox")
         for i in range(boxes.count()):
-            if not self.expect_change(f"checkbox #{i}", boxes.nth(i).click):
-                self.problems.append(f"checkbox #{i} changed neither the figure nor the output")
+            label = _label_of_control(boxes.nth(i)) or f"checkbox #{i}"
+            if label.startswith("checkbox #"):
+                self.problems.append(f"{label} has no label")
+            if not self.expect_change(f"checkbox '{label}'", boxes.nth(i).locator("input").first.click):
+                self.problems.append(f"checkbox '{label}' changed neither the figure nor the output")
+        numbers = self.area.locator(".widget-text:has(input[type=number])")
+        for i in range(numbers.count()):
+            box = numbers.nth(i)
+            label = _label_of_control(box) or f"number box #{i}"
+            if label.startswith("number box #"):
+                self.problems.append(f"{label} has no label")
+            field = box.locator("input").first
+            if field.is_disabled():
+                continue
+            try:
+                typed = str(int(float(field.input_value())) + 1)
+            except ValueError:
+                continue
+
+            def act(field=field, typed=typed):
+                field.fill(typed)
+                field.press("Enter")
+
+            # a number box may only feed a button (a seed for Run): no change is fine, an error is not
+            self.expect_change(f"number box '{label}' (typed {typed})", act, timeout_ms=1_500)
 
     def figures(self) -> None:
         for info in self.area.evaluate("""a => Array.from(a.querySelectorAll('img')).map(i => ({

@@ -19,6 +19,7 @@ import json
 import os
 import re
 import runpy
+import time
 from pathlib import Path
 
 import pytest
@@ -117,7 +118,9 @@ def test_student_sees_hint_then_pass(name, open_notebook, artifacts, lab_root):
     for old in shots.glob("*.png"):
         old.unlink()
 
+    t_start = time.perf_counter()
     nb = open_notebook(f"notebooks/{name}")
+    timings = [f"open {time.perf_counter() - t_start:.1f} s"]
     filled: set[int] = set()
     report = []
     for answer, grade_id, check in targets:
@@ -131,8 +134,10 @@ def test_student_sees_hint_then_pass(name, open_notebook, artifacts, lab_root):
         for label, source in wrong_variants(wrong, grade_id)[:3]:
             nb.set_cell_source(answer, source)
             nb.cells().nth(check).locator(".cm-content").click()
+            t0 = time.perf_counter()
             nb.menu("Run", "Run All Above Selected Cell")
             nb.wait_idle()
+            timings.append(f"run above {grade_id} {time.perf_counter() - t0:.1f} s")
             above = [e for e in nb.error_outputs_in(range(0, answer))]
             assert not above, f"{name}: a cell above {grade_id} failed with the right answers typed in:\n{above[0]}"
             nb.run_cell(check)
@@ -160,4 +165,4 @@ def test_student_sees_hint_then_pass(name, open_notebook, artifacts, lab_root):
         _shot(nb, check, shots / f"{grade_id}-2-right.png")
         report.append(f"{grade_id}: hint after [{label}], then pass"
                       + (f" (the self-check let {passed_wrongly} through)" if passed_wrongly else ""))
-    print(f"{name}: " + "; ".join(report))
+    print(f"{name}: " + "; ".join(report) + f" [{', '.join(timings)}, total {time.perf_counter() - t_start:.1f} s]")
