@@ -224,6 +224,9 @@ def run_post_build(dest: Path, log) -> None:
         _run(["./binder/postBuild"], log, cwd=repo, env=env_vars(dest / "venv"))
 
 
+_ENSURED: dict[str, Path] = {}
+
+
 def ensure_env(verbose: bool = False) -> Path:
     """Path of a built Binder env for the current binder/ and pins; builds it if needed.
 
@@ -232,9 +235,11 @@ def ensure_env(verbose: bool = False) -> Path:
     the editable ``lecture5`` is the working tree's). Safe to call from
     parallel processes: a file lock serializes builds.
     """
+    key = env_key()
+    if key in _ENSURED:  # already built or refreshed by this process
+        return _ENSURED[key]
     root = cache_root()
     root.mkdir(parents=True, exist_ok=True)
-    key = env_key()
     dest = root / key
     stamp = dest / "complete.json"
     with open(root / ".lock", "w") as lock:
@@ -263,6 +268,7 @@ def ensure_env(verbose: bool = False) -> Path:
             sync_repo_copy(dest / "repo")
             with open(dest / "refresh.log", "w") as log:
                 run_post_build(dest, log)
+    _ENSURED[key] = dest
     return dest
 
 
