@@ -167,3 +167,8 @@ def test_recovery_comparison_plot_shows_the_library_numbers(world):
     art = draw_recovery_comparison(ax, cmp)
     np.testing.assert_allclose(art["recovery"].lines[0].get_ydata(), cmp.mean["recovery"])
     assert "ε" in ax.get_xlabel()
+
+
+def test_play_starts_at_the_end_like_the_step_slider(box):
+    """jslink copies play.value onto the step slider when the page renders: both must show the whole path."""
+    assert box.play.value == box.step_slider.value == box.step_slider.max

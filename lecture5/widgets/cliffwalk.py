@@ -114,7 +114,7 @@ def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool 
                                  tooltip="Add 1 to the seed and run a fresh episode")
     step_slider = widgets.IntSlider(value=horizon, min=0, max=horizon, description="step t",
                                     continuous_update=True)
-    play = widgets.Play(value=0, min=0, max=horizon, step=2, interval=40, description="play the episode")
+    play = widgets.Play(value=horizon, min=0, max=horizon, step=2, interval=40, description="play the episode")  # at the end, like step t; play restarts from 0
     widgets.jslink((play, "value"), (step_slider, "value"))
     recovery_box = widgets.Checkbox(value=show_recovery, description="clone trained with recoveries",
                                     indent=False)
