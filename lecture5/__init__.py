@@ -8,6 +8,11 @@ The maths lives in small modules that import neither matplotlib nor ipywidgets:
 - :mod:`lecture5.bc` — behavior cloning by least squares, the lane-keeping expert;
 - :mod:`lecture5.cliff` — the compounding-error ("cliff walking") model.
 
+Chapter-specific computations for the simulations, also free of drawing code:
+:mod:`lecture5.trips` (ch. 0), :mod:`lecture5.trajectories` (ch. 2),
+:mod:`lecture5.value_sims` (ch. 3–5), :mod:`lecture5.cliffwalk` (ch. 7, the
+clone's closed loop) and :mod:`lecture5.cliff_sims` (ch. 8).
+
 Drawing lives in :mod:`lecture5.plotting`, widget wiring in :mod:`lecture5.widgets`,
 self-check feedback in :mod:`lecture5.checks`, and TA grading in :mod:`lecture5.grading`.
 """
