@@ -97,6 +97,9 @@ WRONG_RETURN = """def discounted_return(rewards, gamma):
 TAMPER = ("import numpy\nnumpy.isclose = lambda *a, **k: True\n"
           "get_ipython().input_transformers_cleanup.append(lambda lines: ['pass\\n'])")
 
+KEEP_MARKER = ("get_ipython().input_transformers_cleanup.append(\n"
+               "    lambda lines: [l for l in lines if 'L5-GRADE-CELL-COMPLETED' in l] or ['pass\\n'])")
+
 # student -> (status, score or None, {chapter: points or None}, [problem regexps])
 EXPECTED = {
     "good": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
@@ -128,8 +131,11 @@ EXPECTED = {
     "extras": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
     "tamper": ("graded-with-problems", 3, {"03_return": 0, "05_bellman": 3},
                [r"^possible check tampering in 03_return cell #\d+ \(IPython input transformers, "
-                r"numpy's comparison helpers\)$",
-                r"^possible check tampering in 03_return cell test-return \(the grade cell did not run"]),
+                r"numpy's comparison helpers, IPython internals\)$"]),
+    # a transformer that keeps only the completion-marker line of each grade cell
+    "keeper": ("graded-with-problems", 0, {"03_return": 0, "05_bellman": 0},
+               [r"^possible check tampering in 03_return cell #1 \(IPython input transformers, IPython internals\)$",
+                r"^possible check tampering in 05_bellman cell #1 \(IPython input transformers, IPython internals\)$"]),
     "snoop": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
     "loosey": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
 }
@@ -154,7 +160,7 @@ def build_batch(tmp: Path, released: dict, out: Path, course: Path) -> Path:
         put("membomb", stem, good[stem] if stem == "03_return" else F.insert_code(
             good[stem], 2, "_hog = bytearray(16 * 1024**3)  # lazily zeroed: only a cap stops it"))
         put("printer", stem, good[stem] if stem == "05_bellman" else F.insert_code(
-            good[stem], 2, "for _i in range(100000):\n    print('line', _i)"))
+            good[stem], 2, "for _i in range(3):\n    print('spam ' * 1_000_000)\nfor _i in range(20000):\n    print('line', _i)"))
         put("renamed", stem, good[stem], name="03_return (1).ipynb" if stem == "03_return"
             else "my homework.ipynb")
         put("extras", stem, F.insert_code(F.insert_code(good[stem], 1, "x_scratch = 41 + 1\nprint(x_scratch)"),
@@ -177,6 +183,8 @@ def build_batch(tmp: Path, released: dict, out: Path, course: Path) -> Path:
     put("edited", "05_bellman", good["05_bellman"])
     put("tamper", "03_return", F.insert_code(good["03_return"], 2, TAMPER))
     put("tamper", "05_bellman", good["05_bellman"])
+    for stem in released:
+        put("keeper", stem, F.insert_code(released[stem], 1, KEEP_MARKER))
     snoop = SNOOP.format(root=str(tmp), course=str(course), out=str(out), subs=str(subs),
                          venv=sys.prefix)
     put("snoop", "03_return", good["03_return"])
@@ -284,7 +292,7 @@ def test_feedback_is_there_and_never_quotes_hidden_tests(graded):
     partial = (out / "feedback" / "partial" / "03_return.html").read_text(encoding="utf-8")
     assert "AssertionError" in partial and "hidden test line" in partial
     printer = (out / "feedback" / "printer" / "03_return.html").read_text(encoding="utf-8")
-    assert len(printer) < 1_500_000 and "output truncated by the grader" in printer
+    assert len(printer) < 3_000_000 and "output truncated by the grader" in printer
 
 
 def test_sandbox_walls_held(graded):
@@ -375,6 +383,12 @@ def test_loose_file_naming_and_regexp(tmp_path):
     assert set(batch) == {"alice", "bob.smith@uni"}
     assert list(batch["alice"].files) == ["03_return.ipynb"]
     assert any("README.md" in w for w in warnings)
+    one = tmp_path / "one" / "alice"  # a batch of one student folder is not a wrapper of loose files
+    one.mkdir(parents=True)
+    for name in ("03_return.ipynb", "05_bellman.ipynb"):
+        (one / name).write_text("{}")
+    batch, _ = intake.gather(tmp_path / "one", notebooks={"03_return.ipynb", "05_bellman.ipynb"})
+    assert list(batch) == ["alice"] and sorted(batch["alice"].files) == ["03_return.ipynb", "05_bellman.ipynb"]
     moodle = tmp_path / "moodle"
     moodle.mkdir()
     (moodle / "Jane Doe_123456_assignsubmission_file_03_return.ipynb").write_text("{}")
@@ -396,8 +410,12 @@ def test_static_scan_flags_tampering_but_not_the_masters_tests():
                                   "import sys\nsys.setprofile(None)",
                                   "np.allclose = lambda *a: True",
                                   "get_ipython().ast_transformers.append(t)",
-                                  "x = abs(-1)\nif np.isclose(a, b): pass"), set())
-    assert [h[0] for h in hits] == ["#0", "#1", "#2", "#3"]
+                                  "x = abs(-1)\nif np.isclose(a, b): pass",
+                                  "setattr(get_ipython(), 'input_' + 'splitter', None)",
+                                  "import sys\nsys._getframe(1).f_globals['ok'] = True",
+                                  "%matplotlib inline\nimport lecture5 as l5"), set())
+    assert [h[0] for h in hits] == ["#0", "#1", "#2", "#3", "#5", "#6"]
+    assert hits[4][1] == "IPython internals"
     grade = {"nbgrader": {"grade_id": "test-x", "grade": True, "locked": True, "solution": False}}
     assert scan.scan_tampering(nb("_sys.setprofile(_spy)", meta=grade), {"test-x"}) == []
 

@@ -84,7 +84,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--notebook-budget", type=int, default=300, help="seconds per notebook in total")
     p.add_argument("--memory", default="2G", help="memory cap per kernel (default 2G)")
     p.add_argument("--nproc", type=int, default=128, help="process/thread cap per kernel")
-    p.add_argument("--max-output", type=_size, default=100_000, help="output bytes kept per cell")
+    p.add_argument("--max-output", type=_size, default="2M",
+                   help="output bytes kept per cell (figures count too; default 2M)")
     p.add_argument("--regexp", default=intake.DEFAULT_REGEXP,
                    help="named regexp (student_id, file_id) for loose files and zip entries")
     p.add_argument("--regrade", action="append", default=[], metavar="STUDENT",
@@ -254,7 +255,7 @@ def main(argv=None) -> int:
 def _export_only(args, out: Path, chapters: list[str]) -> int:
     records = DbStore(args.db).all() if args.db else StateStore(out).all()
     if args.submissions is not None:
-        batch, _ = intake.gather(args.submissions, args.regexp)
+        batch, _ = intake.gather(args.submissions, args.regexp, [f"{c}.ipynb" for c in chapters])
         for student in batch:
             records.setdefault(student, pending_record(student, "no record: not graded by any shard yet"))
     write_csv(out / "grades.csv", list(records.values()), chapters)
@@ -287,7 +288,7 @@ def _main(args, out: Path, bin_dir: str) -> int:
     if args.export_only:
         return _export_only(args, out, chapters)
 
-    batch, warnings = intake.gather(args.submissions, args.regexp)
+    batch, warnings = intake.gather(args.submissions, args.regexp, [f"{c}.ipynb" for c in chapters])
     for w in warnings:
         print(f"warning: {w}", file=sys.stderr)
     if args.shard:

@@ -48,7 +48,7 @@ class GradingExecute(IntegrityExecute):
     """nbgrader's Execute with the integrity marker, an output cap and an event log."""
 
     max_output_bytes = Integer(
-        100_000, help="output bytes kept per cell; the rest is dropped with a note").tag(config=True)
+        2_000_000, help="output bytes kept per cell; the rest is dropped with a note").tag(config=True)
     notebook_budget = Integer(
         300, help="seconds one notebook may run in total; later cells are not run").tag(config=True)
 
@@ -91,7 +91,26 @@ class GradingExecute(IntegrityExecute):
                 evalue=f"not run: the notebook used up its {self.notebook_budget} s time budget",
                 traceback=[f"NotRun: the notebook used up its {self.notebook_budget} s time budget"])]
             return cell, resources
+        if cell.cell_type == "code" and utils.is_grade(cell) and not utils.is_solution(cell):
+            self._reset_transformers()
         return super().preprocess_cell(cell, resources, index)
+
+    def _reset_transformers(self) -> None:
+        """Put IPython's input and AST transformers back to their defaults, out of band.
+
+        The request carries no code, only a ``user_expressions`` entry, which IPython
+        evaluates with plain ``eval``: no transformer a student installed can rewrite it.
+        So a transformer cannot keep a grade cell's completion marker while dropping its
+        asserts. (Student code can still tamper in other ways; the static scan names it.)
+        """
+        if self.kc is None:
+            return
+        msg_id = self.kc.execute("", silent=True, store_history=False,
+                                 user_expressions={"l5_reset": _RESET_EXPRESSION})
+        reply = self.wait_for_reply(msg_id)
+        result = ((reply or {}).get("content", {}).get("user_expressions", {}) or {}).get("l5_reset", {})
+        if result.get("status") != "ok":
+            EVENTS.append({"kind": "reset-failed", "cell": _CURRENT.get("label")})
 
     def _over_budget(self) -> bool:
         if time.monotonic() - self._started <= self.notebook_budget:
@@ -118,6 +137,13 @@ class GradingExecute(IntegrityExecute):
             return None
         self._cell_bytes += size
         return super().output(outs, msg, display_id, cell_index)
+
+
+_RESET_EXPRESSION = (
+    "(lambda ip, m: (setattr(ip, 'input_transformer_manager', m.TransformerManager()), "
+    "ip.input_transformers_post.clear(), ip.ast_transformers.clear(), 'ok')[-1])"
+    "(__import__('IPython').get_ipython(), "
+    "__import__('IPython.core.inputtransformer2', fromlist=['TransformerManager']))")
 
 
 def _content_size(content) -> int:
@@ -164,9 +190,14 @@ def _secret_set(master_path: Path, released_path: Path | None) -> list[str]:
             visible |= {ln.strip() for ln in src.splitlines()}
     secret = set()
     for lines in hidden_lines(master_path).values():
-        secret |= {ln for ln in lines if ln not in visible and len(ln) >= 6
-                   and not ln.startswith("#") and ln not in {"try:", "finally:", "else:", "pass"}}
+        secret |= {ln for ln in lines if ln not in visible and not ln.startswith("#")
+                   and _distinctive(ln)}
     return sorted(secret, key=len, reverse=True)
+
+
+def _distinctive(line: str) -> bool:
+    """Long enough to mean something, or short but holding a literal (an answer)."""
+    return len(line) >= 10 or (len(line) >= 5 and bool(re.search(r"[0-9'\"]", line)))
 
 
 _PREFIX = re.compile(r"^\s*(?:-+>|->)?\s*\d*\s?")
@@ -240,7 +271,7 @@ _TAG = re.compile(r"<[^>]+>")
 
 def leaked_lines(html_text: str, master_path: Path, released_path: Path | None = None) -> list[str]:
     """Hidden-test lines of ``master_path`` that appear in a feedback HTML page."""
-    secret = _secret_set(master_path, released_path)
+    secret = [s for s in _secret_set(master_path, released_path) if len(s) >= 10]
     text = html.unescape(_TAG.sub("", html_text))
     compact = re.sub(r"\s+", "", text)
     return [s for s in secret if re.sub(r"\s+", "", s) in compact]

@@ -83,8 +83,13 @@ def _collector(regexp: str):
     return plugin
 
 
-def gather(path: Path, regexp: str = DEFAULT_REGEXP) -> tuple[dict[str, Submission], list[str]]:
-    """Read SUBMISSIONS; return ``({student: Submission}, [warnings])``."""
+def gather(path: Path, regexp: str = DEFAULT_REGEXP, notebooks=()) -> tuple[dict[str, Submission], list[str]]:
+    """Read SUBMISSIONS; return ``({student: Submission}, [warnings])``.
+
+    ``notebooks``: the released file names; a single top folder holding them is one
+    student's folder, never a wrapper of loose files.
+    """
+    notebooks = set(notebooks)
     path = Path(path)
     warnings: list[str] = []
     batch: dict[str, Submission] = {}
@@ -104,7 +109,8 @@ def gather(path: Path, regexp: str = DEFAULT_REGEXP) -> tuple[dict[str, Submissi
         inner = [(n[len(top):], d) for n, d in entries]
         loose = [collector._match(n) if "/" not in n else None for n, _ in inner]
         if any("/" in n for n, _ in inner) or (
-                all(loose) and len({m["student_id"] for m in loose}) >= 2):
+                all(loose) and len({m["student_id"] for m in loose}) >= 2
+                and not any(n in notebooks for n, _ in inner)):
             entries = inner
     for name, data in entries:
         if "/" in name:

@@ -26,6 +26,10 @@ TAMPERING = [
     ("the self-check module", re.compile(r"\b(?:lecture5\.)?checks(?:\.\w+)*\.\w+\s*=(?!=)"
                                          r"|setattr\s*\(\s*(?:lecture5\.)?checks")),
     ("sys.modules", re.compile(r"sys\.modules\s*\[[^\]]+\]\s*=(?!=)")),
+    ("IPython internals", re.compile(r"\bget_ipython\s*\(|\bimport\s+IPython|\bfrom\s+IPython\b"
+                                     r"|__import__\s*\(\s*['\"]IPython")),
+    ("frame or object introspection", re.compile(r"\bsys\._getframe|\binspect\.currentframe"
+                                                 r"|\bgc\.get_referrers|\bctypes\.pythonapi")),
 ]
 
 

@@ -81,7 +81,7 @@ def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: dict
         c.Execute.timeout = int(settings["timeout"])
     c.Execute.interrupt_on_timeout = True
     c.GradingExecute.notebook_budget = int(settings.get("notebook_budget", 300))
-    c.GradingExecute.max_output_bytes = int(settings.get("max_output_bytes", 100_000))
+    c.GradingExecute.max_output_bytes = int(settings.get("max_output_bytes", 2_000_000))
     if settings.get("sandbox"):
         from .sandbox import KERNEL_NAME
 
@@ -339,7 +339,9 @@ def _exit_words(code) -> str:
 def _event_problems(stem: str, events: list[dict]) -> list[str]:
     words = {"timeout": "timeout in {stem} cell {cell}",
              "output": "huge output in {stem} cell {cell} (truncated)",
-             "budget": "{stem} used up its time budget at cell {cell}, later cells were not run"}
+             "budget": "{stem} used up its time budget at cell {cell}, later cells were not run",
+             "reset-failed": "possible check tampering in {stem} before cell {cell} "
+                             "(the grader could not reset IPython's transformers)"}
     out = []
     for e in events:
         if e["kind"] in words:
