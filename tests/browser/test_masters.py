@@ -52,7 +52,7 @@ def _label_of_control(box) -> str:
     """The description of a dropdown, checkbox or text box (its label element, or an aria-label)."""
     return box.evaluate("""b => {
         const texts = Array.from(b.querySelectorAll('.widget-label, .widget-label-basic, label'))
-          .map(l => l.textContent.replace(/[\u200b\s]+/g, ' ').trim()).filter(Boolean);
+          .map(l => l.textContent.replace(/[\\u200b\\s]+/g, ' ').trim()).filter(Boolean);
         const i = b.querySelector('input, select');
         return (texts.sort((x, y) => y.length - x.length)[0] || (i && i.getAttribute('aria-label')) || '').trim(); }""")
 
@@ -169,7 +169,14 @@ class Exerciser:
         decimals = len(text.split(".", 1)[1]) if "." in text else 0
         candidates = [lo + 0.25 * (hi - lo), lo + 0.75 * (hi - lo)]
         target = max(candidates, key=lambda t: abs(t - now))
-        typed = f"{target:.{decimals}f}"
+        try:
+            shown = float(text)
+        except ValueError:
+            shown = now
+        if abs(shown - now) > 1e-9 + 1e-3 * abs(now) and abs(shown - 10 ** now) <= 1e-2 * abs(10 ** now):
+            typed = f"{10 ** target:.3g}"  # a FloatLogSlider: the handle moves in log10 of the readout
+        else:
+            typed = f"{target:.{decimals}f}"
 
         def act():
             readout.click()
