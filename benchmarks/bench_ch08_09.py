@@ -3,7 +3,7 @@
 For each control it prints the median and 90th percentile of one callback as the
 student triggers it (Monte Carlo at 13 horizons + in-place artist update +
 blitted PNG), split into its parts, next to what the same redraw costs without
-blitting (a full ``savefig`` of the figure) and what rebuilding the widget
+blitting (a full Agg re-render of the figure) and what rebuilding the widget
 from scratch costs, all measured side by side in the same run. Chapter 9 has
 no widget; its static ladder figure is timed for completeness.
 Target (docs/authoring.md): median redraw under 50 ms.
@@ -31,6 +31,7 @@ from lecture5 import cliff_sims  # noqa: E402
 from lecture5.plotting import style  # noqa: E402
 from lecture5.plotting.cliff_cost import update_cliff_cost_figure  # noqa: E402
 from lecture5.plotting.ladder import draw_ladder  # noqa: E402
+from lecture5.widgets._blit import encode_png  # noqa: E402
 from lecture5.widgets.cliff_cost import cliff_cost_widget  # noqa: E402
 
 
@@ -71,12 +72,18 @@ def bench_cliff_widget(repeats=30):
     def full(i):
         box.image.full_refresh()
 
+    frame = np.full((int(box.figure.bbox.height), int(box.figure.bbox.width), 3), 255, np.uint8)
+
+    def reference(i):  # fixed work, to read the timings against the machine's current load
+        encode_png(frame)
+
     print("Chapter 8 · cliff-cost widget (13 horizons, two panels)")
+    ref = _line("reference: PNG-encode a blank frame of the same size", _times(reference, repeats))
     med = _line("ε slider callback (maths + artists + blitted PNG)", _times(slider, repeats))
     _line("  maths only (Monte Carlo + exact curves)", _times(maths, repeats))
     _line("  maths + in-place artist update", _times(artists, repeats))
     _line("  blitted PNG only", _times(blit, repeats))
-    full_ms = _line("  full re-render instead (savefig, no blitting)", _times(full, max(repeats // 3, 5)))
+    full_ms = _line("  full Agg re-render instead (no blitting)", _times(full, max(repeats // 3, 5)))
     box.image.refresh()
     episodes = [10000, 1000, 100] * (repeats // 3)
     _line("episodes dropdown callback (100 / 1000 / 10000 per dot)",
@@ -89,6 +96,7 @@ def bench_cliff_widget(repeats=30):
         plt.close(fresh.figure)
 
     rebuild_ms = _line("rebuild the whole widget instead", _times(rebuild, 4))
+    print(f"ratio slider callback / reference: {med / ref:5.1f}x (load-independent size of the callback)")
     print(f"ratio full re-render / blitted callback: {full_ms / med:5.1f}x;  rebuild / callback: "
           f"{rebuild_ms / med:5.1f}x;  target median < 50 ms: {'met' if med < 50 else 'NOT met'}")
     plt.close(box.figure)

@@ -234,13 +234,3 @@ def test_ladder_draws_every_rung_and_a_dashed_next_step():
     assert art["boxes"][2].get_bbox_patch().get_linewidth() > art["boxes"][1].get_bbox_patch().get_linewidth()
     fig.canvas.draw()
 
-
-def test_png_bytes_round_trips_through_pillow():
-    from PIL import Image
-
-    from lecture5.widgets.cliff_cost import png_bytes
-
-    rng = np.random.default_rng(3)
-    rgba = rng.integers(0, 256, size=(7, 11, 4), dtype=np.uint8)
-    decoded = np.asarray(Image.open(io.BytesIO(png_bytes(rgba))).convert("RGB"))
-    assert np.array_equal(decoded, rgba[:, :, :3])

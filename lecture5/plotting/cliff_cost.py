@@ -59,8 +59,7 @@ def draw_cliff_cost(ax, curves, *, log: bool = False) -> dict:
     Returns
     -------
     dict with ``"exact"``, ``"naive"``, ``"bound"``, ``"ceiling"`` (Line2D),
-    ``"measured"`` (the ErrorbarContainer), ``"crossover"`` (the εH = 1 line),
-    ``"crossover_label"`` (its Text) and ``"ax"``.
+    ``"measured"`` (the ErrorbarContainer), ``"crossover"`` (the εH = 1 line) and ``"ax"``.
     """
     view = _in_view(curves, log)
     h = curves.horizon[view]
@@ -72,9 +71,8 @@ def draw_cliff_cost(ax, curves, *, log: bool = False) -> dict:
                                   ecolor=COLORS["black"], elinewidth=1.4, capsize=3.5, zorder=5,
                                   label="measured (Monte Carlo ± 1 s.e.)")
     cross = 1.0 / curves.epsilon if curves.epsilon > 0 else np.inf
-    art["crossover"] = ax.axvline(cross, color=COLORS["purple"], lw=1.0, alpha=0.8)
-    art["crossover_label"] = ax.text(cross, 0.97, " εH = 1", transform=ax.get_xaxis_transform(),
-                                     color=COLORS["purple"], fontsize=8, ha="left", va="top")
+    art["crossover"] = ax.axvline(cross, color=COLORS["purple"], lw=1.2, alpha=0.85,
+                                  label="εH = 1, i.e. H = 1/ε")
     if log:  # fixed limits: moving ε moves the curves, never the axes
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -115,14 +113,16 @@ def update_cliff_cost(artists: dict, curves) -> None:
     _set_errorbars(artists["measured"], *_measured_xy(curves))
     cross = 1.0 / curves.epsilon if curves.epsilon > 0 else np.inf
     artists["crossover"].set_xdata([cross, cross])
-    artists["crossover_label"].set_x(cross)
 
 
 def dynamic_artists(artists: dict) -> list:
-    """The artists :func:`update_cliff_cost` changes (for blitting): everything else is static."""
+    """The artists that move when ε or the measurement changes (for blitting); the rest is static.
+
+    The ceiling (cost = H) does not depend on ε, so it stays in the background.
+    """
     data_line, caplines, barcols = artists["measured"].lines
-    return [artists[n] for n in ("ceiling", "naive", "bound", "exact")] + [
-        data_line, *caplines, *barcols, artists["crossover"], artists["crossover_label"]]
+    return [artists[n] for n in ("naive", "bound", "exact")] + [
+        data_line, *caplines, *barcols, artists["crossover"]]
 
 
 def cliff_cost_figure(curves, *, text: str = CAPTION, width: float = 10.0, height: float = 4.0):

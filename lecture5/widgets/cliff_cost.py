@@ -16,36 +16,14 @@ import numpy as np
 
 from ..cliff_sims import MEASURED_HORIZONS, cliff_curves
 from ..plotting.cliff_cost import cliff_cost_figure, dynamic_artists, update_cliff_cost_figure
+from ._blit import encode_png
 from ._common import figure_image
 
-__all__ = ["cliff_cost_widget", "png_bytes"]
+__all__ = ["cliff_cost_widget"]
 
 EPSILON_MIN, EPSILON_MAX = 0.002, 0.3
 EPISODE_CHOICES = (100, 1000, 10000)
-DPI = 90
-
-
-def png_bytes(rgba: np.ndarray, level: int = 1) -> bytes:
-    """Encode an (h, w, 4) uint8 RGBA frame as an RGB PNG: no filtering, fast zlib.
-
-    About twice as fast as Pillow's encoder on these mostly-white figures, which
-    matters when the PNG is most of a slider callback.
-    """
-    import struct
-    import zlib
-
-    h, w, _ = rgba.shape
-    raw = np.empty((h, 3 * w + 1), dtype=np.uint8)
-    raw[:, 0] = 0                                   # filter type "None" for every row
-    raw[:, 1:] = rgba[:, :, :3].reshape(h, 3 * w)
-
-    def chunk(tag: bytes, data: bytes) -> bytes:
-        return (struct.pack(">I", len(data)) + tag + data
-                + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF))
-
-    header = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)   # 8-bit RGB
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
-            + chunk(b"IDAT", zlib.compress(raw.tobytes(), level)) + chunk(b"IEND", b""))
+DPI = 80
 
 
 def _blit_refresh(fig, image, dynamic):
@@ -64,13 +42,13 @@ def _blit_refresh(fig, image, dynamic):
         artist.set_animated(True)
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)
-    savefig_refresh = image.refresh
+    plain_refresh = image.refresh
 
     def full_refresh():
         for artist in dynamic:
             artist.set_animated(False)
         try:
-            savefig_refresh()
+            plain_refresh()
         finally:
             for artist in dynamic:
                 artist.set_animated(True)
@@ -79,7 +57,7 @@ def _blit_refresh(fig, image, dynamic):
         canvas.restore_region(background)
         for artist in dynamic:
             artist.axes.draw_artist(artist)
-        image.value = png_bytes(np.asarray(canvas.buffer_rgba()))
+        image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
 
     image.full_refresh = full_refresh
     image.refresh = refresh
