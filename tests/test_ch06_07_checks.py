@@ -193,8 +193,9 @@ def _wrong(stem):
     return mod.WRONG
 
 
-def _hidden_scores(stem, replacements=None, monkeypatch=None):
-    """Run the master's code in one namespace; score each grade cell on its hidden tests only."""
+def _hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
+    """Run the master's code in one namespace; score each grade cell on its hidden tests only
+    (``whole_cell``: on the visible self-check and the hidden tests, as nbgrader runs it)."""
     nb = json.loads((ROOT / "autograder" / "source" / "lecture5" / f"{stem}.ipynb").read_text())
     ns, scores, checked_by, pending = {"__name__": "__main__"}, {}, {}, None
     for cell in nb["cells"]:
@@ -211,7 +212,7 @@ def _hidden_scores(stem, replacements=None, monkeypatch=None):
             pending = meta["grade_id"]
         if meta.get("grade"):
             checked_by[pending] = meta["grade_id"]
-            hidden = src.split("### BEGIN HIDDEN TESTS", 1)[1]
+            hidden = src if whole_cell else src.split("### BEGIN HIDDEN TESTS", 1)[1]
             try:
                 exec(hidden, ns)
                 scores[meta["grade_id"]] = meta["points"]
@@ -237,3 +238,92 @@ def test_hidden_tests_pass_the_master_and_fail_every_wrong_answer(stem, monkeypa
         for grade_id in replacements:
             test_id = checked_by[grade_id]
             assert scores[test_id] == 0, f"{label}: the hidden tests of {test_id} pass a wrong answer"
+
+
+# --- no double penalty: a wrong 6.1 costs 6.1's points only ------------------------------------------
+
+def _fit_from_source(source):
+    ns = {"np": np, "l5": l5}
+    exec(source, ns)
+    return ns["fit_clone"]
+
+
+def _three_weights(fit, demos):
+    try:
+        w = np.asarray(fit(demos.states.copy(), demos.actions.copy()), dtype=float)
+    except Exception:  # noqa: BLE001
+        return None
+    return w if w.shape == (3,) else None
+
+
+@pytest.mark.parametrize("whole_cell", [False, True], ids=["hidden-only", "whole-grade-cell"])
+def test_a_wrong_fit_clone_loses_only_the_points_of_exercise_6_1(whole_cell, demos, monkeypatch):
+    monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+    stem = "06_behavior_cloning"
+    full, _ = _hidden_scores(stem, whole_cell=whole_cell)
+    usable = 0
+    for label, replacements in _wrong(stem).items():
+        if set(replacements) != {"ex-fit-clone"}:
+            continue
+        w = _three_weights(_fit_from_source(replacements["ex-fit-clone"]), demos)
+        scores, _ = _hidden_scores(stem, replacements, whole_cell=whole_cell)
+        assert scores["test-fit-clone"] == 0, f"{label} keeps the points of 6.1"
+        if w is None:
+            # fit_clone returns no 3 weights, so the student's own Φ @ w of 6.2 cannot run: nothing to grade
+            continue
+        usable += 1
+        assert scores == {**full, "test-fit-clone": 0}, f"{label}: a wrong 6.1 costs points elsewhere: {scores}"
+    assert usable >= 6   # the wrong sign, the column order, the expert's gains, ridge, padding, the library
+
+
+def test_a_wrong_fit_clone_and_a_wrong_answer_lose_both(monkeypatch):
+    monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+    stem = "06_behavior_cloning"
+    full, _ = _hidden_scores(stem, whole_cell=True)
+    wrong = _wrong(stem)
+    scores, _ = _hidden_scores(stem, wrong["fit-wrong-sign-and-actions-are-the-labels"], whole_cell=True)
+    assert scores == {**full, "test-fit-clone": 0, "test-clone-actions": 0}
+    scores, _ = _hidden_scores(stem, wrong["fit-bias-first-and-rmse-without-sqrt"], whole_cell=True)
+    assert scores == {**full, "test-fit-clone": 0, "test-rmse-off-band": 0}
+
+
+def _wrong_sign_fit(S, a):
+    return -good_fit(S, a)
+
+
+def test_checks_6_2_and_6_3_accept_the_students_own_weights(demos, reference, capsys):
+    w = _wrong_sign_fit(demos.states, demos.actions)
+    T = l5.bc.off_lane_states()
+    own_actions = _phi(demos.states) @ w
+    own_rmse = float(np.sqrt(np.mean((_phi(T) @ w - l5.expert_action(T)) ** 2)))
+    assert abs(own_rmse - reference["rmse"]) > 0.1   # the wrong fit really changes the answer
+    ch06.check_clone_actions(own_actions, _wrong_sign_fit)
+    ch06.check_rmse_off_band(own_rmse, _wrong_sign_fit)
+    out = capsys.readouterr().out
+    assert out.count("passed") == 2 and out.count("Exercise 6.1") == 2   # and they are told why
+    # the right values still pass, with or without the student's function
+    ch06.check_clone_actions(reference["clone_actions"], _wrong_sign_fit)
+    ch06.check_rmse_off_band(reference["rmse"], good_fit)
+    # without the function, only the least-squares answer passes
+    _fails_with(ch06.check_clone_actions, own_actions, hint="sign")
+    _fails_with(ch06.check_rmse_off_band, own_rmse, hint="sqrt")
+    # mistakes of 6.2 and 6.3 themselves are still caught on the student's own weights
+    _fails_with(ch06.check_clone_actions, demos.actions.copy(), _wrong_sign_fit, hint="recorded actions")
+    _fails_with(ch06.check_clone_actions, _phi(demos.states) @ np.round(w, 1), _wrong_sign_fit, hint="Φ @ w")
+    own_mse = float(np.mean((_phi(T) @ w - l5.expert_action(T)) ** 2))
+    _fails_with(ch06.check_rmse_off_band, own_mse, _wrong_sign_fit, hint="square root",
+                secrets=[reference["rmse"]])
+
+
+def test_checks_6_2_and_6_3_explain_an_answer_missing_because_of_6_1():
+    def tuple_fit(S, a):
+        return np.linalg.lstsq(_phi(S), a, rcond=None)
+
+    def stub(S, a):
+        raise NotImplementedError()
+    for check in (ch06.check_clone_actions, ch06.check_rmse_off_band):
+        _fails_with(check, None, tuple_fit, hint="Exercise 6.1 pass first")
+        with pytest.raises(NotImplementedError):
+            check(None, stub)
+        with pytest.raises(NotImplementedError):
+            check(None, good_fit)

@@ -134,17 +134,64 @@ def check_fit_clone(fit_clone) -> None:
 
 # ---------------------------------------------------------------------------
 # Exercise 6.2: clone_actions, the clone's steering on every demonstrated state.
+#
+# 6.2 and 6.3 are judged on their own: a value that is right for the weights the student's own
+# fit_clone returns passes, so a wrong Exercise 6.1 does not cost these points a second time.
 
-def check_clone_actions(clone_actions) -> None:
-    """Exercise 6.2: ``clone_actions`` is φ(s_i) · w for every demonstrated state, with the fitted w."""
+def _own_weights(fit_clone):
+    """The weights the student's ``fit_clone`` returns on the demos, or None if there are not 3 of them.
+
+    ``NotImplementedError`` (the blank stub) propagates; any other crash counts as "no weights"."""
+    if fit_clone is None or not callable(fit_clone):
+        return None
+    demos = demo_data()
+    try:
+        w = np.asarray(fit_clone(demos.states.copy(), demos.actions.copy()), dtype=float)
+    except NotImplementedError:
+        raise
+    except Exception:  # noqa: BLE001 - a broken fit_clone is Exercise 6.1's business
+        return None
+    if w.shape != (3,) or not np.all(np.isfinite(w)):
+        return None
+    return w
+
+
+def _weights_to_judge(fit_clone):
+    """``(reference weights, the student's own weights or None if they equal the reference or are unusable)``."""
+    demos = demo_data()
+    ref = _reference_fit(demos.states, demos.actions)
+    own = _own_weights(fit_clone)
+    if own is not None and _close(own, ref, 1e-9):
+        own = None
+    return ref, own
+
+
+_OWN_NOTE = ("They are right for the weights your fit_clone returns; those are not the least-squares "
+             "weights yet (see Exercise 6.1), so your numbers will change once 6.1 passes.")
+
+
+def _require_or_explain(value, label, fit_clone):
+    """``require`` the answer; if it is missing because fit_clone returns unusable weights, say so."""
+    if value is None and fit_clone is not None:
+        if _own_weights(fit_clone) is None:   # raises NotImplementedError on the blank stub
+            fail(label, "There is no answer yet, and your fit_clone does not return 3 numbers on the "
+                        "demonstrations, so Φ @ w cannot run: make Exercise 6.1 pass first.")
+    require(value, label)
+
+
+def check_clone_actions(clone_actions, fit_clone=None) -> None:
+    """Exercise 6.2: ``clone_actions`` is φ(s_i) · w for every demonstrated state, with the fitted w.
+
+    Given the student's ``fit_clone``, a result that is right for *its* weights passes too."""
     from ..bc import EXPERT_GAINS
 
     label = "Exercise 6.2"
-    require(clone_actions, label)
+    _require_or_explain(clone_actions, label, fit_clone)
     demos = demo_data()
     out = _as_array(label, clone_actions, "clone_actions")
     Phi = np.column_stack([demos.states, np.ones(len(demos))])
-    ref = Phi @ _reference_fit(demos.states, demos.actions)
+    w_ref, w_own = _weights_to_judge(fit_clone)
+    ref = Phi @ w_ref
     if out.shape != ref.shape:
         if out.size == ref.size:
             fail(label, f"clone_actions has shape {out.shape}; make it a flat array, one value per state.")
@@ -153,13 +200,16 @@ def check_clone_actions(clone_actions) -> None:
     if _close(out, ref, 1e-6):
         passed(label, "These are your clone's actions on the demonstrated states.")
         return
+    if w_own is not None and _close(out, Phi @ w_own, 1e-6):
+        passed(label, "These are your clone's actions on the demonstrated states. " + _OWN_NOTE)
+        return
     if _close(out, np.asarray(demos.actions, dtype=float), 1e-9):
         fail(label, "Those are the expert's recorded actions (the labels); compute what your clone would do, "
                     "Φ w with your fitted w.")
     if _close(out, Phi @ EXPERT_GAINS, 1e-9):
         fail(label, "You used the expert's true gains. Behavior cloning does not know them: use the weights "
                     "w your fit_clone found.")
-    if _close(out, -ref, 1e-6):
+    if _close(out, -ref, 1e-6) or (w_own is not None and _close(out, -(Phi @ w_own), 1e-6)):
         fail(label, "Wrong sign: the clone's steering is Φ w, not −Φ w.")
     w2, *_ = np.linalg.lstsq(demos.states, demos.actions, rcond=None)
     if _close(out, demos.states @ w2, 1e-6):
@@ -175,48 +225,52 @@ def _rms(x):
     return float(np.sqrt(np.mean(np.square(x))))
 
 
-def _errors(states):
+def _errors(states, w):
     from ..bc import expert_action, lane_features
 
-    demos = demo_data()
-    w = _reference_fit(demos.states, demos.actions)
     return lane_features(states) @ w - expert_action(states)
 
 
-def check_rmse_off_band(value) -> None:
-    """Exercise 6.3: the RMS steering error of the clone on ``lecture5.bc.off_lane_states()``."""
+def check_rmse_off_band(value, fit_clone=None) -> None:
+    """Exercise 6.3: the RMS steering error of the clone on ``lecture5.bc.off_lane_states()``.
+
+    Given the student's ``fit_clone``, the error of the clone with *its* weights passes too."""
     from ..bc import off_lane_states
 
     label = "Exercise 6.3"
-    require(value, label)
+    _require_or_explain(value, label, fit_clone)
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
         fail(label, f"expected a single number, got {type(value).__name__}.")
     x = float(value)
     if not math.isfinite(x):
         fail(label, "expected a finite number.")
-    off = _errors(off_lane_states())
-    on = _errors(demo_data().states)
     demos = demo_data()
-    on_labels = _reference_fit(demos.states, demos.actions) @ np.column_stack(
-        [demos.states, np.ones(len(demos))]).T - demos.actions
-    ref = _rms(off)
+    w_ref, w_own = _weights_to_judge(fit_clone)
 
     def near(y):
         return abs(x - y) <= 1e-3 * max(abs(y), 1e-9)
 
-    if near(ref):
+    if near(_rms(_errors(off_lane_states(), w_ref))):
         passed(label, "Off the lane the clone's error is far larger than on the demos: it was never shown "
                       "what the expert does there.")
         return
-    if near(_rms(on)) or near(_rms(on_labels)):
-        fail(label, "That is the error on the demonstrated states, where the clone was trained. The question "
-                    "asks about the held-out states beyond the lane edge (test_states).")
-    if near(float(np.mean(off ** 2))):
-        fail(label, "That is the mean squared error: take its square root (RMS).")
-    if near(float(np.mean(np.abs(off)))):
-        fail(label, "That is the mean absolute error; the exercise asks for the root of the mean of the squares.")
-    if near(abs(float(np.mean(off)))):
-        fail(label, "That is the mean of the signed errors: square them before averaging.")
+    if w_own is not None and near(_rms(_errors(off_lane_states(), w_own))):
+        passed(label, "This is the held-out error of your clone. " + _OWN_NOTE)
+        return
+    Phi = np.column_stack([demos.states, np.ones(len(demos))])
+    for w in [w_ref] + ([w_own] if w_own is not None else []):
+        off = _errors(off_lane_states(), w)
+        on = _errors(demos.states, w)
+        if near(_rms(on)) or near(_rms(Phi @ w - demos.actions)):
+            fail(label, "That is the error on the demonstrated states, where the clone was trained. The "
+                        "question asks about the held-out states beyond the lane edge (test_states).")
+        if near(float(np.mean(off ** 2))):
+            fail(label, "That is the mean squared error: take its square root (RMS).")
+        if near(float(np.mean(np.abs(off)))):
+            fail(label, "That is the mean absolute error; the exercise asks for the root of the mean of the "
+                        "squares.")
+        if near(abs(float(np.mean(off)))):
+            fail(label, "That is the mean of the signed errors: square them before averaging.")
     fail(label, "Compare your clone's steering with l5.expert_action on test_states, then take "
                 "sqrt(mean(difference²)).")
 
