@@ -172,3 +172,46 @@ def test_recovery_comparison_plot_shows_the_library_numbers(world):
 def test_play_starts_at_the_end_like_the_step_slider(box):
     """jslink copies play.value onto the step slider when the page renders: both must show the whole path."""
     assert box.play.value == box.step_slider.value == box.step_slider.max
+
+
+# --- the shared blitted refresh (lecture5.widgets._blit.blit_refresh) -------------------------------
+
+def _rgb(png):
+    import io
+
+    from PIL import Image
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+
+
+def test_blitted_frame_matches_a_full_render(box):
+    """Moving the dot redraws only paths, dots, kicks and title; the frame equals a full redraw."""
+    box.recovery_box.value = True
+    box.step_slider.value = 57
+    fast = _rgb(box.image.value)
+    box.image.refresh_all()   # render everything afresh, then blit the moving artists once
+    full = _rgb(box.image.value)
+    assert fast.shape == full.shape == (int(3.6 * 90), int(8.5 * 90), 3)
+    assert np.abs(fast - full).mean() < 1.0, "the blitted frame differs from a full render"
+    # and the picture really changed with the step: the blit is not a stale frame
+    box.step_slider.value = 150
+    assert np.abs(_rgb(box.image.value) - fast).mean() > 0.05
+
+
+def test_layout_is_frozen_after_the_first_draw(box):
+    """A longer title must not make constrained layout move the axes under the cached background."""
+    ax = box.figure.axes[0]
+    before = ax.get_position().bounds
+    box.artists["title"].set_text("a much longer title " * 4)
+    box.image.refresh_all()
+    assert ax.get_position().bounds == before
+    assert box.figure.get_layout_engine() is None or \
+        type(box.figure.get_layout_engine()).__name__ == "PlaceHolderLayoutEngine"
+
+
+def test_refresh_all_picks_up_a_change_to_a_still_artist(box):
+    png = box.image.value
+    box.artists["band"].set_facecolor("black")
+    box.image.refresh()       # the cached background still has the old colour
+    assert box.image.value == png
+    box.image.refresh_all()
+    assert box.image.value != png

@@ -29,14 +29,17 @@ def encode_png(rgb: np.ndarray, level: int = 1) -> bytes:
             + chunk(b"IDAT", zlib.compress(raw.tobytes(), level)) + chunk(b"IEND", b""))
 
 
-def blit_refresh(fig, image, moving, dpi: int = 80):
+def blit_refresh(fig, image, moving, dpi: int = 80, freeze_layout: bool = False):
     """A faster ``image.refresh``: render the still parts once, then redraw only ``moving``.
 
     The figure is drawn once by Agg without the ``moving`` artists (they are
     marked animated) and that background is cached. Each refresh restores the
     background, draws the moving artists over it and encodes the PNG. After a
-    change to a still artist call ``refresh.rebackground()`` first. The figure's
-    layout must not change afterwards.
+    change to a still artist call ``refresh.rebackground()`` and then
+    ``refresh()``, or ``refresh.refresh_all()`` for both. The figure's layout
+    must not change afterwards: with ``freeze_layout`` the layout engine
+    (constrained layout) is switched off after the first full draw, so the
+    positions it chose stay put while moving artists (a title) change size.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -48,6 +51,8 @@ def blit_refresh(fig, image, moving, dpi: int = 80):
 
     def rebackground():
         canvas.draw()
+        if freeze_layout:
+            fig.set_layout_engine("none")  # keep the positions the layout engine chose
         cache["background"] = canvas.copy_from_bbox(fig.bbox)
 
     def refresh():
@@ -56,9 +61,14 @@ def blit_refresh(fig, image, moving, dpi: int = 80):
             fig.draw_artist(artist)
         image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
 
+    def refresh_all():
+        rebackground()
+        refresh()
+
     rebackground()
     refresh()
     refresh.rebackground = rebackground
+    refresh.refresh_all = refresh_all
     return refresh
 
 

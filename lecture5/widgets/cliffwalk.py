@@ -11,6 +11,7 @@ closed loop, never a scripted path.
 from __future__ import annotations
 
 from ..cliffwalk import HORIZON, Episode, make_world, run_episode
+from ._blit import blit_refresh
 from ._common import figure_image
 
 __all__ = ["cliff_walk_widget", "episode_summary"]
@@ -34,45 +35,6 @@ def episode_summary(episodes: dict, epsilon: float, seed: int) -> str:
     lines = [f"seed {seed}, ε = {epsilon:.2f}: {n_kicks} kicks in {first.kicks.size} steps"]
     lines += [_describe(names[k], ep) for k, ep in episodes.items() if ep is not None]
     return "<br>".join(lines)
-
-
-def _blit_refresh(image, fig, dynamic, dpi: int = 90):
-    """Make ``image.refresh()`` redraw only the ``dynamic`` artists over a cached background.
-
-    The static road (band, edges, legend, labels) is rendered once; each refresh
-    restores it, draws the paths, dots and title, and encodes the PNG with the
-    unfiltered encoder of :mod:`lecture5.widgets._blit`. Call
-    ``image.refresh_all()`` after changing a static artist.
-    """
-    import numpy as np
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    from ._blit import encode_png
-
-    fig.set_dpi(dpi)
-    canvas = FigureCanvasAgg(fig)
-    for artist in dynamic:
-        artist.set_animated(True)
-    cache = {}
-
-    def refresh_all():
-        canvas.draw()
-        fig.set_layout_engine("none")  # keep the positions constrained layout chose
-        cache["background"] = canvas.copy_from_bbox(fig.bbox)
-        refresh()
-
-    def refresh():
-        if "background" not in cache:
-            refresh_all()
-            return
-        canvas.restore_region(cache["background"])
-        for artist in dynamic:
-            fig.draw_artist(artist)
-        image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
-
-    image.refresh, image.refresh_all = refresh, refresh_all
-    refresh_all()
-    return image
 
 
 def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool = False,
@@ -123,7 +85,9 @@ def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool 
     output = widgets.Output()
     image = figure_image(fig)
     dynamic = [*artists["paths"].values(), *artists["dots"].values(), artists["kicks"], artists["title"]]
-    _blit_refresh(image, fig, dynamic)
+    # the still road is rendered once; each refresh redraws the paths, dots, kicks and title over it
+    image.refresh = blit_refresh(fig, image, dynamic, dpi=90, freeze_layout=True)
+    image.refresh_all = image.refresh.refresh_all   # after a change to a still artist
     state = {"episodes": {}, "epsilon": epsilon, "seed": seed}
 
     def redraw():
