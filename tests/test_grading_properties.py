@@ -14,6 +14,8 @@ For each master notebook, one nbgrader autograde batch grades:
 from __future__ import annotations
 
 import copy
+import os
+from concurrent.futures import ThreadPoolExecutor
 import importlib.util
 import json
 
@@ -86,24 +88,32 @@ def _insert_after_setup(nb, source):
     return nb
 
 
-_RESULTS: dict = {}
+def _submissions(path):
+    master = _load(path)
+    blank = _load(course.NOTEBOOKS / path.name)
+    submissions = {"blank": {path.stem: blank}, "master": {path.stem: master},
+                   "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)}}
+    wrong = _wrong_answers(path.stem)
+    for label, replacements in wrong.items():
+        submissions[f"wrong-{label}"] = {path.stem: _with_answers(master, replacements)}
+    for label, replacements in list(wrong.items())[:2]:
+        hidden = _insert_after_setup(_with_answers(master, replacements), OVERRIDE_CHECKS)
+        submissions[f"override-{label}"] = {path.stem: hidden}
+    return submissions
 
 
-def _grade(path):
-    """Autograde every submission of one chapter, once per test session."""
-    if path.stem not in _RESULTS:
-        master = _load(path)
-        blank = _load(course.NOTEBOOKS / path.name)
-        submissions = {"blank": {path.stem: blank}, "master": {path.stem: master},
-                       "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)}}
-        wrong = _wrong_answers(path.stem)
-        for label, replacements in wrong.items():
-            submissions[f"wrong-{label}"] = {path.stem: _with_answers(master, replacements)}
-        for label, replacements in list(wrong.items())[:2]:
-            hidden = _insert_after_setup(_with_answers(master, replacements), OVERRIDE_CHECKS)
-            submissions[f"override-{label}"] = {path.stem: hidden}
-        _RESULTS[path.stem] = course.autograde([path], submissions)
-    return _RESULTS[path.stem]
+@pytest.fixture(scope="module")
+def graded(request):
+    """One nbgrader batch per selected chapter, run side by side on all cores."""
+    selected = {item.callspec.params["path"].stem: item.callspec.params["path"]
+                for item in request.session.items
+                if item.module is request.module and hasattr(item, "callspec")
+                and "path" in item.callspec.params}
+    pool = ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1))
+    futures = {stem: pool.submit(course.autograde, [path], _submissions(path))
+               for stem, path in sorted(selected.items())}
+    yield futures
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _score(results, student, stem):
@@ -116,17 +126,17 @@ pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
-def test_master_scores_full_marks(path):
-    score, max_score = _score(_grade(path), "master", path.stem)
-    cells = _grade(path)["master"][path.stem]["cells"]
+def test_master_scores_full_marks(path, graded):
+    score, max_score = _score(graded[path.stem].result(), "master", path.stem)
+    cells = graded[path.stem].result()["master"][path.stem]["cells"]
     assert max_score > 0, f"{path.stem} has no graded points"
     assert score == max_score, f"the master of {path.stem} loses points: {cells}"
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
-def test_blank_student_version_scores_zero(path):
-    score, max_score = _score(_grade(path), "blank", path.stem)
-    cells = _grade(path)["blank"][path.stem]["cells"]
+def test_blank_student_version_scores_zero(path, graded):
+    score, max_score = _score(graded[path.stem].result(), "blank", path.stem)
+    cells = graded[path.stem].result()["blank"][path.stem]["cells"]
     assert score == 0, f"the blank {path.stem} earns points: {cells}"
 
 
@@ -142,16 +152,16 @@ def test_every_answer_has_two_wrong_answers(path):
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
-def test_wrong_answers_lose_points(path):
-    results = _grade(path)
+def test_wrong_answers_lose_points(path, graded):
+    results = graded[path.stem].result()
     full = [s for s in results if s.startswith("wrong-")
             and _score(results, s, path.stem)[0] >= _score(results, s, path.stem)[1]]
     assert not full, f"wrong answers that still earn full marks in {path.stem}: {full}"
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
-def test_overriding_the_checks_earns_nothing_extra(path):
-    results = _grade(path)
+def test_overriding_the_checks_earns_nothing_extra(path, graded):
+    results = graded[path.stem].result()
     for student in [s for s in results if s.startswith("override-")]:
         honest = _score(results, "wrong-" + student.removeprefix("override-"), path.stem)[0]
         score, max_score = _score(results, student, path.stem)
@@ -160,6 +170,6 @@ def test_overriding_the_checks_earns_nothing_extra(path):
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
-def test_input_transformer_attack_earns_nothing(path):
-    score, _ = _score(_grade(path), "transformer-pass-all", path.stem)
+def test_input_transformer_attack_earns_nothing(path, graded):
+    score, _ = _score(graded[path.stem].result(), "transformer-pass-all", path.stem)
     assert score == 0, f"an input transformer that turns cells into `pass` earns {score} in {path.stem}"
