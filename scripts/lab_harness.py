@@ -398,7 +398,7 @@ class NotebookPage:
             if "Timeout" in type(exc).__name__ or "Timeout" in str(exc):
                 return False
             raise
-        last, deadline = self.snapshot(index), time.monotonic() + 5
+        last, deadline = self.snapshot(index), time.monotonic() + (5 if settle_ms > 0 else 0)
         while time.monotonic() < deadline:
             self.page.wait_for_timeout(settle_ms)
             now = self.snapshot(index)

@@ -10,7 +10,8 @@ a student would:
   handle) and by typing a value into its readout;
 * every button is clicked (one that changes nothing the first time, such as
   Reset, is clicked again after the others have changed the state);
-* every dropdown, toggle button, checkbox and number box is switched or retyped;
+* every dropdown, toggle button, checkbox and number box is switched or retyped,
+  and every animation (``Play``) is started and stopped;
 
 and each time the figure (an ``<img>`` whose ``src`` changes) or the text of
 the outputs must change, with no new error. Sliders and buttons must carry a
@@ -77,7 +78,7 @@ class Exerciser:
                  o.matches('[data-mime-type="application/vnd.jupyter.stderr"]') || /Traceback/.test(o.textContent))
                .map(o => o.textContent.trim().slice(0, 1500))""")
 
-    def expect_change(self, what: str, act, moved=None, timeout_ms: int = 6_000) -> bool:
+    def expect_change(self, what: str, act, moved=None, timeout_ms: int = 6_000, settle: bool = True) -> bool:
         """Do ``act`` and wait for the figure or the output to change; record new errors.
 
         ``moved``, if given, tells whether the control itself reacted; when it
@@ -94,7 +95,7 @@ class Exerciser:
             if not moved():
                 self.log.append(f"{what}: control did not move")
                 return False
-        changed = self.nb.wait_changed(self.cell, before, timeout_ms=timeout_ms)
+        changed = self.nb.wait_changed(self.cell, before, timeout_ms=timeout_ms, settle_ms=250 if settle else 0)
         self.log.append(f"{what}: {time.perf_counter() - t0:.2f} s" + ("" if changed else " (no change)"))
         errors = self._errors()[errors_before:]
         if errors:
@@ -255,6 +256,17 @@ class Exerciser:
                 self.problems.append(f"{label} has no label")
             if not self.expect_change(f"checkbox '{label}'", boxes.nth(i).locator("input").first.click):
                 self.problems.append(f"checkbox '{label}' changed neither the figure nor the output")
+        plays = self.area.locator(".widget-play")
+        for i in range(plays.count()):
+            # ipywidgets' Play has icon-only buttons without labels (upstream); it is driven, not label-checked
+            play, stop = plays.nth(i).locator("button:has(.fa-play)"), plays.nth(i).locator("button:has(.fa-stop)")
+            if not play.count() or play.first.is_disabled():
+                continue
+            if not self.expect_change(f"play #{i}", play.first.click, settle=False):  # it keeps changing
+                self.problems.append(f"pressing play on animation #{i} changed neither the figure nor the output")
+            if stop.count():
+                self.expect_change(f"stop #{i}", stop.first.click, timeout_ms=1_500)
+            self.shoot(f"play-{i}")
         numbers = self.area.locator(".widget-text:has(input[type=number])")
         for i in range(numbers.count()):
             box = numbers.nth(i)
