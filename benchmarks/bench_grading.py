@@ -54,13 +54,21 @@ def _bare(notebooks: list[Path], n: int) -> float:
     import nbformat
     from nbclient import NotebookClient
 
-    start = time.perf_counter()
-    for _ in range(n):
-        for path in notebooks:
-            nb = nbformat.read(path, as_version=4)
-            NotebookClient(nb, timeout=60, kernel_name="python3", allow_errors=True,
-                           resources={"metadata": {"path": str(path.parent)}}).execute()
-    return (time.perf_counter() - start) / n
+    saved = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 2)  # the kernels' start-up chatter
+    try:
+        start = time.perf_counter()
+        for _ in range(n):
+            for path in notebooks:
+                nb = nbformat.read(path, as_version=4)
+                NotebookClient(nb, timeout=60, kernel_name="python3", allow_errors=True,
+                               resources={"metadata": {"path": str(path.parent)}}).execute()
+        return (time.perf_counter() - start) / n
+    finally:
+        os.dup2(saved, 2)
+        os.close(devnull)
+        os.close(saved)
 
 
 def _grade(course: Path, subs: Path, out: Path, workers: int, sandbox: bool) -> tuple[float, float]:
@@ -73,7 +81,8 @@ def _grade(course: Path, subs: Path, out: Path, workers: int, sandbox: bool) -> 
     if proc.returncode != 0:
         raise SystemExit(f"lecture5-grade failed:\n{proc.stdout}\n{proc.stderr}")
     records = [json.loads(p.read_text()) for p in (out / "state").glob("*.json")]
-    bad = [r["student"] for r in records if r["status"] != "graded"]
+    # (a master as a submission is "graded-with-problems": its test cells carry the hidden tests)
+    bad = [r["student"] for r in records if r["status"] not in ("graded", "graded-with-problems")]
     if bad:
         print(f"warning: not cleanly graded: {bad}")
     return wall, sum(r["seconds"] for r in records) / len(records)
@@ -81,7 +90,7 @@ def _grade(course: Path, subs: Path, out: Path, workers: int, sandbox: bool) -> 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--students", type=int, default=6)
+    ap.add_argument("--students", type=int, default=4)
     args = ap.parse_args(argv)
     os.environ["PATH"] = str(BIN) + os.pathsep + os.environ.get("PATH", "")
     with tempfile.TemporaryDirectory(prefix="bench-grading-") as tmpdir:

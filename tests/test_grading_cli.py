@@ -129,7 +129,9 @@ EXPECTED = {
                [r"^03_return: test cell test-return was edited \(restored from the master\)$",
                 r"^03_return: test cell test-short was deleted \(restored from the master\)$"]),
     "extras": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
-    "tamper": ("graded-with-problems", 3, {"03_return": 0, "05_bellman": 3},
+    # the transformer blanks the answer cells until the grader resets it before the first grade
+    # cell: ex-return is lost, the hand answer after it runs as written
+    "tamper": ("graded-with-problems", 4, {"03_return": 1, "05_bellman": 3},
                [r"^possible check tampering in 03_return cell #\d+ \(IPython input transformers, "
                 r"numpy's comparison helpers, IPython internals\)$"]),
     # a transformer that keeps only the completion-marker line of each grade cell
@@ -287,7 +289,8 @@ def test_feedback_is_there_and_never_quotes_hidden_tests(graded):
             plain = re.sub(r"\s+", "", html.unescape(re.sub(r"<[^>]+>", "", text)))
             for line in secret:
                 assert re.sub(r"\s+", "", line) not in plain, (student, stem, line)
-            assert "BEGIN HIDDEN TESTS" not in text and "L5-GRADE-CELL-COMPLETED" not in text
+            assert "BEGIN HIDDEN TESTS" not in text
+            assert not re.search(r"L5-GRADE-CELL-COMPLETED-[0-9a-f]{8}", text)  # no real marker
     # a failing hidden test shows its traceback, scrubbed: the error is there, the line is not
     partial = (out / "feedback" / "partial" / "03_return.html").read_text(encoding="utf-8")
     assert "AssertionError" in partial and "hidden test line" in partial
