@@ -29,7 +29,8 @@ WRONG = {
     "fit-returns-lstsq-tuple": {"ex-fit-clone": _DEF + _PHI + "    return np.linalg.lstsq(Phi, actions, rcond=None)\n"},
     "fit-returns-expert-gains": {"ex-fit-clone": _DEF + "    return np.array([-0.4, -2.8, -0.3])\n"},
     "fit-calls-the-library": {"ex-fit-clone": _DEF + "    return l5.fit_bc(l5.lane_features(states), actions)\n"},
-    "fit-ridge-regularised": {"ex-fit-clone": _DEF + _PHI + "    return np.linalg.solve(Phi.T @ Phi + np.eye(3), Phi.T @ actions)\n"},
+    "fit-ridge-regularised": {"ex-fit-clone": _DEF + _PHI + "    return np.linalg.solve(Phi.T @ Phi + np.eye(3),"
+                                                             " Phi.T @ actions)\n"},
     "fit-calls-lane-features": {"ex-fit-clone": _DEF + "    Phi = l5.lane_features(states)\n"
                                                         "    w, *_ = np.linalg.lstsq(Phi, actions, rcond=None)\n"
                                                         "    return w\n"},
@@ -45,7 +46,8 @@ WRONG = {
     "rmse-on-the-demo-states": {"q-rmse-off-band": "rmse_off_band = float(np.sqrt(np.mean((clone_actions - demos.actions) ** 2)))\n"},
     "rmse-without-sqrt": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean((Phi_test @ w - expert_on_test) ** 2))\n"},
     "rmse-mean-abs-error": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean(np.abs(Phi_test @ w - expert_on_test)))\n"},
-    "rmse-with-expert-gains": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.sqrt(np.mean((Phi_test @ l5.bc.EXPERT_GAINS - expert_on_test) ** 2)))\n"},
+    "rmse-with-expert-gains": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.sqrt(np.mean("
+                                                          "(Phi_test @ l5.bc.EXPERT_GAINS - expert_on_test) ** 2)))\n"},
     "rmse-typed-from-demo-scale": {"q-rmse-off-band": "rmse_off_band = 0.01\n"},
     # A wrong 6.1 together with a wrong 6.2 or 6.3: each cell loses its own points
     "fit-wrong-sign-and-actions-are-the-labels": {
