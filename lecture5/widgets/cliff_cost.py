@@ -16,7 +16,7 @@ import numpy as np
 
 from ..cliff_sims import MEASURED_HORIZONS, cliff_curves
 from ..plotting.cliff_cost import cliff_cost_figure, dynamic_artists, update_cliff_cost_figure
-from ._blit import encode_png
+from ._blit import blit_refresh
 from ._common import figure_image
 
 __all__ = ["cliff_cost_widget"]
@@ -30,19 +30,11 @@ def _blit_refresh(fig, image, dynamic):
     """Give ``image`` a fast ``refresh``: re-draw only the ``dynamic`` artists over a cached background.
 
     The axes limits of chapter 8's figure never change, so ticks, labels,
-    legend and caption are rendered once; a redraw restores that background,
-    draws the few moving artists and encodes the PNG. ``image.full_refresh``
-    keeps the ordinary full re-render.
+    legend and caption are rendered once (see :func:`._blit.blit_refresh`).
+    ``image.full_refresh`` keeps the ordinary full re-render, for comparison.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
-    fig.set_layout_engine("none")  # freeze the layout found by the first render
-    for artist in dynamic:
-        artist.set_animated(True)
-    canvas.draw()
-    background = canvas.copy_from_bbox(fig.bbox)
     plain_refresh = image.refresh
+    image.refresh = blit_refresh(fig, image, dynamic, dpi=DPI, freeze_layout=True)
 
     def full_refresh():
         for artist in dynamic:
@@ -53,15 +45,7 @@ def _blit_refresh(fig, image, dynamic):
             for artist in dynamic:
                 artist.set_animated(True)
 
-    def refresh():
-        canvas.restore_region(background)
-        for artist in dynamic:
-            artist.axes.draw_artist(artist)
-        image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
-
     image.full_refresh = full_refresh
-    image.refresh = refresh
-    refresh()
 
 
 def _status(curves, n_episodes, seed) -> str:
