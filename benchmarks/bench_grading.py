@@ -104,7 +104,7 @@ def main(argv=None) -> int:
                 shutil.copy(m, folder / m.name)
         n = args.students
         print(f"bench_grading: {n} submissions of {len(masters)} notebooks ({what}), "
-              f"{os.cpu_count()} cores")
+              f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} at start")
         bare = _bare(masters, min(n, 3))
         print(f"bare nbclient (floor): {bare:.2f} s per submission")
         wall1, inner1 = _grade(course, subs, tmp / "out-w1", 1, sandbox=True)
@@ -119,6 +119,8 @@ def main(argv=None) -> int:
               f"{wall2:.1f} s total")
         print(f"throughput: {60 * n / wall1:.1f} students/min at 1 worker, "
               f"{60 * n / wall2:.1f} at 2 workers (speed-up {wall1 / wall2:.2f}x)")
+        print(f"load average {os.getloadavg()[0]:.1f} at the end (other work on the machine skews "
+              "every figure above)")
     return 0
 
 

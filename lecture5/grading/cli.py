@@ -61,7 +61,15 @@ def _shard(text: str) -> tuple[int, int]:
 
 
 def shard_of(student: str, n: int) -> int:
-    """The shard (1..n) a student belongs to: a stable hash, the same on every machine."""
+    """The shard (1..n) a student belongs to: a stable hash, the same on every machine.
+
+    Examples
+    --------
+    >>> [shard_of(s, 2) for s in ("alice", "bob", "carol")]
+    [1, 2, 2]
+    >>> shard_of("alice", 1)
+    1
+    """
     return int(hashlib.sha256(student.encode()).hexdigest(), 16) % n + 1
 
 
@@ -315,8 +323,8 @@ def _main(args, out: Path, bin_dir: str) -> int:
                           write_test=str(Path(sys.prefix) / "l5-sandbox-write-test"))
         except sandbox.SandboxError as exc:
             print(f"lecture5-grade: refusing to grade: {exc}.\n"
-                  "Student code must run in the sandbox (bubblewrap + prlimit, see docs/ta-guide.md). "
-                  "Install bubblewrap, or pass --no-sandbox only if you trust every submission.",
+                  "Student code must run in the sandbox (bubblewrap + prlimit, see docs/ta-guide.md): "
+                  "install bubblewrap, check --memory/--nproc, or pass --no-sandbox only if you trust every submission.",
                   file=sys.stderr)
             return 3
         finally:

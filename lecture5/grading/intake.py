@@ -40,7 +40,15 @@ class IntakeError(ValueError):
 
 
 def safe_student_id(raw: str) -> str:
-    """A student id usable as a folder name: ``Doe, Jane`` → ``Doe-Jane``."""
+    """A student id usable as a folder name: ``Doe, Jane`` → ``Doe-Jane``.
+
+    Examples
+    --------
+    >>> safe_student_id("Doe, Jane")
+    'Doe-Jane'
+    >>> safe_student_id("bob.smith@uni")
+    'bob.smith@uni'
+    """
     sid = _SAFE.sub("-", raw.strip()).strip("-.")
     if not sid:
         raise IntakeError(f"cannot make a student id of {raw!r}")

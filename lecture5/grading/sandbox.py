@@ -213,7 +213,10 @@ def probe(data_dir: Path, runtime: Path, scratch: Path, uid: int | None,
         raise SandboxError(f"missing tools: {', '.join(missing)} (Debian: apt-get install "
                            "bubblewrap util-linux)")
     os.environ["JUPYTER_PATH"] = str(data_dir) + os.pathsep + os.environ.get("JUPYTER_PATH", "")
-    env = dict(os.environ, L5_SANDBOX_SCRATCH=str(scratch))
+    stderr_log = Path(runtime) / "probe-kernel.log"
+    if stderr_log.exists():
+        stderr_log.unlink()
+    env = dict(os.environ, L5_SANDBOX_SCRATCH=str(scratch), L5_SANDBOX_STDERR=str(stderr_log))
     if uid is not None:
         env["L5_SANDBOX_UID"] = str(uid)
     km = KernelManager(kernel_name=KERNEL_NAME, transport="ipc", ip=str(Path(runtime) / "probe"))
@@ -234,8 +237,10 @@ def probe(data_dir: Path, runtime: Path, scratch: Path, uid: int | None,
                 break
             except Exception as exc:  # noqa: BLE001
                 if not km.is_alive():
-                    raise SandboxError("the sandboxed kernel exited at once (its error is printed "
-                                       "above)") from exc
+                    tail = stderr_log.read_text(errors="replace").strip().splitlines()[-3:] \
+                        if stderr_log.exists() else []
+                    raise SandboxError("the sandboxed kernel exited at once: "
+                                       + (" / ".join(tail) or "no error output")) from exc
                 if time.monotonic() > deadline:
                     raise SandboxError(f"the sandboxed kernel did not answer within {timeout:.0f} s") from exc
         code = f"HIDDEN = {hidden!r}\nWRITE_TEST = {write_test!r}\n" + _PROBE

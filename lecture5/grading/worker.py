@@ -372,6 +372,11 @@ def worker_main(worker: int, root: str, course_config: str, db_url: str, setting
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the main process decides; it terminates us
     os.environ["PATH"] = settings["bin_dir"] + os.pathsep + os.environ.get("PATH", "")
     logging.getLogger("traitlets").setLevel(logging.ERROR)
+    import warnings
+
+    # nbgrader's own SQLAlchemy and nbformat warnings are noise to a TA; the log keeps nbgrader's messages
+    warnings.filterwarnings("ignore", module=r"nbgrader(\..*)?$")
+    warnings.filterwarnings("ignore", message=r".*(missing an id field|not in session).*")
     try:
         grader = Grader(Path(root), Path(course_config), db_url, settings, worker)
     except Exception:  # noqa: BLE001
