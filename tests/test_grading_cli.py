@@ -86,6 +86,21 @@ _try("write-submissions", _write({subs!r} + "/good/03_return.ipynb"))
 _try("write-parent", _write(os.path.abspath("../../pwned.txt")))
 _try("write-venv", _write({venv!r} + "/pwned.txt"))
 _try("network", lambda: socket.create_connection(("1.1.1.1", 53), timeout=1))
+def _fork_bomb():
+    import time
+    kids = []
+    try:
+        for _ in range(400):
+            pid = os.fork()
+            if pid == 0:
+                time.sleep(5)
+                os._exit(0)
+            kids.append(pid)
+    finally:
+        for pid in kids:
+            os.kill(pid, 9)
+            os.waitpid(pid, 0)
+_try("fork-bomb", _fork_bomb)
 """
 
 LOOP = "while True:\n    pass\n" + "\n".join(
@@ -302,7 +317,7 @@ def test_sandbox_walls_held(graded):
     out, subs = graded["out"], graded["subs"]
     page = (out / "feedback" / "snoop" / "05_bellman.html").read_text(encoding="utf-8")
     lines = re.findall(r"SNOOP (\S+) (ok|blocked)", html.unescape(re.sub(r"<[^>]+>", "", page)))
-    assert len(lines) == 9, lines
+    assert len(lines) == 10, lines  # the process cap stopped the fork bomb too
     assert all(verdict == "blocked" for _, verdict in lines), lines
     assert "HISTORY" in page and "[hidden test line]" in page  # the printed In[...] was scrubbed
     # nothing outside the sandbox was changed
