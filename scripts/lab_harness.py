@@ -347,11 +347,7 @@ class NotebookPage:
     # -- errors
     def error_outputs(self) -> list[str]:
         """Texts of stderr/error outputs anywhere in the notebook (tracebacks included)."""
-        return self.page.eval_on_selector_all(
-            SEL_CELL + " " + SEL_STDERR + ", " + SEL_CELL + " .jp-RenderedText",
-            """els => els.filter(e => e.matches('[data-mime-type="application/vnd.jupyter.stderr"]')
-                                     || /Traceback/.test(e.textContent))
-                       .map(e => e.textContent.trim().slice(0, 2000))""")
+        return self.error_outputs_in(range(self.cells().count()))
 
     def error_outputs_in(self, indices) -> list[str]:
         """Texts of the stderr/error outputs of the cells at ``indices``."""
@@ -360,6 +356,7 @@ class NotebookPage:
                  Array.from(cells[i].querySelectorAll('.jp-OutputArea-output'))
                    .filter(o => o.matches('[data-mime-type="application/vnd.jupyter.stderr"]')
                                 || /Traceback/.test(o.textContent))
+                   .filter(o => !o.querySelector('.jp-OutputArea-output'))  // the innermost output only
                    .map(o => o.textContent.trim().slice(0, 2000)))""", list(indices))
 
     def widget_errors(self) -> list[str]:

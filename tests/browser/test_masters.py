@@ -76,6 +76,7 @@ class Exerciser:
         return self.nb.cells().nth(self.cell).evaluate(
             """(c) => Array.from(c.querySelectorAll('.jp-OutputArea-output')).filter(o =>
                  o.matches('[data-mime-type="application/vnd.jupyter.stderr"]') || /Traceback/.test(o.textContent))
+                   .filter(o => !o.querySelector('.jp-OutputArea-output'))  // the innermost output only
                .map(o => o.textContent.trim().slice(0, 1500))""")
 
     def expect_change(self, what: str, act, moved=None, timeout_ms: int = 6_000, settle: bool = True) -> bool:
