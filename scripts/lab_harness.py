@@ -30,6 +30,7 @@ CHROMIUM = os.environ.get("L5_CHROMIUM", "/usr/bin/chromium")
 CHROMIUM_ARGS = [
     "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
     "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-dev-shm-usage",
+    "--disable-crash-reporter",
 ]
 VIEWPORT = {"width": 1366, "height": 900}
 
