@@ -28,6 +28,10 @@ _SALT = "lecture5:"
 class CheckFailed(AssertionError):
     """Raised by a self-check with a hint; an ``AssertionError`` so nbgrader counts it as a fail."""
 
+    def _render_traceback_(self):
+        # IPython shows just the hint, not the checker's own source lines.
+        return [f"\x1b[31mCheckFailed\x1b[0m: {self}"]
+
 
 def _render_number(value, decimals: int) -> str:
     x = round(float(value), decimals)
