@@ -107,7 +107,7 @@ def graded(request):
     """One nbgrader batch per selected chapter, run side by side on all cores."""
     selected = {item.callspec.params["path"].stem: item.callspec.params["path"]
                 for item in request.session.items
-                if item.module is request.module and hasattr(item, "callspec")
+                if getattr(item, "module", None) is request.module and hasattr(item, "callspec")
                 and "path" in item.callspec.params}
     pool = ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1))
     futures = {stem: pool.submit(course.autograde, [path], _submissions(path))
