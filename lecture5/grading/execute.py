@@ -21,7 +21,6 @@ from pathlib import Path
 
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 from nbformat.notebooknode import NotebookNode
-from nbgrader import utils
 from nbgrader.preprocessors import NbGraderPreprocessor
 from traitlets import Integer, Unicode
 
@@ -91,26 +90,14 @@ class GradingExecute(IntegrityExecute):
                 evalue=f"not run: the notebook used up its {self.notebook_budget} s time budget",
                 traceback=[f"NotRun: the notebook used up its {self.notebook_budget} s time budget"])]
             return cell, resources
-        if cell.cell_type == "code" and utils.is_grade(cell) and not utils.is_solution(cell):
-            self._reset_transformers()
         return super().preprocess_cell(cell, resources, index)
 
-    def _reset_transformers(self) -> None:
-        """Put IPython's input and AST transformers back to their defaults, out of band.
-
-        The request carries no code, only a ``user_expressions`` entry, which IPython
-        evaluates with plain ``eval``: no transformer a student installed can rewrite it.
-        So a transformer cannot keep a grade cell's completion marker while dropping its
-        asserts. (Student code can still tamper in other ways; the static scan names it.)
-        """
-        if self.kc is None:
-            return
-        msg_id = self.kc.execute("", silent=True, store_history=False,
-                                 user_expressions={"l5_reset": _RESET_EXPRESSION})
-        reply = self.wait_for_reply(msg_id)
-        result = ((reply or {}).get("content", {}).get("user_expressions", {}) or {}).get("l5_reset", {})
-        if result.get("status") != "ok":
+    def reset_transformers(self) -> bool:
+        """The integrity reset (see IntegrityExecute); a failed reset is a named problem."""
+        ok = super().reset_transformers()
+        if not ok:
             EVENTS.append({"kind": "reset-failed", "cell": _CURRENT.get("label")})
+        return ok
 
     def _over_budget(self) -> bool:
         if time.monotonic() - self._started <= self.notebook_budget:
@@ -137,13 +124,6 @@ class GradingExecute(IntegrityExecute):
             return None
         self._cell_bytes += size
         return super().output(outs, msg, display_id, cell_index)
-
-
-_RESET_EXPRESSION = (
-    "(lambda ip, m: (setattr(ip, 'input_transformer_manager', m.TransformerManager()), "
-    "ip.input_transformers_post.clear(), ip.ast_transformers.clear(), 'ok')[-1])"
-    "(__import__('IPython').get_ipython(), "
-    "__import__('IPython.core.inputtransformer2', fromlist=['TransformerManager']))")
 
 
 def _content_size(content) -> int:

@@ -9,6 +9,12 @@ checks that the marker appeared in the cell's own output. If not, the cell
 gets an ``IntegrityError`` output, which nbgrader scores as 0. The marker is
 then removed again, so that students never see it in their feedback.
 
+Before each grade cell it also puts IPython's input and AST transformers back
+to their defaults, out of band (see :meth:`IntegrityExecute.reset_transformers`),
+so a transformer cannot keep the marker line while dropping the asserts. Each
+grade cell gets a marker of its own, so one seen in an earlier cell's input
+history is of no use later.
+
 This defeats transformers, AST transformers, and anything else that stops a
 grade cell from running as written. It is one layer; the sandbox and the
 grader's static scan for tampering are the others (see docs/ta-guide.md).
@@ -30,14 +36,11 @@ MARKER_PREFIX = "L5-GRADE-CELL-COMPLETED-"
 class IntegrityExecute(Execute):
     """nbgrader's :class:`~nbgrader.preprocessors.Execute`, plus a completion marker for grade cells."""
 
-    def preprocess(self, nb, resources=None, km=None):
-        self._nonce = secrets.token_hex(16)
-        return super().preprocess(nb, resources, km)
-
     def preprocess_cell(self, cell, resources, index):
         if not (cell.cell_type == "code" and utils.is_grade(cell) and not utils.is_solution(cell)):
             return super().preprocess_cell(cell, resources, index)
-        marker = f"{MARKER_PREFIX}{self._nonce}-{index}"
+        self.reset_transformers()
+        marker = f"{MARKER_PREFIX}{secrets.token_hex(16)}-{index}"
         original = cell.source
         cell.source = f"{original}\n\nprint({marker!r})\n"
         try:
@@ -53,6 +56,29 @@ class IntegrityExecute(Execute):
                 traceback=["IntegrityError: this grade cell did not run to its end as written"],
             ))
         return cell, resources
+
+
+    def reset_transformers(self) -> bool:
+        """Put IPython's input and AST transformers back to their defaults, out of band.
+
+        The request carries no code, only a ``user_expressions`` entry, which IPython
+        evaluates with plain ``eval``: no transformer a student installed can rewrite
+        it. Returns whether the kernel confirmed the reset.
+        """
+        if self.kc is None:
+            return False
+        msg_id = self.kc.execute("", silent=True, store_history=False,
+                                 user_expressions={"l5_reset": _RESET_EXPRESSION})
+        reply = self.wait_for_reply(msg_id)
+        result = ((reply or {}).get("content", {}).get("user_expressions", {}) or {}).get("l5_reset", {})
+        return result.get("status") == "ok"
+
+
+_RESET_EXPRESSION = (
+    "(lambda ip, m: (setattr(ip, 'input_transformer_manager', m.TransformerManager()), "
+    "ip.input_transformers_post.clear(), ip.ast_transformers.clear(), 'ok')[-1])"
+    "(__import__('IPython').get_ipython(), "
+    "__import__('IPython.core.inputtransformer2', fromlist=['TransformerManager']))")
 
 
 def _has_error(cell) -> bool:
