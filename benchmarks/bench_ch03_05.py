@@ -8,9 +8,7 @@ side by side in the same run. Targets (docs/authoring.md): median under 50 ms.
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +18,8 @@ sys.path.insert(0, str(ROOT))
 
 import matplotlib  # noqa: E402
 
+from _timing import line, times  # noqa: E402
+
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
@@ -28,22 +28,6 @@ import lecture5 as l5  # noqa: E402
 from lecture5.plotting.values import update_q_grid, update_value_tiles  # noqa: E402
 from lecture5.widgets.bellman import backup_stepper_widget  # noqa: E402
 from lecture5.widgets.values import value_heatmap_widget  # noqa: E402
-
-
-def _times(fn, repeats):
-    out = []
-    for i in range(repeats):
-        t0 = time.perf_counter()
-        fn(i)
-        out.append((time.perf_counter() - t0) * 1e3)
-    return out
-
-
-def _line(name, ms):
-    ms = sorted(ms)
-    p90 = ms[int(0.9 * (len(ms) - 1))]
-    print(f"{name:52s} median {statistics.median(ms):7.2f} ms   p90 {p90:7.2f} ms   (n={len(ms)})")
-    return statistics.median(ms)
 
 
 def bench_value_heatmap(repeats=40):
@@ -69,10 +53,10 @@ def bench_value_heatmap(repeats=40):
         plt.close(fresh.figure)
 
     print("Simulation 3 · value heat strip + Q grid, γ slider")
-    full = _line("  slider callback (solve + update + re-render)", _times(slider, repeats))
-    _line("    of which: exact solve + Q", _times(maths, repeats))
-    _line("    of which: solve + in-place artist update", _times(artists, repeats))
-    slow = _line("  rebuild the whole widget instead", _times(rebuild, max(5, repeats // 4)))
+    full = line("  slider callback (solve + update + re-render)", times(slider, repeats))
+    line("    of which: exact solve + Q", times(maths, repeats))
+    line("    of which: solve + in-place artist update", times(artists, repeats))
+    slow = line("  rebuild the whole widget instead", times(rebuild, max(5, repeats // 4)))
     print(f"  in-place callback is {slow / full:.1f}x faster than a rebuild")
     plt.close(box.figure)
 
@@ -94,9 +78,9 @@ def bench_backup_stepper(repeats=40):
         plt.close(fresh.figure)
 
     print("Simulation 4 · backup stepper, 10 tiles")
-    full = _line("  button callback (sweep + update + re-render)", _times(click, repeats))
-    _line("    of which: one sweep (BackupStepper.step)", _times(step, repeats))
-    slow = _line("  rebuild the whole widget instead", _times(rebuild, max(5, repeats // 4)))
+    full = line("  button callback (sweep + update + re-render)", times(click, repeats))
+    line("    of which: one sweep (BackupStepper.step)", times(step, repeats))
+    slow = line("  rebuild the whole widget instead", times(rebuild, max(5, repeats // 4)))
     print(f"  in-place callback is {slow / full:.1f}x faster than a rebuild")
     plt.close(box.figure)
 

@@ -11,9 +11,7 @@ Target (docs/authoring.md): median redraw under 50 ms.
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +20,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import matplotlib  # noqa: E402
+
+from _timing import line, times  # noqa: E402
 
 matplotlib.use("Agg")
 
@@ -33,22 +33,6 @@ from lecture5.plotting.cliff_cost import update_cliff_cost_figure  # noqa: E402
 from lecture5.plotting.ladder import draw_ladder  # noqa: E402
 from lecture5.widgets._blit import encode_png  # noqa: E402
 from lecture5.widgets.cliff_cost import cliff_cost_widget  # noqa: E402
-
-
-def _times(fn, repeats):
-    out = []
-    for i in range(repeats):
-        t0 = time.perf_counter()
-        fn(i)
-        out.append((time.perf_counter() - t0) * 1e3)
-    return out
-
-
-def _line(name, ms):
-    ms = sorted(ms)
-    p90 = ms[int(0.9 * (len(ms) - 1))]
-    print(f"{name:56s} median {statistics.median(ms):7.2f} ms   p90 {p90:7.2f} ms   (n={len(ms)})")
-    return statistics.median(ms)
 
 
 def bench_cliff_widget(repeats=30):
@@ -78,24 +62,24 @@ def bench_cliff_widget(repeats=30):
         encode_png(frame)
 
     print("Chapter 8 · cliff-cost widget (13 horizons, two panels)")
-    ref = _line("reference: PNG-encode a blank frame of the same size", _times(reference, repeats))
-    med = _line("ε slider callback (maths + artists + blitted PNG)", _times(slider, repeats))
-    _line("  maths only (Monte Carlo + exact curves)", _times(maths, repeats))
-    _line("  maths + in-place artist update", _times(artists, repeats))
-    _line("  blitted PNG only", _times(blit, repeats))
-    full_ms = _line("  full Agg re-render instead (no blitting)", _times(full, max(repeats // 3, 5)))
+    ref = line("reference: PNG-encode a blank frame of the same size", times(reference, repeats))
+    med = line("ε slider callback (maths + artists + blitted PNG)", times(slider, repeats))
+    line("  maths only (Monte Carlo + exact curves)", times(maths, repeats))
+    line("  maths + in-place artist update", times(artists, repeats))
+    line("  blitted PNG only", times(blit, repeats))
+    full_ms = line("  full Agg re-render instead (no blitting)", times(full, max(repeats // 3, 5)))
     box.image.refresh()
     episodes = [10000, 1000, 100] * (repeats // 3)
-    _line("episodes dropdown callback (100 / 1000 / 10000 per dot)",
-          _times(lambda i: setattr(box.episodes_dropdown, "value", episodes[i]), len(episodes)))
+    line("episodes dropdown callback (100 / 1000 / 10000 per dot)",
+          times(lambda i: setattr(box.episodes_dropdown, "value", episodes[i]), len(episodes)))
     box.episodes_dropdown.value = 1000
-    _line("Resample button callback (a new Monte Carlo draw)", _times(lambda i: box.resample_button.click(), repeats))
+    line("Resample button callback (a new Monte Carlo draw)", times(lambda i: box.resample_button.click(), repeats))
 
     def rebuild(i):
         fresh = cliff_cost_widget(epsilon=float(eps[i]))
         plt.close(fresh.figure)
 
-    rebuild_ms = _line("rebuild the whole widget instead", _times(rebuild, 4))
+    rebuild_ms = line("rebuild the whole widget instead", times(rebuild, 4))
     print(f"ratio slider callback / reference: {med / ref:5.1f}x (load-independent size of the callback)")
     print(f"ratio full re-render / blitted callback: {full_ms / med:5.1f}x;  rebuild / callback: "
           f"{rebuild_ms / med:5.1f}x;  target median < 50 ms: {'met' if med < 50 else 'NOT met'}")
@@ -110,7 +94,7 @@ def bench_ladder(repeats=5):
         plt.close(fig)
 
     print("Chapter 9 · ladder figure (static)")
-    _line("draw the ladder figure once", _times(draw, repeats))
+    line("draw the ladder figure once", times(draw, repeats))
 
 
 if __name__ == "__main__":
