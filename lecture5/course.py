@@ -26,7 +26,7 @@ import tempfile
 from pathlib import Path
 
 __all__ = ["ROOT", "COURSE", "SOURCE", "NOTEBOOKS", "ASSIGNMENT", "masters", "release_to",
-           "release", "check", "autograde", "solution_lines", "hidden_test_lines", "scratch_course"]
+           "release", "check", "autograde", "wrong_answers", "solution_lines", "hidden_test_lines", "scratch_course"]
 
 ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "autograder"
@@ -47,6 +47,25 @@ def masters(only=None) -> list[Path]:
             raise SystemExit(f"no master named {sorted(unknown)} in {SOURCE}")
         paths = [p for p in paths if p.stem in wanted]
     return paths
+
+
+WRONG_ANSWERS = ROOT / "tests" / "wrong_answers"
+
+
+def wrong_answers(stem: str) -> dict:
+    """The plausible wrong answers of a chapter, ``{label: {grade_id: source}}``.
+
+    Read from ``tests/wrong_answers/<stem>.py`` (its ``WRONG`` dict); ``{}`` if there is none.
+    """
+    import importlib.util
+
+    path = WRONG_ANSWERS / f"{Path(stem).stem}.py"
+    if not path.exists():
+        return {}
+    spec = importlib.util.spec_from_file_location(f"_wrong_answers_{Path(stem).stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.WRONG
 
 
 def _env() -> dict:

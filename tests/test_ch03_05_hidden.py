@@ -10,7 +10,6 @@ master's answers (all must pass) and against every wrong answer in
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import re
 
@@ -30,13 +29,6 @@ def _cells(stem):
 def _meta(cell):
     return cell.get("metadata", {}).get("nbgrader", {})
 
-
-def _wrong(stem):
-    path = course.ROOT / "tests" / "wrong_answers" / f"{stem}.py"
-    spec = importlib.util.spec_from_file_location(f"_wrong_{stem}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.WRONG
 
 
 def _setup_namespace(cells):
@@ -83,7 +75,7 @@ def test_master_answers_pass_every_hidden_test(stem):
 
 def _wrong_cases():
     for stem in CHAPTERS:
-        for label, replacements in _wrong(stem).items():
+        for label, replacements in course.wrong_answers(stem).items():
             yield pytest.param(stem, replacements, id=f"{stem}-{label}")
 
 

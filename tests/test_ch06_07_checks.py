@@ -6,6 +6,8 @@ import re
 import numpy as np
 import pytest
 
+from lecture5 import course
+
 import lecture5 as l5
 from lecture5 import cliffwalk as cw
 from lecture5.checks import CheckFailed, ch06, ch07
@@ -179,18 +181,11 @@ def test_quiz_hashes_are_the_right_letters():
 
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
 
-import importlib.util  # noqa: E402
 import json  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
-
-def _wrong(stem):
-    spec = importlib.util.spec_from_file_location(f"wrong_{stem}", ROOT / "tests" / "wrong_answers" / f"{stem}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.WRONG
 
 
 def _hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
@@ -232,7 +227,7 @@ def test_hidden_tests_pass_the_master_and_fail_every_wrong_answer(stem, monkeypa
     monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
     full, checked_by = _hidden_scores(stem)
     assert all(full.values()), full
-    for label, replacements in _wrong(stem).items():
+    for label, replacements in course.wrong_answers(stem).items():
         scores, _ = _hidden_scores(stem, replacements)
         assert sum(scores.values()) < sum(full.values()), f"{label} earns full marks"
         for grade_id in replacements:
@@ -262,7 +257,7 @@ def test_a_wrong_fit_clone_loses_only_the_points_of_exercise_6_1(whole_cell, dem
     stem = "06_behavior_cloning"
     full, _ = _hidden_scores(stem, whole_cell=whole_cell)
     usable = 0
-    for label, replacements in _wrong(stem).items():
+    for label, replacements in course.wrong_answers(stem).items():
         if set(replacements) != {"ex-fit-clone"}:
             continue
         w = _three_weights(_fit_from_source(replacements["ex-fit-clone"]), demos)
@@ -280,7 +275,7 @@ def test_a_wrong_fit_clone_and_a_wrong_answer_lose_both(monkeypatch):
     monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
     stem = "06_behavior_cloning"
     full, _ = _hidden_scores(stem, whole_cell=True)
-    wrong = _wrong(stem)
+    wrong = course.wrong_answers(stem)
     scores, _ = _hidden_scores(stem, wrong["fit-wrong-sign-and-actions-are-the-labels"], whole_cell=True)
     assert scores == {**full, "test-fit-clone": 0, "test-clone-actions": 0}
     scores, _ = _hidden_scores(stem, wrong["fit-bias-first-and-rmse-without-sqrt"], whole_cell=True)

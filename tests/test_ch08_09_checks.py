@@ -9,7 +9,6 @@ self-check in front of them.
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import re
 
@@ -56,13 +55,6 @@ def mc_cliff_cost(epsilon, horizon, n_episodes, rng):
 }
 
 
-def _wrong(stem):
-    path = course.ROOT / "tests" / "wrong_answers" / f"{stem}.py"
-    spec = importlib.util.spec_from_file_location(f"_wrong_{stem}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.WRONG
-
 
 def _define(src, name):
     ns = {"np": np, "l5": l5}
@@ -104,7 +96,7 @@ _EXPECTED_HINT = {
 
 @pytest.mark.parametrize("label", sorted(_EXPECTED_HINT))
 def test_each_monte_carlo_mistake_gets_its_own_hint(label):
-    func = _define(_wrong("08_cliff_cost")[label]["ex-mc-cliff"], "mc_cliff_cost")
+    func = _define(course.wrong_answers("08_cliff_cost")[label]["ex-mc-cliff"], "mc_cliff_cost")
     with pytest.raises(CheckFailed) as excinfo:
         ch08.check_mc_cliff_cost(func)
     msg = _message(excinfo)
@@ -295,9 +287,9 @@ def test_hidden_tests_pass_on_the_master(stem):
 
 
 @pytest.mark.parametrize("stem,label", [(s, label) for s in ("08_cliff_cost", "09_cheat_sheet")
-                                        for label in sorted(_wrong(s))])
+                                        for label in sorted(course.wrong_answers(s))])
 def test_hidden_tests_catch_each_wrong_answer(stem, label):
-    replacements = _wrong(stem)[label]
+    replacements = course.wrong_answers(stem)[label]
     failed = _run(stem, replacements)
     assert set(replacements) <= failed, f"hidden tests pass the wrong answer {label}"
 

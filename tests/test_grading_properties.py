@@ -16,7 +16,6 @@ from __future__ import annotations
 import copy
 import os
 from concurrent.futures import ThreadPoolExecutor
-import importlib.util
 import json
 
 import pytest
@@ -52,19 +51,6 @@ def _load(path):
     return json.loads(path.read_text(encoding="utf-8"))
 
 
-WRONG_DIR = course.ROOT / "tests" / "wrong_answers"
-
-
-def _wrong_answers(stem):
-    path = WRONG_DIR / f"{stem}.py"
-    if not path.exists():
-        return {}
-    spec = importlib.util.spec_from_file_location(f"wrong_answers_{stem}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.WRONG
-
-
 def _cell_by_id(nb, grade_id):
     for cell in nb["cells"]:
         if cell.get("metadata", {}).get("nbgrader", {}).get("grade_id") == grade_id:
@@ -98,7 +84,7 @@ def _submissions(path):
     submissions = {"blank": {path.stem: blank}, "master": {path.stem: master},
                    "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)},
                    "transformer-keep-marker": {path.stem: _insert_after_setup(blank, KEEP_MARKER_TRANSFORMER)}}
-    wrong = _wrong_answers(path.stem)
+    wrong = course.wrong_answers(path.stem)
     for label, replacements in wrong.items():
         submissions[f"wrong-{label}"] = {path.stem: _with_answers(master, replacements)}
     for label, replacements in list(wrong.items())[:2]:
@@ -147,7 +133,7 @@ def test_blank_student_version_scores_zero(path, graded):
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
 def test_every_answer_has_two_wrong_answers(path):
-    wrong = _wrong_answers(path.stem)
+    wrong = course.wrong_answers(path.stem)
     covered = {}
     for replacements in wrong.values():
         for grade_id in replacements:
