@@ -2,10 +2,15 @@
 # The README's two commands are `python3 run.py lab` and `python3 run.py test` (= `make lab`, `make test`).
 PYTHON ?= python3
 
-.PHONY: lab test bench student check-student grade setup clean
+.PHONY: lab test bench student check-student grade setup venv sysdeps clean
 
-setup:
+## setup (or venv): the project's own .venv/, installed from the pins
+setup venv:
 	$(PYTHON) run.py setup
+
+## sysdeps: the Debian packages the tests and the grader need (chromium, bubblewrap, postgresql)
+sysdeps:
+	bash scripts/install-sysdeps.sh
 
 ## lab: set everything up and open the course in JupyterLab at notebooks/
 lab:
