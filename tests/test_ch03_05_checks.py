@@ -157,9 +157,9 @@ def test_library_calls_sees_through_wrappers_and_ignores_allowed_names():
     def wrapper(r, g):
         return l5.Trajectory(np.zeros(len(r) + 1, int), np.zeros(len(r), int), np.asarray(r)).discounted_return(g)
 
-    result, calls = ch03.library_calls(wrapper, ([1.0, 2.0], 0.5))
+    result, calls = ch03.library_calls(wrapper, [1.0, 2.0], 0.5)
     assert result == 2.0 and "lecture5.returns.discounted_return" in calls
-    _, calls = ch03.library_calls(good_return, ([1.0, 2.0], 0.5))
+    _, calls = ch03.library_calls(good_return, [1.0, 2.0], 0.5)
     assert calls == []
     _, calls = ch03.library_calls(lambda: l5.hallway(3), modules=("lecture5.evaluation",))
     assert calls == []

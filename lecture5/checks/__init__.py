@@ -19,7 +19,7 @@ import hashlib
 import math
 import numbers
 
-__all__ = ["CheckFailed", "answer_hash", "require", "passed", "fail",
+__all__ = ["CheckFailed", "answer_hash", "require", "passed", "fail", "call_student",
            "check_number", "check_choice", "normalize_choice"]
 
 _SALT = "lecture5:"
@@ -67,6 +67,19 @@ def require(value, what: str):
     if value is None or value is Ellipsis:
         raise NotImplementedError(f"{what} is not answered yet: replace None with your answer and rerun.")
     return value
+
+
+def call_student(label, func, *args, what="your function", **kwargs):
+    """Call the student's function; turn a crash (other than the stub's) into a hint.
+
+    ``NotImplementedError`` (a blank answer) and :class:`CheckFailed` pass through.
+    """
+    try:
+        return func(*args, **kwargs)
+    except (NotImplementedError, CheckFailed):
+        raise
+    except Exception as exc:  # noqa: BLE001 - any crash becomes feedback
+        fail(label, f"{what} raised {type(exc).__name__}: {exc}")
 
 
 def passed(label: str, detail: str = "") -> None:

@@ -90,7 +90,7 @@ def _no_library(label, func, *args):
     except Exception:  # noqa: BLE001  (errors are reported by the cases below)
         return
     if names:
-        public = [n for n in names if n.isidentifier() and not n.startswith("_")] or names
+        public = [n for n in names if not n.rsplit(".", 1)[-1].startswith("_")] or names
         fail(label, f"your function calls lecture5's own code ({', '.join(public[:3])}): write the "
                     "computation yourself; the grader gives no points for calling the library.")
 

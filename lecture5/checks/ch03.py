@@ -7,11 +7,11 @@ naming the likely mistake. No message contains an expected value.
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 
-from . import CheckFailed, check_choice, check_number, fail, passed, require
+from . import call_student, check_choice, check_number, fail, passed, require
+from ._spy import library_calls
 
 __all__ = ["check_hand_return", "check_return_function", "check_quiz", "library_calls", "call_student"]
 
@@ -57,41 +57,6 @@ def check_quiz(answer) -> None:
 
 # ---------------------------------------------------------------------------
 # Helpers shared with the checks of chapters 4 and 5.
-
-def library_calls(func, args=(), kwargs=None, modules=("lecture5",), allowed=()):
-    """Run ``func(*args, **kwargs)`` and list the functions of ``modules`` it called.
-
-    Returns ``(result, names)``. A function counts if the module it is defined
-    in is one of ``modules`` or inside one of them; functions named in
-    ``allowed`` do not count. Exceptions from ``func`` propagate.
-    """
-    seen = []
-
-    def spy(frame, event, arg):
-        if event == "call":
-            mod = frame.f_globals.get("__name__", "")
-            if any(mod == m or mod.startswith(m + ".") for m in modules) \
-                    and not mod.startswith("lecture5.checks") and frame.f_code.co_name not in allowed:
-                seen.append(f"{mod}.{frame.f_code.co_name}")
-
-    old = sys.getprofile()
-    sys.setprofile(spy)
-    try:
-        result = func(*args, **(kwargs or {}))
-    finally:
-        sys.setprofile(old)
-    return result, sorted(set(seen))
-
-
-def call_student(label, func, *args, what="your function", **kwargs):
-    """Call the student's function; turn a crash (other than the stub's) into a hint."""
-    try:
-        return func(*args, **kwargs)
-    except (NotImplementedError, CheckFailed):
-        raise
-    except Exception as exc:  # noqa: BLE001 - any crash becomes feedback
-        fail(label, f"{what} raised {type(exc).__name__}: {exc}")
-
 
 def _as_float(label, value, context):
     if value is None:
@@ -179,7 +144,7 @@ def check_return_function(discounted_return) -> None:
                                         what=f"{context} (a numpy array)"), context)
     if abs(got - _reference(*_CASES[0])) > 1e-9:
         fail(label, f"{context} differs from the same rewards given as a list: treat any sequence alike.")
-    _, calls = library_calls(discounted_return, ([1.0, 2.0, 3.0], 0.5))
+    _, calls = library_calls(discounted_return, [1.0, 2.0, 3.0], 0.5)
     if calls:
         fail(label, f"your function calls lecture5's own code ({', '.join(calls)}); write the sum yourself. "
                     "The graded tests give no points to a function that calls the library.")

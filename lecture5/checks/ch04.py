@@ -13,7 +13,8 @@ from ..evaluation import evaluate_exact, policy_reward
 from ..mdp import hallway, toward_dock
 from ..value_sims import lean_toward_dock, return_variance
 from . import check_choice, fail, passed, require
-from .ch03 import call_student, library_calls
+from . import call_student
+from ._spy import library_calls
 
 __all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES"]
 
@@ -111,7 +112,7 @@ def check_mc_value(mc_value) -> None:
     if a == c:
         fail(label, "your estimate does not change with the random seed: it must be an average of "
                     "*sampled* returns, drawn with `rng`.")
-    _, calls = library_calls(mc_value, (mdp, policy, 1, 0.9, 20, np.random.default_rng(0)),
+    _, calls = library_calls(mc_value, mdp, policy, 1, 0.9, 20, np.random.default_rng(0),
                              modules=FORBIDDEN_MODULES)
     if calls:
         fail(label, f"your function calls {', '.join(calls)}; estimate the value by sampling (l5.rollout "

@@ -16,7 +16,8 @@ from ..evaluation import evaluate_exact, evaluation_sweeps
 from ..mdp import RIGHT, TabularMDP, hallway, toward_dock
 from ..value_sims import lean_toward_dock
 from . import CheckFailed, check_choice, check_number, fail, passed, require
-from .ch03 import call_student, library_calls
+from . import call_student
+from ._spy import library_calls
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
            "FORBIDDEN_MODULES", "practice_mdp", "reference_backup_for"]
@@ -191,7 +192,7 @@ def check_backup(bellman_backup) -> None:
         bad = [mdp.state_names[s] for s in np.flatnonzero(np.abs(out - want) > 1e-9)]
         fail(label, f"{context}: the new values of {', '.join(bad)} do not match "
                     "V(s) = Σ_a π(a|s) [r(s, a) + γ Σ_s' p(s'|s, a) V(s')].")
-    _, calls = library_calls(bellman_backup, _backup_cases()[2][1:], modules=FORBIDDEN_MODULES)
+    _, calls = library_calls(bellman_backup, *_backup_cases()[2][1:], modules=FORBIDDEN_MODULES)
     if calls:
         fail(label, f"your function calls {', '.join(calls)}; write the sweep yourself. The graded tests "
                     "give no points to a function that calls the library's backup.")
@@ -268,7 +269,7 @@ def _check_policy_evaluation(label, policy_evaluation) -> None:
     if np.allclose(loose, evaluate_exact(m10, lean, 0.9), atol=1e-9, rtol=0):
         fail(label, "with tol = 0.05 your function still sweeps all the way to the fixed point: stop as "
                     "soon as the largest change in one sweep is below tol.")
-    _, calls = library_calls(policy_evaluation, cases[1][1:] + (1e-8,), modules=FORBIDDEN_MODULES)
+    _, calls = library_calls(policy_evaluation, *cases[1][1:], 1e-8, modules=FORBIDDEN_MODULES)
     if calls:
         fail(label, f"your function calls {', '.join(calls)}; sweep with your own bellman_backup. The "
                     "graded tests give no points to the library's evaluation.")

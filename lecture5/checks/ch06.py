@@ -8,11 +8,12 @@ references are computed here from the library and only compared, never shown.
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 
-from . import CheckFailed, check_choice, fail, passed, require
+from . import check_choice, fail, passed, require
+from . import call_student as _call_student
+from ._spy import library_calls
 
 __all__ = ["check_fit_clone", "check_clone_actions", "check_rmse_off_band", "check_quiz",
            "library_calls", "call_student", "demo_data", "DEMO_SEED"]
@@ -28,36 +29,11 @@ def demo_data():
     return expert_demos(rng=np.random.default_rng(DEMO_SEED))
 
 
-def library_calls(func, *args, allowed=()):
-    """Run ``func(*args)``; return ``(result, names of lecture5 functions it called)``."""
-    seen = []
-
-    def spy(frame, event, arg):
-        if event == "call":
-            mod = frame.f_globals.get("__name__", "") or ""
-            if (mod == "lecture5" or mod.startswith("lecture5.")) and not mod.startswith("lecture5.checks") \
-                    and frame.f_code.co_name not in allowed:
-                seen.append(f"{mod}.{frame.f_code.co_name}")
-
-    old = sys.getprofile()
-    sys.setprofile(spy)
-    try:
-        result = func(*args)
-    finally:
-        sys.setprofile(old)
-    return result, sorted(set(seen))
-
-
 def call_student(label, func, *args, what="your function", allowed=()):
     """Call the student's function under the spy; turn crashes and library calls into hints."""
     if not callable(func):
         fail(label, f"expected a function, got {type(func).__name__}.")
-    try:
-        result, calls = library_calls(func, *args, allowed=allowed)
-    except (NotImplementedError, CheckFailed):
-        raise
-    except Exception as exc:  # noqa: BLE001 - any crash becomes feedback
-        fail(label, f"{what} raised {type(exc).__name__}: {exc}")
+    result, calls = library_calls(_call_student, label, func, *args, what=what, allowed=allowed)
     if calls:
         fail(label, f"{what} calls lecture5's own code ({', '.join(calls)}); write it with numpy only, "
                     "that is the exercise (the graded tests give no points for it).")

@@ -9,13 +9,13 @@ only *what kind* of difference they see (a direction, never a number).
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 
 from ..cliff import expected_cliff_cost
 from ..cliff_sims import cliff_cost_std
-from . import CheckFailed, answer_hash, check_choice, fail, passed, require
+from . import CheckFailed, answer_hash, call_student, check_choice, fail, passed, require
+from ._spy import library_calls
 
 __all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "reveal_model_ratio", "check_question", "Z_TOL"]
 
@@ -25,15 +25,6 @@ Z_TOL = 4.5
 SEM_RATIO = (0.7, 1.4)
 
 _CASES = [(0.1, 5, 20000, 1), (0.02, 50, 20000, 0), (0.3, 30, 5000, 2)]
-
-
-def _call(label, func, *args, what):
-    try:
-        return func(*args)
-    except (NotImplementedError, CheckFailed):
-        raise
-    except Exception as exc:  # noqa: BLE001 - any crash becomes feedback
-        fail(label, f"{what} raised {type(exc).__name__}: {exc}")
 
 
 def _pair(label, out, what):
@@ -49,32 +40,6 @@ def _pair(label, out, what):
     if not (math.isfinite(mean) and math.isfinite(sem)):
         fail(label, f"{what} returned a non-finite number ({mean!r}, {sem!r}).")
     return mean, sem
-
-
-def _library_calls(func, args):
-    """Run ``func(*args)``; return its result and the lecture5 functions it called (checks excluded)."""
-    import os
-
-    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__))) + os.sep
-    checks = os.path.dirname(os.path.abspath(__file__)) + os.sep
-    seen = []
-
-    def spy(frame, event, arg):
-        if event == "call":
-            mod = frame.f_globals.get("__name__", "")
-            path = frame.f_code.co_filename
-            if path.startswith(checks) or mod.startswith("lecture5.checks"):
-                return
-            if mod == "lecture5" or mod.startswith("lecture5.") or path.startswith(package):
-                seen.append(f"{mod}.{frame.f_code.co_name}")
-
-    old = sys.getprofile()
-    sys.setprofile(spy)
-    try:
-        result = func(*args)
-    finally:
-        sys.setprofile(old)
-    return result, sorted(set(seen))
 
 
 def _near(value, target, scale):
@@ -133,14 +98,14 @@ def check_mc_cliff_cost(mc_cliff_cost) -> None:
     label = "Exercise 8.1"
     require(mc_cliff_cost, label)
     what = "mc_cliff_cost(0.05, 20, 200, rng)"
-    _, calls = _library_calls(lambda *a: _call(label, mc_cliff_cost, *a, what=what),
-                              (0.05, 20, 200, np.random.default_rng(5)))
+    _, calls = library_calls(call_student, label, mc_cliff_cost, 0.05, 20, 200, np.random.default_rng(5),
+                             what=what)
     if calls:
         fail(label, f"your function calls lecture5's own code ({', '.join(calls)}). Simulate the episodes "
                     "yourself: the graded tests give no points to a function that calls the library.")
     small = (0.1, 5, 2000)
     what = "mc_cliff_cost(0.1, 5, 2000, rng)"
-    runs = [_pair(label, _call(label, mc_cliff_cost, *small, np.random.default_rng(seed), what=what), what)
+    runs = [_pair(label, call_student(label, mc_cliff_cost, *small, np.random.default_rng(seed), what=what), what)
             for seed in (7, 7, 8)]
     if runs[0] != runs[1]:
         fail(label, f"{what} gave different results for the same seed: draw every random number from "
@@ -150,7 +115,7 @@ def check_mc_cliff_cost(mc_cliff_cost) -> None:
                     "your own generator inside the function.")
     for epsilon, horizon, n, seed in _CASES:
         what = f"mc_cliff_cost({epsilon}, {horizon}, {n}, rng)"
-        mean, sem = _pair(label, _call(label, mc_cliff_cost, epsilon, horizon, n,
+        mean, sem = _pair(label, call_student(label, mc_cliff_cost, epsilon, horizon, n,
                                        np.random.default_rng(seed), what=what), what)
         std = cliff_cost_std(epsilon, horizon)
         hint = _diagnose_mean(mean, epsilon, horizon, std / math.sqrt(n))
@@ -161,7 +126,7 @@ def check_mc_cliff_cost(mc_cliff_cost) -> None:
             fail(label, f"on {what}: {hint}")
     for epsilon, horizon, want in ((0.0, 10, 0.0), (1.0, 7, 7.0)):
         what = f"mc_cliff_cost({epsilon}, {horizon}, 50, rng)"
-        mean, sem = _pair(label, _call(label, mc_cliff_cost, epsilon, horizon, 50, np.random.default_rng(3),
+        mean, sem = _pair(label, call_student(label, mc_cliff_cost, epsilon, horizon, 50, np.random.default_rng(3),
                                        what=what), what)
         if abs(mean - want) > 1e-9 or abs(sem) > 1e-9:
             kind = "never slips, so every episode" if epsilon == 0 else "slips at the first step, so every episode"
