@@ -96,9 +96,8 @@ def release_to(course: Path) -> Path:
     return course / "release" / ASSIGNMENT
 
 
-def _normalized(path: Path) -> dict:
-    nb = json.loads(Path(path).read_text(encoding="utf-8"))
-    return nb
+def _load(path: Path) -> dict:
+    return json.loads(Path(path).read_text(encoding="utf-8"))
 
 
 def _write(nb: dict, dest: Path) -> None:
@@ -115,7 +114,7 @@ def release(only=None) -> list[Path]:
         written = []
         for path in paths:
             dest = NOTEBOOKS / path.name
-            _write(_normalized(released / path.name), dest)
+            _write(_load(released / path.name), dest)
             written.append(dest)
     if not only:
         keep = {p.name for p in paths}
@@ -140,7 +139,7 @@ def _regions(source: str, begin: str, end: str) -> list[str]:
 
 
 def _cells(path: Path):
-    return _normalized(path)["cells"]
+    return _load(path)["cells"]
 
 
 def solution_lines(path: Path) -> list[str]:
@@ -179,7 +178,7 @@ def check() -> list[str]:
     if not paths:
         return [f"no master notebooks in {SOURCE}"]
     for path in paths:
-        nb = _normalized(path)
+        nb = _load(path)
         if "widgets" in nb.get("metadata", {}):
             problems.append(f"master {path.name} stores widget state: clear it before committing")
         for i, cell in enumerate(nb["cells"]):
@@ -198,7 +197,7 @@ def check() -> list[str]:
             student = NOTEBOOKS / path.name
             if not student.exists():
                 continue
-            if _normalized(student) != _normalized(released / path.name):
+            if _load(student) != _load(released / path.name):
                 problems.append(f"notebooks/{path.name} is stale or hand-edited: run `make student`")
     for path in paths:
         student = NOTEBOOKS / path.name

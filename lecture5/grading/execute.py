@@ -24,9 +24,10 @@ from nbformat.notebooknode import NotebookNode
 from nbgrader.preprocessors import NbGraderPreprocessor
 from traitlets import Integer, Unicode
 
+from ..course import hidden_test_lines
 from .integrity import MARKER_PREFIX, IntegrityExecute
 
-__all__ = ["GradingExecute", "ScrubHiddenTests", "EVENTS", "cell_label", "hidden_lines",
+__all__ = ["GradingExecute", "ScrubHiddenTests", "EVENTS", "cell_label",
            "leaked_lines", "ANSI"]
 
 #: What the last notebook run did: dicts with ``kind`` (timeout, died, unresponsive,
@@ -140,26 +141,6 @@ def _content_size(content) -> int:
     return total
 
 
-def hidden_lines(master_path: Path) -> dict[str, list[str]]:
-    """Hidden-test lines per grade cell of a master: ``{grade_id: [stripped lines]}``."""
-    nb = json.loads(Path(master_path).read_text(encoding="utf-8"))
-    out = {}
-    for cell in nb.get("cells", []):
-        grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-        source = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
-        lines, inside = [], False
-        for line in source.splitlines():
-            if "BEGIN HIDDEN TESTS" in line:
-                inside = True
-            elif "END HIDDEN TESTS" in line:
-                inside = False
-            elif inside and line.strip():
-                lines.append(line.strip())
-        if lines:
-            out[grade_id or ""] = lines
-    return out
-
-
 def _secret_set(master_path: Path, released_path: Path | None) -> list[str]:
     """Hidden-test lines worth hiding: not also visible in the student version, not trivial."""
     visible = set()
@@ -168,10 +149,8 @@ def _secret_set(master_path: Path, released_path: Path | None) -> list[str]:
         for cell in rel.get("cells", []):
             src = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
             visible |= {ln.strip() for ln in src.splitlines()}
-    secret = set()
-    for lines in hidden_lines(master_path).values():
-        secret |= {ln for ln in lines if ln not in visible and not ln.startswith("#")
-                   and _distinctive(ln)}
+    lines = {ln.strip() for ln in hidden_test_lines(master_path)} - {""}
+    secret = {ln for ln in lines if ln not in visible and not ln.startswith("#") and _distinctive(ln)}
     return sorted(secret, key=len, reverse=True)
 
 
