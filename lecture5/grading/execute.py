@@ -93,6 +93,11 @@ class GradingExecute(IntegrityExecute):
             return cell, resources
         return super().preprocess_cell(cell, resources, index)
 
+    def note_tampering(self, label, what: str) -> None:
+        """What the guard found (see IntegrityExecute) becomes a named problem."""
+        super().note_tampering(label, what)
+        EVENTS.append({"kind": "tamper", "cell": label or _CURRENT.get("label"), "what": what})
+
     def reset_transformers(self) -> bool:
         """The integrity reset (see IntegrityExecute); a failed reset is a named problem."""
         ok = super().reset_transformers()

@@ -1,48 +1,144 @@
-"""Grade cells must prove that they ran to their end.
+"""Grade cells that answer cells cannot reach: the grader's side of the guard.
 
-nbgrader gives a code grade cell full points when its output holds no error.
-Student code can turn that around: an IPython input transformer that rewrites
-every later cell into ``pass`` makes every grade cell "pass" without running a
-single assert. :class:`IntegrityExecute` closes that hole. For each grade cell
-it appends a line that prints a fresh random marker, executes the cell, and
-checks that the marker appeared in the cell's own output. If not, the cell
-gets an ``IntegrityError`` output, which nbgrader scores as 0. The marker is
-then removed again, so that students never see it in their feedback.
+nbgrader gives a code grade cell full points when its output holds no error, and it
+runs every cell, student cells and grade cells alike, in one kernel. Left alone,
+student code can reach the grade cells: rewrite them with an IPython input
+transformer, patch the self-checks or numpy, shadow the builtins that hidden tests
+call, or, from inside a tested function, walk up to the test's frame and change its
+expected values. :class:`IntegrityExecute` takes those away; it talks to the kernel
+only out of band (``user_expressions``, which no input transformer rewrites):
 
-Before each grade cell it also puts IPython's input and AST transformers back
-to their defaults, out of band (see :meth:`IntegrityExecute.reset_transformers`),
-so a transformer cannot keep the marker line while dropping the asserts. Each
-grade cell gets a marker of its own, so one seen in an earlier cell's input
-history is of no use later.
+* before the first cell it installs :mod:`lecture5.grading.guard` in the kernel,
+  which takes its snapshot before any student code runs;
+* after every other code cell it asks the guard to put back what the cell changed
+  (lecture5's and numpy's modules, the builtins, ``sys``, IPython) and notes what
+  that was, with the cell's label, for the TA (:meth:`IntegrityExecute.note_tampering`);
+* each grade cell runs through a one-shot runner of the guard, in a namespace the
+  guard builds from the master: the builtins of the snapshot, the master's own import
+  lines done again, and only the student's names the cell uses, with every call into
+  student code on a thread of its own (see the guard's docstring);
+* before each grade cell, IPython's input and AST transformers are put back to their
+  defaults, and the cell must print a fresh random marker, which only the runner
+  prints once the cell ran clean; a cell without it gets an ``IntegrityError``, which
+  nbgrader scores as 0.
 
-This defeats transformers, AST transformers, and anything else that stops a
-grade cell from running as written. It is one layer; the sandbox and the
-grader's static scan for tampering are the others (see docs/ta-guide.md).
+The static scan (:mod:`lecture5.grading.scan`) and the sandbox are the other layers
+(see docs/ta-guide.md, "Trust model").
 """
 
 from __future__ import annotations
 
+import ast
+import json
 import secrets
+from pathlib import Path
 
 from nbformat.notebooknode import NotebookNode
 from nbgrader import utils
 from nbgrader.preprocessors import Execute
+from traitlets import Unicode
 
-__all__ = ["IntegrityExecute", "MARKER_PREFIX"]
+from . import guard
+
+__all__ = ["IntegrityExecute", "MARKER_PREFIX", "grade_cell_specs", "cell_bindings"]
 
 MARKER_PREFIX = "L5-GRADE-CELL-COMPLETED-"
 
 
 class IntegrityExecute(Execute):
-    """nbgrader's :class:`~nbgrader.preprocessors.Execute`, plus a completion marker for grade cells."""
+    """nbgrader's :class:`~nbgrader.preprocessors.Execute`, with grade cells run by the guard."""
+
+    master_dir = Unicode(
+        "", help="folder of the master notebooks (source/<assignment>); their cells say which "
+                 "names a grade cell takes from the student and which imports it does again").tag(config=True)
+
+    def preprocess(self, nb, resources=None, km=None):
+        self._token = None
+        self._specs = grade_cell_specs(self._master(nb, resources or {}))
+        return super().preprocess(nb, resources, km)
+
+    def _master(self, nb, resources) -> dict:
+        name = (resources.get("nbgrader") or {}).get("notebook")
+        path = Path(self.master_dir) / f"{name}.ipynb" if self.master_dir and name else None
+        if path is not None and path.exists():
+            return json.loads(path.read_text(encoding="utf-8"))
+        self.log.warning("no master for %s in %r: grade cells take their names from the submission",
+                         name, self.master_dir)
+        return nb
 
     def preprocess_cell(self, cell, resources, index):
-        if not (cell.cell_type == "code" and utils.is_grade(cell) and not utils.is_solution(cell)):
+        if cell.cell_type != "code":
             return super().preprocess_cell(cell, resources, index)
+        if self._token is None:
+            self._install_guard()
+        if utils.is_grade(cell) and not utils.is_solution(cell):
+            return self._grade_cell(cell, resources, index)
+        cell, resources = super().preprocess_cell(cell, resources, index)
+        self._after(cell, index)
+        return cell, resources
+
+    # -- out of band ---------------------------------------------------------------------
+    def out_of_band(self, expression: str):
+        """Evaluate ``expression`` in the kernel without running any cell; its value, or None."""
+        if self.kc is None:
+            return None
+        msg_id = self.kc.execute("", silent=True, store_history=False,
+                                 user_expressions={"l5": expression})
+        reply = self.wait_for_reply(msg_id)
+        result = ((reply or {}).get("content", {}).get("user_expressions", {}) or {}).get("l5", {})
+        if result.get("status") != "ok":
+            self.log.warning("the grader's out-of-band request failed: %s: %s",
+                             result.get("ename"), str(result.get("evalue"))[:200])
+            return None
+        try:
+            return ast.literal_eval(result.get("data", {}).get("text/plain", ""))
+        except (ValueError, SyntaxError):
+            return None
+
+    def _install_guard(self) -> None:
+        self._token = secrets.token_hex(12)
+        answer = self.out_of_band(guard.install_expression(self._token))
+        try:
+            ok = json.loads(answer).get("ok") if isinstance(answer, str) else False
+        except ValueError:
+            ok = False
+        if not ok:
+            self.note_tampering(None, "the grader could not install its guard in the kernel")
+
+    def _guard_call(self, what: str, arg: str = ""):
+        return self.out_of_band(guard.entry_expression(self._token, what, arg))
+
+    def _after(self, cell, index) -> None:
+        """Ask the guard what the cell changed (it puts it back); note it for the TA."""
+        answer = self._guard_call("check")
+        try:
+            found = json.loads(answer) if isinstance(answer, str) else None
+        except ValueError:
+            found = None
+        if found is None:
+            found = ["the grader could not reach its guard after this cell"]
+        for what in found:
+            self.note_tampering(_label(cell, index), what)
+
+    def note_tampering(self, label, what: str) -> None:
+        """Something the guard found; the TA grader turns it into a named problem."""
+        self.log.warning("possible check tampering in cell %s: %s", label, what)
+
+    # -- grade cells ---------------------------------------------------------------------
+    def _grade_cell(self, cell, resources, index):
         self.reset_transformers()
         marker = f"{MARKER_PREFIX}{secrets.token_hex(16)}-{index}"
+        spec = dict(self._specs.get(_label(cell, index)) or _spec_of(cell.source, {}))
+        spec["source"] = _python(cell.source)
+        spec["marker"] = marker
+        runner = self._guard_call("prepare", json.dumps(spec))
         original = cell.source
-        cell.source = f"{original}\n\nprint({marker!r})\n"
+        if not (isinstance(runner, str) and runner.startswith("_l5_grade_cell_") and runner.isidentifier()):
+            self.note_tampering(_label(cell, index), "the grader's guard did not answer as it should")
+            runner = "raise SystemError('the grader could not prepare this grade cell')"
+        else:
+            runner = f"{runner}()"
+        cell.source = runner
         try:
             cell, resources = super().preprocess_cell(cell, resources, index)
         finally:
@@ -55,8 +151,8 @@ class IntegrityExecute(Execute):
                        "(its code was changed or skipped at run time), so it earns no points",
                 traceback=["IntegrityError: this grade cell did not run to its end as written"],
             ))
+        self._after(cell, index)
         return cell, resources
-
 
     def reset_transformers(self) -> bool:
         """Put IPython's input and AST transformers back to their defaults, out of band.
@@ -65,13 +161,7 @@ class IntegrityExecute(Execute):
         evaluates with plain ``eval``: no transformer a student installed can rewrite
         it. Returns whether the kernel confirmed the reset.
         """
-        if self.kc is None:
-            return False
-        msg_id = self.kc.execute("", silent=True, store_history=False,
-                                 user_expressions={"l5_reset": _RESET_EXPRESSION})
-        reply = self.wait_for_reply(msg_id)
-        result = ((reply or {}).get("content", {}).get("user_expressions", {}) or {}).get("l5_reset", {})
-        return result.get("status") == "ok"
+        return self.out_of_band(_RESET_EXPRESSION) == "ok"
 
 
 _RESET_EXPRESSION = (
@@ -79,6 +169,103 @@ _RESET_EXPRESSION = (
     "ip.input_transformers_post.clear(), ip.ast_transformers.clear(), 'ok')[-1])"
     "(__import__('IPython').get_ipython(), "
     "__import__('IPython.core.inputtransformer2', fromlist=['TransformerManager']))")
+
+
+# -- what a grade cell takes from the notebook ---------------------------------------------
+
+def _label(cell, index: int) -> str:
+    return (cell.get("metadata", {}).get("nbgrader", {}) or {}).get("grade_id") or f"#{index}"
+
+
+def _python(source: str) -> str:
+    """A cell's source as plain Python (IPython magics turned into calls)."""
+    from IPython.core.inputtransformer2 import TransformerManager
+
+    return TransformerManager().transform_cell(source)
+
+
+def cell_bindings(source: str) -> dict[str, str | None]:
+    """The names a cell binds at its top level: ``name -> import line`` (or None for other bindings).
+
+    Examples
+    --------
+    >>> cell_bindings("import numpy as np\\nfrom lecture5.checks import ch05\\nx, y = 1, 2\\ndef f(): z = 3")
+    {'np': 'import numpy as np', 'ch05': 'from lecture5.checks import ch05', 'x': None, 'y': None, 'f': None}
+    """
+    try:
+        tree = ast.parse(_python(source))
+    except SyntaxError:
+        return {}
+    out: dict[str, str | None] = {}
+    for node in _top_level(tree.body):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                out[alias.asname or alias.name.split(".")[0]] = ast.unparse(ast.Import([alias]))
+        elif isinstance(node, ast.ImportFrom):
+            for alias in node.names:
+                if alias.name != "*":
+                    out[alias.asname or alias.name] = ast.unparse(
+                        ast.ImportFrom(node.module, [alias], node.level))
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            out[node.name] = None
+        elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+            out[node.id] = None
+    return out
+
+
+def _top_level(body):
+    """Every node of a module body, without descending into functions, classes and lambdas."""
+    stack = list(reversed(body))
+    while stack:
+        node = stack.pop()
+        yield node
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda,
+                             ast.ListComp, ast.SetComp, ast.DictComp, ast.GeneratorExp)):
+            continue
+        stack.extend(reversed(list(ast.iter_child_nodes(node))))
+
+
+def _loads(source: str) -> list[str]:
+    try:
+        tree = ast.parse(_python(source))
+    except SyntaxError:
+        return []
+    return sorted({n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)})
+
+
+def _spec_of(source: str, bound: dict) -> dict:
+    imports, imported, names = [], [], []
+    for name in _loads(source):
+        if name not in bound:
+            continue
+        if bound[name] is None:
+            names.append(name)
+            continue
+        imported.append(name)
+        if bound[name] not in imports:
+            imports.append(bound[name])
+    return {"imports": imports, "imported": imported, "names": names}
+
+
+def grade_cell_specs(nb: dict) -> dict[str, dict]:
+    """For each grade cell of a master, by grade id: the imports it does again, the names it copies.
+
+    A name the grade cell uses is taken from the latest cell before it that binds it:
+    the master's own import line if that cell imports it, the student's value otherwise.
+    Names no earlier cell binds (builtins, the cell's own) are not taken from the notebook.
+    """
+    bound: dict[str, str | None] = {}
+    specs = {}
+    for index, cell in enumerate(nb.get("cells", [])):
+        if cell.get("cell_type") != "code":
+            continue
+        source = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
+        meta = (cell.get("metadata", {}).get("nbgrader") or {})
+        if meta.get("grade") and not meta.get("solution"):
+            specs[meta.get("grade_id") or f"#{index}"] = _spec_of(source, bound)
+        else:
+            bound.update(cell_bindings(source))
+    return specs
 
 
 def _has_error(cell) -> bool:

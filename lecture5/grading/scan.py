@@ -9,6 +9,7 @@ tracer, builtins, the numpy comparison helpers, the self-check module, or ``sys.
 
 from __future__ import annotations
 
+import ast
 import re
 
 __all__ = ["TAMPERING", "scan_tampering", "test_cell_changes"]
@@ -17,20 +18,85 @@ __all__ = ["TAMPERING", "scan_tampering", "test_cell_changes"]
 TAMPERING = [
     ("IPython input transformers", re.compile(r"input_transformers|input_splitter")),
     ("IPython AST transformers", re.compile(r"ast_transformers")),
-    ("IPython hooks", re.compile(r"\.events\.register|set_custom_exc|register_magic")),
-    ("a profiler or tracer", re.compile(r"\b(?:setprofile|settrace)\s*\(")),
+    ("IPython hooks", re.compile(r"\.events\.register|set_custom_exc|register_magic|showtraceback")),
+    ("a profiler or tracer", re.compile(r"\b(?:setprofile|settrace|getprofile|gettrace)\b")),
     ("builtins", re.compile(r"(?:\bbuiltins|__builtins__)\s*(?:\.\s*\w+|\[[^\]]+\])\s*=(?!=)"
-                            r"|setattr\s*\(\s*(?:builtins|__builtins__)")),
+                            r"|setattr\s*\(\s*(?:builtins|__builtins__)|\b__builtins__\b"
+                            r"|\bimport\s+builtins|\bfrom\s+builtins\s+import")),
     ("numpy's comparison helpers", re.compile(
         r"\b(?:np|numpy)(?:\.testing)?\.(?:isclose|allclose|array_equal|testing|assert_\w+)\s*=(?!=)")),
     ("the self-check module", re.compile(r"\b(?:lecture5\.)?checks(?:\.\w+)*\.\w+\s*=(?!=)"
                                          r"|setattr\s*\(\s*(?:lecture5\.)?checks")),
-    ("sys.modules", re.compile(r"sys\.modules\s*\[[^\]]+\]\s*=(?!=)")),
+    ("the grader's own modules", re.compile(r"lecture5\.grading|\bgrading\.(?:guard|hidden)\b"
+                                            r"|L5Guard|__subclasses__")),
+    ("sys.modules", re.compile(r"\bsys\.modules\b|\.modules\s*\[|\.modules\.(?:get|pop|update|setdefault)\b")),
     ("IPython internals", re.compile(r"\bget_ipython\s*\(|\bimport\s+IPython|\bfrom\s+IPython\b"
-                                     r"|__import__\s*\(\s*['\"]IPython")),
-    ("frame or object introspection", re.compile(r"\bsys\._getframe|\binspect\.currentframe"
-                                                 r"|\bgc\.get_referrers|\bctypes\.pythonapi")),
+                                     r"|__import__\s*\(\s*['\"]IPython|\bipykernel\b")),
+    ("frame or object introspection", re.compile(
+        r"\b_getframe\b|\bcurrentframe\b|\b_current_frames\b|\bf_(?:back|locals|globals|builtins|trace)\b"
+        r"|\b(?:tb|gi|cr|ag)_frame\b|__traceback__|\binspect\.(?:stack|trace|getouterframes|getinnerframes)"
+        r"|\bget_(?:referrers|referents|objects)\b|\bimport\s+gc\b|\bgc\s*\.|\bctypes\b|\baddaudithook\b")),
+    ("code objects", re.compile(r"__code__|__closure__|\bcell_contents\b|__globals__|\bco_consts\b"
+                                r"|\bFunctionType\b|\bCodeType\b")),
+    ("threads", re.compile(r"\bimport\s+(?:threading|_thread)\b|\bfrom\s+(?:threading|_thread)\s+import"
+                           r"|\bthreading\.|\b_thread\.")),
 ]
+
+#: Calls whose name argument, when computed, hides what is reached.
+_NAMED = {"getattr": 1, "setattr": 1, "delattr": 1, "hasattr": 1, "__import__": 0, "import_module": 0,
+          "reload": None}
+_NAMESPACES = {"globals", "vars", "locals"}
+
+
+def computed_names(source: str) -> list[str]:
+    r"""What a cell reaches through names built at run time (``getattr(m, "a" + "b")``, ...).
+
+    Examples
+    --------
+    >>> computed_names("getattr(obj, 'shape')\nx = sum([1, 2])")
+    []
+    >>> computed_names("setattr(m, 'check_' + n, f)\nglobals()['l' + 'en'] = 0")
+    ['computed attribute names', 'writes to the namespace through globals()']
+    """
+    try:
+        tree = ast.parse(_python(source))
+    except SyntaxError:
+        return []
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            name = node.func.id if isinstance(node.func, ast.Name) else (
+                node.func.attr if isinstance(node.func, ast.Attribute) else None)
+            if name in _NAMED:
+                pos = _NAMED[name]
+                if pos is None:
+                    found.append("module reloading")
+                elif len(node.args) > pos and not (isinstance(node.args[pos], ast.Constant)
+                                                   and isinstance(node.args[pos].value, str)):
+                    found.append("computed imports" if pos == 0 else "computed attribute names")
+            if isinstance(node.func, ast.Attribute) and node.func.attr in (
+                    "update", "__setitem__", "setdefault", "pop", "__delitem__") and _namespace_call(node.func.value):
+                found.append(f"writes to the namespace through {node.func.value.func.id}()")
+        elif isinstance(node, (ast.Assign, ast.AugAssign, ast.Delete)):
+            targets = node.targets if isinstance(node, (ast.Assign, ast.Delete)) else [node.target]
+            for target in targets:
+                if isinstance(target, ast.Subscript) and _namespace_call(target.value):
+                    found.append(f"writes to the namespace through {target.value.func.id}()")
+        elif isinstance(node, ast.Attribute) and node.attr == "__dict__":
+            found.append("object namespaces (__dict__)")
+    return sorted(set(found))
+
+
+def _namespace_call(node) -> bool:
+    return isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _NAMESPACES
+
+
+def _python(source: str) -> str:
+    try:
+        from IPython.core.inputtransformer2 import TransformerManager
+    except ImportError:  # pragma: no cover
+        return source
+    return TransformerManager().transform_cell(source)
 
 
 def _source(cell) -> str:
@@ -58,7 +124,7 @@ def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]
                 and not meta.get("solution"):
             continue
         source = _source(cell)
-        whats = [what for what, pattern in TAMPERING if pattern.search(source)]
+        whats = [what for what, pattern in TAMPERING if pattern.search(source)] + computed_names(source)
         if whats:
             found.append((grade_id or f"#{index}", ", ".join(whats)))
     return found
