@@ -9,7 +9,7 @@ import math
 
 from .. import trips
 from . import answer_hash, check_choice, fail, passed, require, _as_number
-from ._spy import library_calls
+from ..grading.hidden import library_calls
 
 __all__ = ["check_trip_score", "check_break_even", "check_quiz"]
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from . import call_student, check_choice, check_number, fail, passed, require
-from ._spy import library_calls
+from ..grading.hidden import library_calls
 
 __all__ = ["check_hand_return", "check_return_function", "check_quiz", "library_calls", "call_student"]
 

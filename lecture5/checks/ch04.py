@@ -14,7 +14,7 @@ from ..mdp import hallway, toward_dock
 from ..value_sims import lean_toward_dock, return_variance
 from . import check_choice, fail, passed, require
 from . import call_student
-from ._spy import library_calls
+from ..grading.hidden import library_calls
 
 __all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES"]
 

@@ -17,7 +17,7 @@ from ..mdp import RIGHT, TabularMDP, hallway, toward_dock
 from ..value_sims import lean_toward_dock
 from . import CheckFailed, check_choice, check_number, fail, passed, require
 from . import call_student
-from ._spy import library_calls
+from ..grading.hidden import library_calls
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
            "FORBIDDEN_MODULES", "practice_mdp", "reference_backup_for"]

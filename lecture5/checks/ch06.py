@@ -13,7 +13,7 @@ import numpy as np
 
 from . import check_choice, fail, passed, require
 from . import call_student as _call_student
-from ._spy import library_calls
+from ..grading.hidden import library_calls
 
 __all__ = ["check_fit_clone", "check_clone_actions", "check_rmse_off_band", "check_quiz",
            "library_calls", "call_student", "demo_data", "DEMO_SEED"]

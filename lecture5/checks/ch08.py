@@ -15,7 +15,7 @@ import numpy as np
 from ..cliff import expected_cliff_cost
 from ..cliff_sims import cliff_cost_std
 from . import CheckFailed, answer_hash, call_student, check_choice, fail, passed, require
-from ._spy import library_calls
+from ..grading.hidden import library_calls
 
 __all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "reveal_model_ratio", "check_question", "Z_TOL"]
 
