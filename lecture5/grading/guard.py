@@ -371,6 +371,11 @@ class Isolated:
     def __repr__(self):
         return f"<your function {self.__name__}>"
 
+    @property
+    def __globals__(self):
+        """The student's namespace the function sees (a check may swap a name in it for a while)."""
+        return getattr(self._func, "__globals__", None)
+
     def __call__(self, *args, **kwargs):
         trace = _RT.traces[-1] if _RT.traces else None
         return run_isolated(self._func, args, kwargs, trace)
@@ -597,10 +602,13 @@ class Guard:
                         for name in spec.get("imported", [])
                         if self.user_ns.get(name, ns.get(name)) is not ns.get(name)]
         for name in spec.get("names", []):
-            if name in self.user_ns:
-                ns[name] = run_isolated(plain, (self.user_ns[name],), {}, make_plain=False)
-            else:
+            if name not in self.user_ns:
                 ns.pop(name, None)
+                continue
+            value = run_isolated(plain, (self.user_ns[name],), {}, make_plain=False)
+            if callable(value) and not isinstance(value, (Isolated, type)):
+                value = Isolated(value, name)  # the library's own function, handed in as an answer
+            ns[name] = value
         return ns
 
     def run(self, spec: dict) -> None:
