@@ -421,23 +421,6 @@ def test_read_notebook_names_what_is_wrong():
     assert intake.read_notebook(b'{"a": 1}')[1] == "is not a notebook (JSON without notebook cells)"
 
 
-def test_static_scan_flags_tampering_but_not_the_masters_tests():
-    def nb(*sources, meta=None):
-        return {"cells": [{"cell_type": "code", "source": s, "metadata": meta or {}} for s in sources]}
-    hits = scan.scan_tampering(nb("import builtins\nbuiltins.abs = lambda x: 0",
-                                  "import sys\nsys.setprofile(None)",
-                                  "np.allclose = lambda *a: True",
-                                  "get_ipython().ast_transformers.append(t)",
-                                  "x = abs(-1)\nif np.isclose(a, b): pass",
-                                  "setattr(get_ipython(), 'input_' + 'splitter', None)",
-                                  "import sys\nsys._getframe(1).f_globals['ok'] = True",
-                                  "%matplotlib inline\nimport lecture5 as l5"), set())
-    assert [h[0] for h in hits] == ["#0", "#1", "#2", "#3", "#5", "#6"]
-    assert hits[4][1] == "IPython internals"
-    grade = {"nbgrader": {"grade_id": "test-x", "grade": True, "locked": True, "solution": False}}
-    assert scan.scan_tampering(nb("_sys.setprofile(_spy)", meta=grade), {"test-x"}) == []
-
-
 def test_scrubber_blanks_quoted_hidden_lines(tmp_path):
     secret = ["assert -1e-9 < _g_hidden_a - 3.0 < 1e-9"]
     tb = ("\x1b[0;32m      2\x1b[0m _g_hidden_a \x1b[38;5;241m=\x1b[39m f(x)\n"

@@ -48,6 +48,58 @@ _NAMED = {"getattr": 1, "setattr": 1, "delattr": 1, "hasattr": 1, "__import__": 
 _NAMESPACES = {"globals", "vars", "locals"}
 
 
+#: Modules whose attributes an answer cell has no business assigning.
+_GUARDED_MODULES = ("lecture5", "numpy", "builtins", "sys", "IPython", "ipykernel", "math", "importlib")
+
+
+def module_aliases(nb: dict) -> dict[str, str]:
+    """Names that any code cell of ``nb`` binds to one of the guarded modules, with the module."""
+    aliases = {}
+    for cell in nb.get("cells", []):
+        if cell.get("cell_type") != "code":
+            continue
+        try:
+            tree = ast.parse(_python(_source(cell)))
+        except SyntaxError:
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                base = (node.module or "") if isinstance(node, ast.ImportFrom) else ""
+                for alias in node.names:
+                    module = f"{base}.{alias.name}" if base else alias.name
+                    if module.split(".")[0] in _GUARDED_MODULES:
+                        aliases[alias.asname or alias.name.split(".")[0]] = module
+    return aliases
+
+
+def assigned_module_attributes(source: str, aliases: dict[str, str]) -> list[str]:
+    r"""``alias.attr = ...`` (or ``del``) on a guarded module, through any alias.
+
+    Examples
+    --------
+    >>> assigned_module_attributes("c.check_backup = f", {"c": "lecture5.checks.ch05"})
+    ["lecture5's modules (lecture5.checks.ch05)"]
+    """
+    try:
+        tree = ast.parse(_python(source))
+    except SyntaxError:
+        return []
+    found = []
+    for node in ast.walk(tree):
+        targets = node.targets if isinstance(node, (ast.Assign, ast.Delete)) else (
+            [node.target] if isinstance(node, (ast.AugAssign, ast.AnnAssign)) else [])
+        for target in targets:
+            root = target
+            while isinstance(root, (ast.Attribute, ast.Subscript)):
+                root = root.value
+            if isinstance(target, ast.Attribute) and isinstance(root, ast.Name) and root.id in aliases:
+                module = aliases[root.id]
+                kind = {"lecture5": "lecture5's modules", "numpy": "numpy"}.get(module.split(".")[0],
+                                                                               "a system module")
+                found.append(f"{kind} ({module})")
+    return sorted(set(found))
+
+
 def computed_names(source: str) -> list[str]:
     r"""What a cell reaches through names built at run time (``getattr(m, "a" + "b")``, ...).
 
@@ -82,6 +134,8 @@ def computed_names(source: str) -> list[str]:
             for target in targets:
                 if isinstance(target, ast.Subscript) and _namespace_call(target.value):
                     found.append(f"writes to the namespace through {target.value.func.id}()")
+            if isinstance(node, ast.Assign) and _namespace_call(node.value):
+                found.append(f"writes to the namespace through {node.value.func.id}()")
         elif isinstance(node, ast.Attribute) and node.attr == "__dict__":
             found.append("object namespaces (__dict__)")
     return sorted(set(found))
@@ -115,6 +169,7 @@ def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]
     own (which legitimately use ``sys.setprofile``).
     """
     found = []
+    aliases = module_aliases(nb)
     for index, cell in enumerate(nb.get("cells", [])):
         if cell.get("cell_type") != "code":
             continue
@@ -124,7 +179,8 @@ def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]
                 and not meta.get("solution"):
             continue
         source = _source(cell)
-        whats = [what for what, pattern in TAMPERING if pattern.search(source)] + computed_names(source)
+        whats = [what for what, pattern in TAMPERING if pattern.search(source)]
+        whats += computed_names(source) + assigned_module_attributes(source, aliases)
         if whats:
             found.append((grade_id or f"#{index}", ", ".join(whats)))
     return found
