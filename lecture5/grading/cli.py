@@ -164,11 +164,14 @@ class _DbSetupLock:
 
 def _build_course(course: Path, out: Path, db_url: str | None, settings: dict) -> tuple[Path, str]:
     """OUT/course: the masters and their release, the gradebook knows the assignment."""
+    from . import pipeline
+
     masters = sorted((course / "source" / ASSIGNMENT).glob("[0-9][0-9]_*.ipynb"))
     if not masters:
         raise SystemExit(f"lecture5-grade: no masters in {course / 'source' / ASSIGNMENT}")
     config_path = course / "nbgrader_config.py"
-    mhash = _hash_files(masters + ([config_path] if config_path.exists() else []))
+    mhash = _hash_files(masters + ([config_path] if config_path.exists() else [])
+                        + [Path(pipeline.__file__)])
     tmpl = out / "course"
     stamp = tmpl / ".masters-sha256"
     db = db_url or "sqlite:///" + str((tmpl / "gradebook.db").resolve())
@@ -182,25 +185,31 @@ def _build_course(course: Path, out: Path, db_url: str | None, settings: dict) -
         src.mkdir(parents=True)
         for m in masters:
             shutil.copy(m, src / m.name)
-        from nbgrader.converters import GenerateAssignment
-
-        from .worker import Grader, nbgrader_config  # noqa: F401
-
-        c = nbgrader_config(config_path, tmpl, db, settings)
-        from nbgrader.coursedir import CourseDirectory
-
-        coursedir = CourseDirectory(config=c)
-        app = GenerateAssignment(coursedir=coursedir, config=c)
-        app.force = True
-        app.create_assignment = True
-        try:
-            app.start()
-        except Exception as exc:  # noqa: BLE001
-            raise SystemExit(f"lecture5-grade: nbgrader generate_assignment failed: {exc}")
+        _generate_assignment(config_path, tmpl, db, settings)
         if db_url:
             DbStore(db_url).close()  # create the results table once, under the lock
     stamp.write_text(mhash)
     return tmpl, mhash
+
+
+def _generate_assignment(config_path: Path, root: Path, db: str, settings: dict) -> None:
+    from nbgrader.converters import GenerateAssignment
+    from nbgrader.coursedir import CourseDirectory
+
+    from .pipeline import PipelineError
+    from .worker import nbgrader_config
+
+    try:
+        c = nbgrader_config(config_path, root, db, settings)
+    except PipelineError as exc:
+        raise SystemExit(f"lecture5-grade: {exc}")
+    app = GenerateAssignment(coursedir=CourseDirectory(config=c), config=c)
+    app.force = True
+    app.create_assignment = True
+    try:
+        app.start()
+    except Exception as exc:  # noqa: BLE001
+        raise SystemExit(f"lecture5-grade: nbgrader generate_assignment failed: {exc}")
 
 
 def _worker_course(tmpl: Path, out: Path, k: int, mhash: str, db_url: str | None) -> tuple[Path, str]:

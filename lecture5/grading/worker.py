@@ -25,10 +25,11 @@ import traceback
 from pathlib import Path
 
 from . import execute as ex
+from . import pipeline
 from .intake import NotebookPlan, read_notebook
 from .scan import scan_tampering, test_cell_changes
 
-__all__ = ["Grader", "ASSIGNMENT", "STATUS_ORDER", "status_of"]
+__all__ = ["Grader", "ASSIGNMENT", "STATUS_ORDER", "status_of", "nbgrader_config"]
 
 ASSIGNMENT = "lecture5"
 
@@ -47,39 +48,31 @@ def status_of(chapters: dict, problems: list[str]) -> str:
 
 
 def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: dict):
-    """The lead's nbgrader_config.py, pointed at ``root`` and extended with the grader's parts."""
+    """The course's nbgrader_config.py, pointed at ``root``, ``db_url`` and the sandbox.
+
+    The course config sets up the pipeline (:func:`lecture5.grading.pipeline.configure`);
+    this only adds what is the worker's own: its folder, its gradebook, and the
+    ``settings`` of the run (timeout, time budget, output cap, sandbox kernel). Without a
+    course config the pipeline is set up here; a course config that sets up another
+    pipeline raises :class:`~lecture5.grading.pipeline.PipelineError`.
+    """
     from traitlets.config import Config, PyFileConfigLoader
 
-    loader = PyFileConfigLoader(course_config.name, path=str(course_config.parent))
-    c = loader.load_config() if course_config.exists() else Config()
+    if course_config.exists():
+        c = PyFileConfigLoader(course_config.name, path=str(course_config.parent)).load_config()
+    else:
+        c = Config()
+        pipeline.configure(c, root)
+    pipeline.check(c, str(course_config))
+    pipeline.point_at(c, root)
     c.CourseDirectory.root = str(root)
     c.CourseDirectory.course_id = ASSIGNMENT if "course_id" not in c.CourseDirectory \
         else c.CourseDirectory.course_id
     c.CourseDirectory.db_url = db_url
     c.CourseDirectory.assignment_id = ASSIGNMENT
-    execute = "lecture5.grading.execute.GradingExecute"
-    pre = list(c.Autograde.get("autograde_preprocessors", [])) or [
-        "nbgrader.preprocessors.Execute", "nbgrader.preprocessors.IgnorePattern",
-        "nbconvert.preprocessors.ClearMetadataPreprocessor", "nbgrader.preprocessors.LimitOutput",
-        "nbgrader.preprocessors.SaveAutoGrades", "nbgrader.preprocessors.AssignLatePenalties",
-        "nbgrader.preprocessors.CheckCellMetadata"]
-    pre = [execute if str(p).rsplit(".", 1)[-1] in ("Execute", "IntegrityExecute") else p for p in pre]
-    if execute not in pre:
-        pre.insert(0, execute)
-    c.Autograde.autograde_preprocessors = pre
-    fb = list(c.GenerateFeedback.get("preprocessors", [])) or [
-        "nbgrader.preprocessors.GetGrades", "nbgrader.preprocessors.ClearHiddenTests",
-        "nbconvert.preprocessors.CSSHTMLHeaderPreprocessor"]
-    if not any("ClearHiddenTests" in str(p) for p in fb):
-        fb.insert(1, "nbgrader.preprocessors.ClearHiddenTests")
-    fb.insert(fb.index(next(p for p in fb if "ClearHiddenTests" in str(p))) + 1,
-              "lecture5.grading.execute.ScrubHiddenTests")
-    c.GenerateFeedback.preprocessors = fb
-    c.ScrubHiddenTests.source_dir = str(root / "source" / ASSIGNMENT)
-    c.ScrubHiddenTests.release_dir = str(root / "release" / ASSIGNMENT)
+    c.Autograde.create_student = True
     if settings.get("timeout"):
         c.Execute.timeout = int(settings["timeout"])
-    c.Execute.interrupt_on_timeout = True
     c.GradingExecute.notebook_budget = int(settings.get("notebook_budget", 300))
     c.GradingExecute.max_output_bytes = int(settings.get("max_output_bytes", 2_000_000))
     if settings.get("sandbox"):
@@ -89,7 +82,6 @@ def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: dict
         c.KernelManager.transport = "ipc"
         c.KernelManager.ip = str(root / "runtime" / "kernel")
         c.KernelManager.connection_file = str(root / "runtime" / "kernel.json")
-    c.Autograde.create_student = True
     return c
 
 
