@@ -24,16 +24,19 @@ import os
 import queue
 import shutil
 import sys
-import time
+from dataclasses import dataclass
 from pathlib import Path
 
+from ..course import ASSIGNMENT
 from . import intake
-from .results import DbStore, StateStore, pending_record, summary, write_csv
-from .worker import ASSIGNMENT, NOT_GRADABLE, PENDING
+from .results import DbStore, StateStore, Status, StudentRecord, pending_record, summary, write_csv
 
-__all__ = ["main", "parse_args", "shard_of"]
+__all__ = ["main", "parse_args", "shard_of", "EXIT_REFUSED"]
 
 GRADER_VERSION = "1"
+
+#: Exit codes besides 0 (done), 1 (SUBMISSIONS unreadable), 2 (bad options) and 130 (interrupted).
+EXIT_REFUSED = 3          # no sandbox: student code would run unprotected
 
 
 def _default_course() -> Path:
@@ -269,18 +272,6 @@ def main(argv=None) -> int:
             return 1
 
 
-def _export_only(args, out: Path, chapters: list[str]) -> int:
-    records = DbStore(args.db).all() if args.db else StateStore(out).all()
-    if args.submissions is not None:
-        batch, _ = intake.gather(args.submissions, args.regexp, [f"{c}.ipynb" for c in chapters])
-        for student in batch:
-            records.setdefault(student, pending_record(student, "no record: not graded by any shard yet"))
-    write_csv(out / "grades.csv", list(records.values()), chapters)
-    print(summary(list(records.values())))
-    print(f"grades: {out / 'grades.csv'}")
-    return 0
-
-
 def normalize_db_url(url: str | None) -> str | None:
     """``postgresql://…`` with the driver that is installed (SQLAlchemy 2.1 defaults to psycopg 3)."""
     if not url:
@@ -294,6 +285,23 @@ def normalize_db_url(url: str | None) -> str | None:
     return url
 
 
+@dataclass
+class _Run:
+    """One invocation: its options, folders and grading settings."""
+
+    args: argparse.Namespace
+    out: Path
+    course: Path
+    settings: dict
+    chapters: list[str]
+    tmpl: Path | None = None  # OUT/course, once built
+    mhash: str = ""           # of the masters and the course config
+
+    @property
+    def notebooks(self) -> list[str]:
+        return [f"{c}.ipynb" for c in self.chapters]
+
+
 def _main(args, out: Path, bin_dir: str) -> int:
     args.db = normalize_db_url(args.db)
     course = (args.course or _default_course()).resolve()
@@ -302,10 +310,44 @@ def _main(args, out: Path, bin_dir: str) -> int:
                 "bin_dir": bin_dir, "out": str(out), "memory": _size(args.memory),
                 "nproc": args.nproc, "kernel_data_dir": str(out / "kernels")}
     chapters = [p.stem for p in sorted((course / "source" / ASSIGNMENT).glob("[0-9][0-9]_*.ipynb"))]
+    run = _Run(args, out, course, settings, chapters)
     if args.export_only:
-        return _export_only(args, out, chapters)
+        return _export_only(run)
+    batch = _gather(run)
+    run.tmpl, run.mhash = _build_course(course, out, args.db, settings)
+    if settings["sandbox"] and not _prepare_sandbox(run):
+        return EXIT_REFUSED
+    store = StateStore(out)
+    dbstore = DbStore(args.db) if args.db else None
+    todo, records = _plan(run, batch, store)
+    interrupted = False
+    if todo:
+        try:
+            _grade_all(run, todo, store, dbstore, records)
+        except KeyboardInterrupt:
+            interrupted = True
+    if dbstore:
+        dbstore.close()
+    return _report(run, batch, records, interrupted)
 
-    batch, warnings = intake.gather(args.submissions, args.regexp, [f"{c}.ipynb" for c in chapters])
+
+def _export_only(run: _Run) -> int:
+    args, out = run.args, run.out
+    records = DbStore(args.db).all() if args.db else StateStore(out).all()
+    if args.submissions is not None:
+        batch, _ = intake.gather(args.submissions, args.regexp, run.notebooks)
+        for student in batch:
+            records.setdefault(student, pending_record(student, "no record: not graded by any shard yet"))
+    write_csv(out / "grades.csv", list(records.values()), run.chapters)
+    print(summary(list(records.values())))
+    print(f"grades: {out / 'grades.csv'}")
+    return 0
+
+
+def _gather(run: _Run) -> dict[str, intake.Submission]:
+    """SUBMISSIONS read, warnings printed, only this shard's students kept."""
+    args = run.args
+    batch, warnings = intake.gather(args.submissions, args.regexp, run.notebooks)
     for w in warnings:
         print(f"warning: {w}", file=sys.stderr)
     if args.shard:
@@ -313,45 +355,55 @@ def _main(args, out: Path, bin_dir: str) -> int:
         batch = {s: sub for s, sub in batch.items() if shard_of(s, n) == k}
     if not batch:
         print("lecture5-grade: no submissions found", file=sys.stderr)
+    return batch
 
-    tmpl, mhash = _build_course(course, out, args.db, settings)
+
+def _prepare_sandbox(run: _Run) -> bool:
+    """Install the sandbox kernel spec and probe its walls; False (and why, on stderr) if it fails."""
+    from . import sandbox
+
+    out, settings = run.out, run.settings
+    hide, binds = _sandbox_paths(run.course, out, run.args.submissions)
+    sandbox.install_kernel_spec(out / "kernels", sandbox.SandboxSettings(
+        memory_bytes=settings["memory"], nproc=settings["nproc"], hide=hide, readonly_binds=binds))
+    uid = sandbox.sandbox_uid(99)
+    try:
+        sandbox.probe(out / "kernels", sandbox.prepare_runtime(out / "work" / "probe-runtime", uid),
+                      sandbox.prepare_scratch(out / "work" / "probe-scratch", uid), uid,
+                      hidden=[str(run.course / "source"), str(run.tmpl / "source"), str(out / "originals")],
+                      write_test=str(Path(sys.prefix) / "l5-sandbox-write-test"))
+    except sandbox.SandboxError as exc:
+        print(f"lecture5-grade: refusing to grade: {exc}.\n"
+              "Student code must run in the sandbox (bubblewrap + prlimit, see docs/ta-guide.md): "
+              "install bubblewrap, check --memory/--nproc, or pass --no-sandbox only if you trust every submission.",
+              file=sys.stderr)
+        return False
+    finally:
+        shutil.rmtree(out / "work" / "probe-scratch", ignore_errors=True)
+    return True
+
+
+def _settings_hash(run: _Run) -> str:
+    """Of everything besides a student's files that makes a grade: a change grades everyone again."""
+    a, s = run.args, run.settings
+    return hashlib.sha256(json.dumps(
+        [GRADER_VERSION, run.mhash, a.timeout, a.notebook_budget, a.max_output,
+         s["sandbox"], s["memory"], a.nproc], sort_keys=True).encode()).hexdigest()
+
+
+def _plan(run: _Run, batch: dict, store: StateStore) -> tuple[list, dict[str, StudentRecord]]:
+    """Keep every original; ``(todo, kept)``: the students to grade, the records still good."""
+    args = run.args
     released = {p.stem: json.loads(p.read_text(encoding="utf-8"))
-                for p in sorted((tmpl / "release" / ASSIGNMENT).glob("*.ipynb"))}
-
-    if settings["sandbox"]:
-        from . import sandbox
-
-        hide, binds = _sandbox_paths(course, out, args.submissions)
-        sandbox.install_kernel_spec(out / "kernels", sandbox.SandboxSettings(
-            memory_bytes=settings["memory"], nproc=args.nproc, hide=hide, readonly_binds=binds))
-        uid = sandbox.sandbox_uid(99)
-        try:
-            sandbox.probe(out / "kernels", sandbox.prepare_runtime(out / "work" / "probe-runtime", uid),
-                          sandbox.prepare_scratch(out / "work" / "probe-scratch", uid), uid,
-                          hidden=[str(course / "source"), str(tmpl / "source"), str(out / "originals")],
-                          write_test=str(Path(sys.prefix) / "l5-sandbox-write-test"))
-        except sandbox.SandboxError as exc:
-            print(f"lecture5-grade: refusing to grade: {exc}.\n"
-                  "Student code must run in the sandbox (bubblewrap + prlimit, see docs/ta-guide.md): "
-                  "install bubblewrap, check --memory/--nproc, or pass --no-sandbox only if you trust every submission.",
-                  file=sys.stderr)
-            return 3
-        finally:
-            shutil.rmtree(out / "work" / "probe-scratch", ignore_errors=True)
-
-    store = StateStore(out)
-    dbstore = DbStore(args.db) if args.db else None
-    settings_hash = hashlib.sha256(json.dumps(
-        [GRADER_VERSION, mhash, args.timeout, args.notebook_budget, args.max_output,
-         settings["sandbox"], settings["memory"], args.nproc], sort_keys=True).encode()).hexdigest()
+                for p in sorted((run.tmpl / "release" / ASSIGNMENT).glob("*.ipynb"))}
+    settings_hash = _settings_hash(run)
     todo, records = [], {}
     for student, sub in sorted(batch.items()):
-        intake.keep_original(sub, out / "originals")
+        intake.keep_original(sub, run.out / "originals")
         fingerprint = hashlib.sha256((sub.fingerprint() + settings_hash).encode()).hexdigest()
         old = store.get(student)
-        fresh = (old and old.get("fingerprint") == fingerprint and old["status"] != PENDING
-                 and not any("internal grader error" in p for p in old.get("problems", [])))
-        if fresh and not args.force and student not in args.regrade:
+        if old and old.fingerprint == fingerprint and old.fresh \
+                and not args.force and student not in args.regrade:
             records[student] = old
             continue
         todo.append((student, intake.plan_student(sub, released), fingerprint))
@@ -360,24 +412,21 @@ def _main(args, out: Path, bin_dir: str) -> int:
         print(f"warning: --regrade {', '.join(unknown)}: not in SUBMISSIONS", file=sys.stderr)
     if records:
         print(f"{len(records)} students already graded with these files and masters: kept")
+    return todo, records
 
-    interrupted = False
-    if todo:
-        try:
-            _grade_all(todo, args, out, course, tmpl, mhash, settings, store, dbstore, records)
-        except KeyboardInterrupt:
-            interrupted = True
+
+def _report(run: _Run, batch: dict, records: dict[str, StudentRecord], interrupted: bool) -> int:
+    """grades.csv with a row for every student in the batch, the summary; the exit code."""
+    out = run.out
     for student in batch:
         records.setdefault(student, pending_record(
             student, "not graded yet (the run was interrupted; rerun to resume)"))
     rows = [records[s] for s in sorted(batch)]
-    write_csv(out / "grades.csv", rows, chapters)
+    write_csv(out / "grades.csv", rows, run.chapters)
     text = summary(rows)
     (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
     print(text)
     print(f"grades: {out / 'grades.csv'}   feedback: {out / 'feedback'}/<student>/")
-    if dbstore:
-        dbstore.close()
     if interrupted:
         print("interrupted: finished students are kept; run the same command again to resume",
               file=sys.stderr)
@@ -385,85 +434,103 @@ def _main(args, out: Path, bin_dir: str) -> int:
     return 0
 
 
-def _grade_all(todo, args, out, course, tmpl, mhash, settings, store, dbstore, records) -> None:
-    import multiprocessing as mp
+class _Workers:
+    """The grading processes (spawned) and their queues: students out, events back."""
 
+    def __init__(self, run: _Run, todo: list):
+        import multiprocessing as mp
+
+        self.run = run
+        self.ctx = mp.get_context("spawn")
+        self.tasks, self.results = self.ctx.Queue(), self.ctx.Queue()
+        self.procs, self.current = {}, {}  # worker -> process, worker -> student it grades
+        for item in todo:
+            self.tasks.put(item)
+        for k in range(min(run.args.workers, len(todo))):
+            self.start(k)
+
+    def start(self, k: int) -> None:
+        """Start worker ``k``, with one end-of-work marker for it behind the students."""
+        from .worker import worker_main
+
+        run = self.run
+        root, db = _worker_course(run.tmpl, run.out, k, run.mhash, run.args.db)
+        p = self.ctx.Process(target=worker_main, name=f"lecture5-grade-w{k}", daemon=True,
+                             args=(k, str(root), str(run.course / "nbgrader_config.py"), db,
+                                   run.settings, self.tasks, self.results))
+        p.start()
+        self.procs[k] = p
+        self.tasks.put(None)
+
+    def finished(self, left: set[str]) -> list[StudentRecord]:
+        """Wait up to a second; the records finished meanwhile, the students of dead workers too."""
+        try:
+            kind, k, payload = self.results.get(timeout=1.0)
+        except queue.Empty:
+            return self._reap(left)
+        if kind == "fatal":
+            raise RuntimeError(f"grading worker {k} could not start:\n{payload}")
+        if kind == "start":
+            self.current[k] = payload
+        elif kind == "done":
+            self.current.pop(k, None)
+            return [payload]
+        return []
+
+    def _reap(self, left: set[str]) -> list[StudentRecord]:
+        """A not-gradable record for each student whose worker died; new workers while work is left."""
+        dead, left = [], set(left)
+        for k, p in list(self.procs.items()):
+            if p.is_alive():
+                continue
+            student = self.current.pop(k, None)
+            if student in left:
+                left.discard(student)
+                dead.append(StudentRecord(student, Status.NOT_GRADABLE, problems=[
+                    f"the grading worker died while grading {student} (exit code {p.exitcode}); "
+                    "rerun to retry"]))
+            del self.procs[k]
+            if left and not self.tasks.empty():
+                self.start(k)
+        if not self.procs and left:
+            raise RuntimeError("every grading worker died; see OUT/logs")
+        return dead
+
+    def close(self) -> None:
+        # Tasks no worker took (an interrupted run) must not keep this process from exiting.
+        self.tasks.cancel_join_thread()
+        self.results.cancel_join_thread()
+        for p in self.procs.values():
+            if p.is_alive():
+                p.terminate()
+        for p in self.procs.values():
+            p.join(timeout=10)
+
+
+def _grade_all(run: _Run, todo: list, store: StateStore, dbstore: DbStore | None,
+               records: dict[str, StudentRecord]) -> None:
+    """Grade ``todo`` on the workers; record each finished student at once."""
     from tqdm import tqdm
 
-    from .worker import worker_main
-
-    ctx = mp.get_context("spawn")
-    tasks, results = ctx.Queue(), ctx.Queue()
-    n = min(args.workers, len(todo))
-    for item in todo:
-        tasks.put(item)
-    procs, current = {}, {}
-    config_path = course / "nbgrader_config.py"
-
-    def start(k):
-        root, db = _worker_course(tmpl, out, k, mhash, args.db)
-        p = ctx.Process(target=worker_main, name=f"lecture5-grade-w{k}", daemon=True,
-                        args=(k, str(root), str(config_path), db, settings, tasks, results))
-        p.start()
-        procs[k] = p
-
-    for k in range(n):
-        start(k)
-        tasks.put(None)
-    bar = tqdm(total=len(todo), unit="student", desc="grading", disable=args.no_progress,
+    workers = _Workers(run, todo)
+    bar = tqdm(total=len(todo), unit="student", desc="grading", disable=run.args.no_progress,
                dynamic_ncols=True)
     left = {s for s, _, _ in todo}
     problems = 0
-
-    def finish(record):
-        nonlocal problems
-        store.put(record)
-        if dbstore:
-            dbstore.put(record)
-        records[record["student"]] = record
-        left.discard(record["student"])
-        problems += record["status"] != "graded"
-        bar.update(1)
-        bar.set_postfix(problems=problems, refresh=False)
-
     try:
         while left:
-            try:
-                kind, k, payload = results.get(timeout=1.0)
-            except queue.Empty:
-                for k, p in list(procs.items()):
-                    if p.is_alive():
-                        continue
-                    student = current.pop(k, None)
-                    if student in left:
-                        finish({"student": student, "status": NOT_GRADABLE, "score": None,
-                                "max_score": None, "chapters": {}, "fingerprint": None,
-                                "problems": [f"the grading worker died while grading {student} "
-                                             f"(exit code {p.exitcode}); rerun to retry"]})
-                    del procs[k]
-                    if left and not tasks.empty():
-                        start(k)
-                        tasks.put(None)
-                if not procs and left:
-                    raise RuntimeError("every grading worker died; see OUT/logs")
-                continue
-            if kind == "fatal":
-                raise RuntimeError(f"grading worker {k} could not start:\n{payload}")
-            if kind == "start":
-                current[k] = payload
-            elif kind == "done":
-                current.pop(k, None)
-                finish(payload)
+            for record in workers.finished(left):
+                store.put(record)
+                if dbstore:
+                    dbstore.put(record)
+                records[record.student] = record
+                left.discard(record.student)
+                problems += record.status != Status.GRADED
+                bar.update(1)
+                bar.set_postfix(problems=problems, refresh=False)
     finally:
         bar.close()
-        # Tasks no worker took (an interrupted run) must not keep this process from exiting.
-        tasks.cancel_join_thread()
-        results.cancel_join_thread()
-        for p in procs.values():
-            if p.is_alive():
-                p.terminate()
-        for p in procs.values():
-            p.join(timeout=10)
+        workers.close()
 
 
 if __name__ == "__main__":

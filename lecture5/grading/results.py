@@ -16,14 +16,94 @@ import json
 import os
 import tempfile
 import time
+from dataclasses import dataclass, field, fields
+from enum import Enum
 from pathlib import Path
 
-from .worker import GRADED, MISSING, NOT_GRADABLE, PENDING, PROBLEMS, STATUS_ORDER
-
-__all__ = ["StateStore", "DbStore", "write_csv", "summary", "pending_record", "CSV_FIELDS"]
+__all__ = ["Status", "StudentRecord", "StateStore", "DbStore", "write_csv", "summary",
+           "pending_record", "CSV_FIELDS"]
 
 CSV_FIELDS = ["student", "status", "score", "max_score", "problems"]
 TABLE = "lecture5_grading_results"
+
+
+class Status(str, Enum):
+    """A student's status, as the CSV spells it; listed in the summary's order."""
+
+    GRADED = "graded"
+    PROBLEMS = "graded-with-problems"
+    MISSING = "missing-notebooks"
+    NOT_GRADABLE = "not-gradable"
+    PENDING = "pending"
+
+    def __str__(self) -> str:
+        return self.value
+
+
+_WORDS = {Status.GRADED: "graded", Status.PROBLEMS: "graded, with problems",
+          Status.MISSING: "missing notebooks", Status.NOT_GRADABLE: "not gradable",
+          Status.PENDING: "not graded yet"}
+
+
+@dataclass
+class StudentRecord:
+    """One student's result: a CSV row, ``OUT/state/<student>.json``, a row of the results table.
+
+    ``chapters`` maps a notebook stem to ``{"state": "graded" | "missing" | "failed", ...}``
+    with ``score``, ``max_score`` and ``cells`` once graded, ``why`` otherwise. ``score`` is
+    ``None`` when the student is not gradable or pending, never a made-up 0.
+
+    Examples
+    --------
+    >>> rec = StudentRecord("alice", Status.GRADED, 3.0, 6.0, chapters={"03_return": {"state": "graded"}})
+    >>> d = rec.to_dict()
+    >>> d["status"], "seconds" in d
+    ('graded', False)
+    >>> StudentRecord.from_dict(dict(d, future_key=1)).to_dict() == dict(d, future_key=1)
+    True
+    """
+
+    student: str
+    status: Status
+    score: float | None = None
+    max_score: float | None = None
+    problems: list[str] = field(default_factory=list)
+    chapters: dict[str, dict] = field(default_factory=dict)
+    seconds: float | None = None
+    worker: int | None = None
+    fingerprint: str | None = None
+    graded_at: str | None = None
+    traceback: str | None = None
+    #: keys of a stored record this version does not know, kept as they were
+    extra: dict = field(default_factory=dict, repr=False)
+
+    _OPTIONAL = ("seconds", "worker", "fingerprint", "graded_at", "traceback")
+
+    def __post_init__(self):
+        self.status = Status(self.status)
+
+    def to_dict(self) -> dict:
+        """The JSON form (the format of the state files and of the results table)."""
+        out = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "extra" or (f.name in self._OPTIONAL and value is None):
+                continue
+            out[f.name] = value.value if isinstance(value, Status) else value
+        out.update(self.extra)
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "StudentRecord":
+        names = {f.name for f in fields(cls)} - {"extra"}
+        known = {k: v for k, v in data.items() if k in names}
+        return cls(**known, extra={k: v for k, v in data.items() if k not in names})
+
+    @property
+    def fresh(self) -> bool:
+        """Finished, by a grader that did not fail: no need to grade it again with the same files."""
+        return self.status != Status.PENDING and not any(
+            "internal grader error" in p for p in self.problems)
 
 
 def _atomic_write(path: Path, text: str) -> None:
@@ -42,25 +122,25 @@ class StateStore:
     def __init__(self, out: Path):
         self.dir = Path(out) / "state"
 
-    def get(self, student: str) -> dict | None:
+    def get(self, student: str) -> StudentRecord | None:
         path = self.dir / f"{student}.json"
         if not path.exists():
             return None
         try:
-            return json.loads(path.read_text(encoding="utf-8"))
-        except json.JSONDecodeError:
-            return None
+            return StudentRecord.from_dict(json.loads(path.read_text(encoding="utf-8")))
+        except (json.JSONDecodeError, TypeError, ValueError):
+            return None  # unreadable: graded again
 
-    def put(self, record: dict) -> None:
-        record = dict(record, graded_at=record.get("graded_at") or time.strftime("%Y-%m-%dT%H:%M:%S%z"))
-        _atomic_write(self.dir / f"{record['student']}.json", json.dumps(record, indent=1))
+    def put(self, record: StudentRecord) -> None:
+        record.graded_at = record.graded_at or time.strftime("%Y-%m-%dT%H:%M:%S%z")
+        _atomic_write(self.dir / f"{record.student}.json", json.dumps(record.to_dict(), indent=1))
 
-    def all(self) -> dict[str, dict]:
+    def all(self) -> dict[str, StudentRecord]:
         out = {}
         for path in sorted(self.dir.glob("*.json")):
             rec = self.get(path.stem)
             if rec:
-                out[rec["student"]] = rec
+                out[rec.student] = rec
         return out
 
 
@@ -80,66 +160,62 @@ class DbStore:
             sa.Column("updated_at", sa.Float, nullable=False))
         self.meta.create_all(self.engine)
 
-    def put(self, record: dict) -> None:
+    def put(self, record: StudentRecord) -> None:
         sa = self.sa
         with self.engine.begin() as conn:
-            conn.execute(sa.delete(self.table).where(self.table.c.student == record["student"]))
+            conn.execute(sa.delete(self.table).where(self.table.c.student == record.student))
             conn.execute(sa.insert(self.table).values(
-                student=record["student"], record=json.dumps(record), updated_at=time.time()))
+                student=record.student, record=json.dumps(record.to_dict()), updated_at=time.time()))
 
-    def all(self) -> dict[str, dict]:
+    def all(self) -> dict[str, StudentRecord]:
         with self.engine.connect() as conn:
             rows = conn.execute(self.sa.select(self.table.c.record)).all()
-        recs = [json.loads(r[0]) for r in rows]
-        return {r["student"]: r for r in recs}
+        recs = [StudentRecord.from_dict(json.loads(r[0])) for r in rows]
+        return {r.student: r for r in recs}
 
     def close(self) -> None:
         self.engine.dispose()
 
 
-def pending_record(student: str, why: str) -> dict:
-    return {"student": student, "status": PENDING, "score": None, "max_score": None,
-            "problems": [why], "chapters": {}}
+def pending_record(student: str, why: str) -> StudentRecord:
+    return StudentRecord(student, Status.PENDING, problems=[why])
 
 
-def write_csv(path: Path, records: list[dict], chapters: list[str]) -> None:
+def _points(value) -> str:
+    return "" if value is None else f"{value:g}"
+
+
+def write_csv(path: Path, records: list[StudentRecord], chapters: list[str]) -> None:
     """One row per record: student, status, score, max_score, problems, then points per chapter.
 
     A chapter that was not graded (missing, not a notebook, kernel died) has an empty
     cell, never a 0; a student whose status is ``not-gradable`` or ``pending`` has an
     empty ``score``.
     """
-    fields = CSV_FIELDS + chapters
     rows = []
-    for rec in sorted(records, key=lambda r: r["student"]):
-        row = {"student": rec["student"], "status": rec["status"],
-               "score": "" if rec.get("score") is None else f"{rec['score']:g}",
-               "max_score": "" if rec.get("max_score") is None else f"{rec['max_score']:g}",
-               "problems": "; ".join(rec.get("problems", []))}
+    for rec in sorted(records, key=lambda r: r.student):
+        row = {"student": rec.student, "status": rec.status.value, "score": _points(rec.score),
+               "max_score": _points(rec.max_score), "problems": "; ".join(rec.problems)}
         for stem in chapters:
-            c = rec.get("chapters", {}).get(stem)
-            row[stem] = f"{c['score']:g}" if c and c.get("state") == "graded" else ""
+            c = rec.chapters.get(stem)
+            row[stem] = _points(c["score"]) if c and c.get("state") == "graded" else ""
         rows.append(row)
     fd, tmp = tempfile.mkstemp(dir=Path(path).parent, suffix=".csv.tmp")
     with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=fields)
+        writer = csv.DictWriter(fh, fieldnames=CSV_FIELDS + chapters)
         writer.writeheader()
         writer.writerows(rows)
     os.replace(tmp, path)
 
 
-def summary(records: list[dict]) -> str:
+def summary(records: list[StudentRecord]) -> str:
     """Counts per status, then one line per student with problems, naming them."""
-    counts = {s: 0 for s in STATUS_ORDER}
-    for rec in records:
-        counts[rec["status"]] = counts.get(rec["status"], 0) + 1
-    words = {GRADED: "graded", PROBLEMS: "graded, with problems", MISSING: "missing notebooks",
-             NOT_GRADABLE: "not gradable", PENDING: "not graded yet"}
-    parts = [f"{counts[s]} {words[s]}" for s in STATUS_ORDER if counts.get(s)]
+    counts = {s: sum(r.status == s for r in records) for s in Status}
+    parts = [f"{counts[s]} {_WORDS[s]}" for s in Status if counts[s]]
     lines = [f"{len(records)} students: " + (", ".join(parts) if parts else "none")]
-    flagged = [r for r in sorted(records, key=lambda r: r["student"]) if r["status"] != GRADED]
+    flagged = [r for r in sorted(records, key=lambda r: r.student) if r.status != Status.GRADED]
     if flagged:
         lines.append("Problems:")
         for rec in flagged:
-            lines.append(f"  {rec['student']} [{rec['status']}]: " + "; ".join(rec.get("problems", [])))
+            lines.append(f"  {rec.student} [{rec.status.value}]: " + "; ".join(rec.problems))
     return "\n".join(lines)

@@ -24,27 +24,23 @@ import time
 import traceback
 from pathlib import Path
 
+from ..course import ASSIGNMENT
 from . import execute as ex
 from . import pipeline
 from .intake import NotebookPlan, read_notebook
+from .results import Status, StudentRecord
 from .scan import scan_tampering, test_cell_changes
 
-__all__ = ["Grader", "ASSIGNMENT", "STATUS_ORDER", "status_of", "nbgrader_config"]
-
-ASSIGNMENT = "lecture5"
-
-GRADED, PROBLEMS, NOT_GRADABLE, MISSING, PENDING = (
-    "graded", "graded-with-problems", "not-gradable", "missing-notebooks", "pending")
-STATUS_ORDER = [GRADED, PROBLEMS, MISSING, NOT_GRADABLE, PENDING]
+__all__ = ["Grader", "ASSIGNMENT", "status_of", "nbgrader_config"]
 
 
-def status_of(chapters: dict, problems: list[str]) -> str:
+def status_of(chapters: dict, problems: list[str]) -> Status:
     states = {c["state"] for c in chapters.values()}
     if "failed" in states:
-        return NOT_GRADABLE
+        return Status.NOT_GRADABLE
     if "missing" in states:
-        return MISSING
-    return PROBLEMS if problems else GRADED
+        return Status.MISSING
+    return Status.PROBLEMS if problems else Status.GRADED
 
 
 def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: dict):
@@ -168,17 +164,39 @@ class Grader:
                 shutil.rmtree(path)
 
     # -- one student -------------------------------------------------------------------
-    def grade(self, student: str, plan: NotebookPlan, out_feedback: Path, log_dir: Path) -> dict:
+    def grade(self, student: str, plan: NotebookPlan, out_feedback: Path, log_dir: Path) -> StudentRecord:
         """Grade one student; return the record that becomes their CSV row."""
-        from nbgrader.converters import Autograde, GenerateFeedback
+        from nbgrader.converters import GenerateFeedback
 
         started = time.monotonic()
         self._clean(student)
+        problems: list[str] = list(plan.notes)
+        chapters = self._submit(student, plan, problems)
+        logs = self._autograde_all(student, plan, chapters, problems)
+        self._read_scores(student, chapters)
+        if any(c["state"] == "graded" for c in chapters.values()):
+            ok, log = self._run(GenerateFeedback, student)
+            logs.append(f"==== generate_feedback\n{log}")
+            problems += self._publish_feedback(student, plan, out_feedback)
+        problems += [c["why"] for c in chapters.values() if c["state"] != "graded"]
+        log_dir.mkdir(parents=True, exist_ok=True)
+        (log_dir / f"{student}.log").write_text("\n".join(logs), encoding="utf-8")
+        score = sum(c["score"] for c in chapters.values() if c["state"] == "graded")
+        status = status_of(chapters, problems)
+        record = StudentRecord(
+            student, status,
+            score=None if status == Status.NOT_GRADABLE else round(score, 4),
+            max_score=round(sum(c.get("max_score", 0.0) for c in chapters.values()), 4),
+            problems=problems, chapters=chapters,
+            seconds=round(time.monotonic() - started, 2), worker=self.worker)
+        _write_student_feedback_summary(out_feedback / student, record)
+        return record
+
+    def _submit(self, student: str, plan: NotebookPlan, problems: list[str]) -> dict[str, dict]:
+        """Put the student's notebooks into ``submitted/``, scan them; the chapters not to grade."""
         submitted = self.root / "submitted" / student / ASSIGNMENT
         submitted.mkdir(parents=True)
-        problems: list[str] = list(plan.notes)
         chapters: dict[str, dict] = {}
-        logs: list[str] = []
         for stem in self.released:
             if stem in plan.unreadable:
                 chapters[stem] = {"state": "failed", "why": plan.unreadable[stem]}
@@ -191,7 +209,14 @@ class Grader:
                 problems.append(f"possible check tampering in {stem} cell {label} ({what})")
             for change in test_cell_changes(nb, self.released[stem]):
                 problems.append(f"{stem}: {change}")
+        return chapters
 
+    def _autograde_all(self, student: str, plan: NotebookPlan, chapters: dict,
+                       problems: list[str]) -> list[str]:
+        """Autograde each submitted notebook on its own; fill ``chapters``; return the logs."""
+        from nbgrader.converters import Autograde
+
+        logs = []
         for stem in sorted(plan.use):
             ok, log = self._autograde_one(Autograde, student, stem)
             logs.append(f"==== autograde {stem}\n{log}")
@@ -203,31 +228,7 @@ class Grader:
             chapters[stem] = {"state": "graded"}
             problems += _event_problems(stem, events)
             problems += self._output_problems(student, stem)
-
-        self._read_scores(student, chapters)
-        if any(c["state"] == "graded" for c in chapters.values()):
-            ok, log = self._run(GenerateFeedback, student)
-            logs.append(f"==== generate_feedback\n{log}")
-            problems += self._publish_feedback(student, plan, out_feedback)
-        for stem, c in chapters.items():
-            if c["state"] != "graded":
-                problems.append(c["why"])
-        log_dir.mkdir(parents=True, exist_ok=True)
-        (log_dir / f"{student}.log").write_text("\n".join(logs), encoding="utf-8")
-        score = sum(c["score"] for c in chapters.values() if c["state"] == "graded")
-        status = status_of(chapters, problems)
-        record = {
-            "student": student,
-            "status": status,
-            "score": None if status == NOT_GRADABLE else round(score, 4),
-            "max_score": round(sum(c.get("max_score", 0.0) for c in chapters.values()), 4),
-            "problems": problems,
-            "chapters": chapters,
-            "seconds": round(time.monotonic() - started, 2),
-            "worker": self.worker,
-        }
-        _write_student_feedback_summary(out_feedback / student, record)
-        return record
+        return logs
 
     def _autograde_one(self, Autograde, student: str, stem: str) -> tuple[bool, str]:
         scratch = self.root / "scratch" / student
@@ -333,26 +334,27 @@ def _event_problems(stem: str, events: list[dict]) -> list[str]:
              "output": "huge output in {stem} cell {cell} (truncated)",
              "budget": "{stem} used up its time budget at cell {cell}, later cells were not run",
              "reset-failed": "possible check tampering in {stem} before cell {cell} "
-                             "(the grader could not reset IPython's transformers)"}
+                             "(the grader could not reset IPython's transformers)",
+             "tamper": "possible check tampering in {stem} cell {cell} ({what})"}
     out = []
     for e in events:
         if e["kind"] in words:
-            text = words[e["kind"]].format(stem=stem, cell=e["cell"])
+            text = words[e["kind"]].format(stem=stem, cell=e["cell"], what=e.get("what", ""))
             if text not in out:
                 out.append(text)
     return out
 
 
-def _write_student_feedback_summary(folder: Path, record: dict) -> None:
+def _write_student_feedback_summary(folder: Path, record: StudentRecord) -> None:
     folder.mkdir(parents=True, exist_ok=True)
-    lines = [f"Lecture 5 — grading summary for {record['student']}",
-             f"status: {record['status']}",
-             f"score: {'-' if record['score'] is None else record['score']} / {record['max_score']}", ""]
-    for stem, c in record["chapters"].items():
+    lines = [f"Lecture 5 — grading summary for {record.student}",
+             f"status: {record.status.value}",
+             f"score: {'-' if record.score is None else record.score} / {record.max_score}", ""]
+    for stem, c in record.chapters.items():
         pts = f"{c['score']:g} / {c['max_score']:g}" if c["state"] == "graded" else c["state"]
         lines.append(f"  {stem}: {pts}")
-    if record["problems"]:
-        lines += ["", "notes from the grader:"] + [f"  - {p}" for p in record["problems"]]
+    if record.problems:
+        lines += ["", "notes from the grader:"] + [f"  - {p}" for p in record.problems]
     (folder / "summary.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
@@ -385,10 +387,9 @@ def worker_main(worker: int, root: str, course_config: str, db_url: str, setting
             record = grader.grade(student, plan, Path(settings["out"]) / "feedback",
                                   Path(settings["out"]) / "logs")
         except Exception:  # noqa: BLE001 — a grader bug must never look like a score
-            record = {"student": student, "status": NOT_GRADABLE, "score": None,
-                      "max_score": None, "chapters": {},
-                      "problems": ["internal grader error (see the log): "
-                                   + traceback.format_exc().strip().splitlines()[-1]],
-                      "worker": worker, "traceback": traceback.format_exc()}
-        record["fingerprint"] = fingerprint
+            record = StudentRecord(
+                student, Status.NOT_GRADABLE, worker=worker, traceback=traceback.format_exc(),
+                problems=["internal grader error (see the log): "
+                          + traceback.format_exc().strip().splitlines()[-1]])
+        record.fingerprint = fingerprint
         results.put(("done", worker, record))
