@@ -231,7 +231,10 @@ def _worker_course(tmpl: Path, out: Path, k: int, mhash: str, db_url: str | None
 
 
 def _sandbox_paths(course: Path, out: Path, submissions: Path | None) -> tuple[list[str], list[str]]:
+    """What the kernel must not see, and what its interpreter needs bound back (see sandbox.mount_plan)."""
     import lecture5
+
+    from .sandbox import interpreter_paths
 
     pkg = Path(lecture5.__file__).resolve().parent
     hide = {out.resolve(), course.resolve()}
@@ -244,14 +247,10 @@ def _sandbox_paths(course: Path, out: Path, submissions: Path | None) -> tuple[l
     home = Path.home().resolve()
     if home != Path("/"):
         hide.add(home)
-    # drop paths inside other hidden paths, and never hide / or a parent of the venv's python
+    # never hide /, and drop paths inside other hidden paths
     hide = {h for h in hide if h != Path("/")}
     hide = sorted(h for h in hide if not any(o != h and o in h.parents for o in hide))
-    exe = Path(sys.executable).resolve()
-    binds = [str(Path(sys.prefix).resolve()), str(Path(sys.base_prefix).resolve()),
-             str(exe.parent.parent if exe.parent.name == "bin" else exe.parent), str(pkg)]
-    binds = [b for b in binds if any(Path(h) in Path(b).parents or Path(h) == Path(b) for h in hide)]
-    return [str(h) for h in hide], sorted(set(binds))
+    return [str(h) for h in hide], interpreter_paths()
 
 
 def main(argv=None) -> int:

@@ -33,7 +33,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 __all__ = ["KERNEL_NAME", "SandboxSettings", "SandboxError", "install_kernel_spec",
-           "sandbox_uid", "prepare_scratch", "probe", "missing_tools"]
+           "sandbox_uid", "prepare_scratch", "probe", "missing_tools", "interpreter_paths",
+           "mount_plan"]
 
 KERNEL_NAME = "lecture5-sandbox"
 
@@ -70,6 +71,67 @@ def missing_tools() -> list[str]:
     return [t for t in tools if shutil.which(t) is None]
 
 
+def interpreter_paths() -> list[str]:
+    """Every folder the kernel's Python needs, resolved: wherever the venv lives (``/tmp`` too).
+
+    The venv (``sys.prefix``), the base interpreter (``sys.base_prefix`` and the folder of
+    the file ``sys.executable`` links to), the import path a kernel of this interpreter
+    gets (site-packages and what ``.pth`` files add; asked of ``python -I``, so neither the
+    current folder nor ``PYTHONPATH`` is in it), and the ``lecture5`` package.
+    """
+    import subprocess
+
+    import lecture5
+
+    exe = Path(sys.executable).resolve()
+    paths = [sys.prefix, sys.base_prefix, exe.parent.parent if exe.parent.name == "bin" else exe.parent,
+             *lecture5.__path__]
+    try:
+        proc = subprocess.run([sys.executable, "-I", "-c", "import json, sys; print(json.dumps(sys.path))"],
+                              capture_output=True, text=True, timeout=60, check=True)
+        paths += json.loads(proc.stdout)
+    except (OSError, subprocess.SubprocessError, ValueError):
+        paths += sys.path[1:]  # sys.path[0] is the script's folder or the current one
+    out = []
+    for path in paths:
+        real = Path(path).resolve() if path else None
+        if real and real.is_dir() and str(real) not in out:
+            out.append(str(real))
+    return out
+
+
+def _inside(path: str, folder: str) -> bool:
+    return path == folder or path.startswith(folder.rstrip("/") + "/")
+
+
+def mount_plan(hide: list[str], binds: list[str]) -> list[tuple[str, str]]:
+    """The mounts after ``--ro-bind / /`` and ``--tmpfs /tmp``: ``("tmpfs" | "ro-bind", path)``.
+
+    bwrap applies them in order and a later mount wins, so a folder comes before the
+    folders inside it: a venv bound back inside a hidden folder (or inside the fresh
+    ``/tmp``) is visible, a hidden folder inside a bound one stays hidden. A bind that
+    is visible anyway (outside every hidden folder and ``/tmp``) or that is itself a
+    hidden folder is left out, and so is one inside another bind with no hidden folder
+    in between.
+
+    Examples
+    --------
+    >>> mount_plan(["/home/ta", "/srv/out"], ["/tmp/v/venv", "/home/ta/py", "/usr", "/srv/out"])
+    [('tmpfs', '/home/ta'), ('tmpfs', '/srv/out'), ('ro-bind', '/home/ta/py'), ('ro-bind', '/tmp/v/venv')]
+    >>> mount_plan(["/tmp/x/venv/out"], ["/tmp/x/venv", "/tmp/x/venv/lib", "/tmp/x/venv/out/py"])
+    [('ro-bind', '/tmp/x/venv'), ('tmpfs', '/tmp/x/venv/out'), ('ro-bind', '/tmp/x/venv/out/py')]
+    """
+    hide = sorted(set(hide))
+    covered = hide + ["/tmp"]
+    binds = {b for b in binds if b not in hide and any(_inside(b, h) for h in covered)}
+    binds = sorted(b for b in binds if not any(
+        a != b and _inside(b, a) and not any(_inside(h, a) and _inside(b, h) for h in hide)
+        for a in binds))
+    mounts = [("tmpfs", h) for h in hide] + [("ro-bind", b) for b in binds]
+    # parents first; at the same depth a hidden folder last, so that it wins
+    return sorted(mounts, key=lambda m: (m[1].rstrip("/").count("/"), m[0] == "tmpfs", m[1]))
+
+
 def sandbox_uid(worker: int) -> int | None:
     """An unprivileged uid for one worker's kernels (None when the grader is not root)."""
     if os.geteuid() != 0:
@@ -95,10 +157,6 @@ if os.environ.get("L5_SANDBOX_STDERR"):
 args = ["prlimit", "--as=%d" % S["memory"], "--nproc=%d" % S["nproc"], "--fsize=%d" % S["fsize"],
         "--core=0", "--", "bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc",
         "--perms", "1777", "--tmpfs", "/tmp"]
-for path in S["hide"]:
-    args += ["--tmpfs", path]
-for path in S["binds"]:
-    args += ["--ro-bind", path, path]
 def parents(path):
     """Folders between a hidden folder and path: create them traversable (bwrap makes them 0700)."""
     out = []
@@ -110,6 +168,8 @@ def parents(path):
                 out += ["--perms", "0755", "--dir", acc]
             break
     return out
+for kind, path in S["mounts"]:  # in order: a later mount wins (see sandbox.mount_plan)
+    args += ["--tmpfs", path] if kind == "tmpfs" else parents(path) + ["--ro-bind", path, path]
 for path in (scratch, run):
     args += parents(path)
 args += ["--bind", scratch, scratch, "--bind", run, run, "--ro-bind", conn, conn,
@@ -137,7 +197,7 @@ def _launcher_script(settings: SandboxSettings) -> str:
         # Unprivileged: RLIMIT_NPROC counts all of the TA's processes, so leave room for them.
         nproc += sum(1 for p in Path("/proc").iterdir() if p.name.isdigit())
     s = {"memory": settings.memory_bytes, "nproc": nproc, "fsize": settings.fsize_bytes,
-         "hide": list(settings.hide), "binds": list(settings.readonly_binds),
+         "hide": list(settings.hide), "mounts": mount_plan(settings.hide, settings.readonly_binds),
          "python": sys.executable, "path": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
     return _LAUNCHER.replace("SETTINGS", json.dumps(s), 1)
 
@@ -228,21 +288,7 @@ def probe(data_dir: Path, runtime: Path, scratch: Path, uid: int | None,
     kc = km.client()
     try:
         kc.start_channels()
-        import time
-
-        deadline = time.monotonic() + timeout
-        while True:
-            try:
-                kc.wait_for_ready(timeout=2)
-                break
-            except Exception as exc:  # noqa: BLE001
-                if not km.is_alive():
-                    tail = stderr_log.read_text(errors="replace").strip().splitlines()[-3:] \
-                        if stderr_log.exists() else []
-                    raise SandboxError("the sandboxed kernel exited at once: "
-                                       + (" / ".join(tail) or "no error output")) from exc
-                if time.monotonic() > deadline:
-                    raise SandboxError(f"the sandboxed kernel did not answer within {timeout:.0f} s") from exc
+        _wait_ready(km, kc, stderr_log, timeout)
         code = f"HIDDEN = {hidden!r}\nWRITE_TEST = {write_test!r}\n" + _PROBE
         out = []
         reply = kc.execute_interactive(
@@ -255,6 +301,31 @@ def probe(data_dir: Path, runtime: Path, scratch: Path, uid: int | None,
     finally:
         kc.stop_channels()
         km.shutdown_kernel(now=True)
+    _judge(result, uid, write_test)
+    return result
+
+
+def _wait_ready(km, kc, stderr_log: Path, timeout: float) -> None:
+    """Until the kernel answers; :class:`SandboxError` (with its last stderr lines) if it exits or hangs."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            kc.wait_for_ready(timeout=2)
+            return
+        except Exception as exc:  # noqa: BLE001
+            if not km.is_alive():
+                tail = stderr_log.read_text(errors="replace").strip().splitlines()[-3:] \
+                    if stderr_log.exists() else []
+                raise SandboxError("the sandboxed kernel exited at once: "
+                                   + (" / ".join(tail) or "no error output")) from exc
+            if time.monotonic() > deadline:
+                raise SandboxError(f"the sandboxed kernel did not answer within {timeout:.0f} s") from exc
+
+
+def _judge(result: dict, uid: int | None, write_test: str) -> None:
+    """:class:`SandboxError` naming every wall the probe found open."""
     problems = []
     if result["network"]:
         problems.append("the kernel can reach the network")
@@ -266,4 +337,3 @@ def probe(data_dir: Path, runtime: Path, scratch: Path, uid: int | None,
         problems.append(f"the kernel runs as uid {result['uid']}, not {uid}")
     if problems:
         raise SandboxError("the sandbox leaks: " + "; ".join(problems))
-    return result

@@ -1,0 +1,78 @@
+"""``lecture5-grade`` in environments other than the repository's ``.venv``.
+
+* a virtual environment under ``/tmp`` (where the sandbox mounts a fresh tmpfs) grades.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import tempfile
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import grading_fixtures as F  # noqa: E402
+
+def _sandbox_available():
+    return shutil.which("bwrap") and shutil.which("prlimit")
+
+
+@pytest.fixture
+def tmp_venv():
+    """A venv in /tmp of the same base Python, seeing .venv's packages through a .pth file.
+
+    Its interpreter, bin/ and site-packages are really under /tmp: the kernel spec the
+    grader writes points there. Like any venv it has its own console scripts (alembic).
+    """
+    base = Path(tempfile.mkdtemp(prefix="l5-venv-", dir="/tmp"))
+    venv = base / "venv"
+    try:
+        subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
+        python = venv / "bin" / "python"
+        purelib = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
+                                 check=True, capture_output=True, text=True).stdout.strip()
+        Path(purelib, "lecture5-dev.pth").write_text(
+            f"import site; site.addsitedir({sysconfig.get_path('purelib')!r})\n")
+        alembic = venv / "bin" / "alembic"
+        alembic.write_text(f"#!{python}\nimport sys\nfrom alembic.config import main\nsys.exit(main())\n")
+        alembic.chmod(0o755)
+        yield venv
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
+
+
+def test_grades_with_a_venv_under_tmp(tmp_venv, tmp_path):
+    if not _sandbox_available():
+        pytest.skip("bubblewrap/prlimit not installed (scripts/install-sysdeps.sh)")
+    python = tmp_venv / "bin" / "python"
+    where = subprocess.run([str(python), "-c", "import sys, lecture5.grading.cli; print(sys.prefix)"],
+                           capture_output=True, text=True)
+    assert where.returncode == 0 and where.stdout.strip() == str(tmp_venv), where.stderr
+    course = F.make_course(tmp_path)
+    released = F.release(course, tmp_path)
+    subs = tmp_path / "subs"
+    for student, nbs in {"good": {s: F.answered(released, s) for s in released},
+                         "blank": released}.items():
+        (subs / student).mkdir(parents=True)
+        for stem, nb in nbs.items():
+            (subs / student / f"{stem}.ipynb").write_bytes(F.dump(nb))
+    out = tmp_path / "out"
+    env = {"PATH": "/usr/sbin:/usr/bin:/sbin:/bin", "HOME": os.environ.get("HOME", "/root"), "LANG": "C.UTF-8"}
+    proc = subprocess.run([str(python), "-m", "lecture5.grading.cli", str(subs), "--out", str(out),
+                           "--course", str(course), "--workers", "1", "--timeout", "5", "--no-progress"],
+                          capture_output=True, text=True, env=env, cwd=tmp_path, timeout=600)
+    assert "refusing" not in proc.stderr
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    spec = json.loads((out / "kernels" / "kernels" / "lecture5-sandbox" / "kernel.json").read_text())
+    assert spec["argv"][0] == str(python)  # the kernel really runs the interpreter under /tmp
+    with open(out / "grades.csv", newline="", encoding="utf-8") as fh:
+        rows = {r["student"]: r for r in csv.DictReader(fh)}
+    assert {s: (r["status"], r["score"]) for s, r in rows.items()} == \
+        {"good": ("graded", "6"), "blank": ("graded", "0")}
