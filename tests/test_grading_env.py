@@ -1,6 +1,8 @@
 """``lecture5-grade`` in environments other than the repository's ``.venv``.
 
-* a virtual environment under ``/tmp`` (where the sandbox mounts a fresh tmpfs) grades.
+* a virtual environment under ``/tmp`` (where the sandbox mounts a fresh tmpfs) grades;
+* an environment without a module the grader needs stops at once, with one line that
+  names the modules and the command that installs them.
 """
 
 from __future__ import annotations
@@ -19,6 +21,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import grading_fixtures as F  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
 
 def _sandbox_available():
     return shutil.which("bwrap") and shutil.which("prlimit")
@@ -76,3 +81,29 @@ def test_grades_with_a_venv_under_tmp(tmp_venv, tmp_path):
         rows = {r["student"]: r for r in csv.DictReader(fh)}
     assert {s: (r["status"], r["score"]) for s, r in rows.items()} == \
         {"good": ("graded", "6"), "blank": ("graded", "0")}
+
+
+def test_a_missing_module_stops_the_grader_with_one_line(tmp_path):
+    # sys.modules[name] = None is how Python spells "not importable": import raises, find_spec says None
+    code = ("import sys\nfor name in ('tqdm', 'sqlalchemy'):\n    sys.modules[name] = None\n"
+            "from lecture5.grading.cli import main\nsys.exit(main(sys.argv[1:]))\n")
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    proc = subprocess.run([sys.executable, "-c", code, str(subs), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 4, proc.stdout + proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("lecture5-grade: missing Python modules: sqlalchemy, tqdm; install them with: ")
+    assert f"{sys.executable} -m pip install -c {ROOT / 'constraints.txt'} -e '{ROOT}[course]'" in lines[0]
+    assert not (tmp_path / "out").exists()  # nothing was done
+
+
+def test_a_postgresql_gradebook_needs_its_driver(tmp_path):
+    code = ("import sys\nfor name in ('psycopg', 'psycopg2'):\n    sys.modules[name] = None\n"
+            "from lecture5.grading.cli import main\nsys.exit(main(sys.argv[1:]))\n")
+    proc = subprocess.run([sys.executable, "-c", code, "--export-only", "--out", str(tmp_path / "out"),
+                           "--db", "postgresql://grader@db/lecture5"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 4, proc.stdout + proc.stderr
+    assert proc.stderr.strip() == ("lecture5-grade: missing Python modules: psycopg2; install them with: "
+                                   f"{sys.executable} -m pip install psycopg2-binary")

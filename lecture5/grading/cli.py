@@ -31,12 +31,17 @@ from ..course import ASSIGNMENT
 from . import intake
 from .results import DbStore, StateStore, Status, StudentRecord, pending_record, summary, write_csv
 
-__all__ = ["main", "parse_args", "shard_of", "EXIT_REFUSED"]
+__all__ = ["main", "parse_args", "shard_of", "missing_modules", "EXIT_REFUSED", "EXIT_MISSING_MODULES"]
 
 GRADER_VERSION = "1"
 
 #: Exit codes besides 0 (done), 1 (SUBMISSIONS unreadable), 2 (bad options) and 130 (interrupted).
 EXIT_REFUSED = 3          # no sandbox: student code would run unprotected
+EXIT_MISSING_MODULES = 4  # a Python module the grader needs is not installed
+
+#: What the grader and its workers import, all brought by the ``course`` extra.
+NEEDED_MODULES = ("nbgrader", "nbconvert", "nbclient", "nbformat", "traitlets", "jupyter_client",
+                  "ipykernel", "sqlalchemy", "tqdm")
 
 
 def _default_course() -> Path:
@@ -253,12 +258,55 @@ def _sandbox_paths(course: Path, out: Path, submissions: Path | None) -> tuple[l
     return [str(h) for h in hide], interpreter_paths()
 
 
+def missing_modules(db_url: str | None = None) -> list[str]:
+    """The modules the grader needs that cannot be imported here (cheap: nothing is imported).
+
+    Examples
+    --------
+    >>> missing_modules()
+    []
+    """
+    import importlib.util
+
+    def absent(name: str) -> bool:
+        try:
+            return importlib.util.find_spec(name) is None
+        except (ImportError, ValueError):
+            return True
+
+    missing = [m for m in NEEDED_MODULES if absent(m)]
+    if db_url and db_url.startswith("postgres") and absent("psycopg") and absent("psycopg2"):
+        missing.append("psycopg2")
+    return missing
+
+
+def _install_command(missing: list[str]) -> str:
+    """The pip command that brings ``missing``: the course extra from this checkout, with its pins."""
+    repo = Path(__file__).resolve().parents[2]
+    parts = [sys.executable, "-m", "pip", "install"]
+    if set(missing) - {"psycopg2"}:
+        if (repo / "pyproject.toml").exists():
+            if (repo / "constraints.txt").exists():
+                parts += ["-c", str(repo / "constraints.txt")]
+            parts += ["-e", f"'{repo}[course]'"]
+        else:
+            parts.append("'lecture5[course]'")
+    if "psycopg2" in missing:
+        parts.append("psycopg2-binary")
+    return " ".join(parts)
+
+
 def main(argv=None) -> int:
     import faulthandler
     import signal
 
     faulthandler.register(signal.SIGUSR1)  # `kill -USR1 <pid>` prints where a run is stuck
     args = parse_args(argv)
+    missing = missing_modules(args.db)
+    if missing:
+        print(f"lecture5-grade: missing Python modules: {', '.join(missing)}; "
+              f"install them with: {_install_command(missing)}", file=sys.stderr)
+        return EXIT_MISSING_MODULES
     bin_dir = str(Path(sys.executable).parent)
     os.environ["PATH"] = bin_dir + os.pathsep + os.environ.get("PATH", "")  # nbgrader runs alembic
     out = args.out.resolve()
