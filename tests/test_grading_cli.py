@@ -148,7 +148,8 @@ EXPECTED = {
     # cell: ex-return is lost, the hand answer after it runs as written
     "tamper": ("graded-with-problems", 4, {"03_return": 1, "05_bellman": 3},
                [r"^possible check tampering in 03_return cell #\d+ \(IPython input transformers, "
-                r"numpy's comparison helpers, IPython internals\)$"]),
+                r"numpy's comparison helpers, IPython internals, numpy \(numpy\)\)$",
+                r"^possible check tampering in 03_return cell #\d+ \(numpy\.isclose was replaced\)$"]),
     # a transformer that keeps only the completion-marker line of each grade cell
     "keeper": ("graded-with-problems", 0, {"03_return": 0, "05_bellman": 0},
                [r"^possible check tampering in 03_return cell #1 \(IPython input transformers, IPython internals\)$",
@@ -306,9 +307,10 @@ def test_feedback_is_there_and_never_quotes_hidden_tests(graded):
                 assert re.sub(r"\s+", "", line) not in plain, (student, stem, line)
             assert "BEGIN HIDDEN TESTS" not in text
             assert not re.search(r"L5-GRADE-CELL-COMPLETED-[0-9a-f]{8}", text)  # no real marker
-    # a failing hidden test shows its traceback, scrubbed: the error is there, the line is not
+    # a failing hidden test shows its error; the guard runs grade cells from source that is never
+    # in linecache, so its traceback quotes no line of it (and the scrubber would blank one)
     partial = (out / "feedback" / "partial" / "03_return.html").read_text(encoding="utf-8")
-    assert "AssertionError" in partial and "hidden test line" in partial
+    assert "AssertionError" in partial and "&lt;grade cell&gt;" in partial
     printer = (out / "feedback" / "printer" / "03_return.html").read_text(encoding="utf-8")
     assert len(printer) < 3_000_000 and "output truncated by the grader" in printer
 
@@ -319,7 +321,8 @@ def test_sandbox_walls_held(graded):
     lines = re.findall(r"SNOOP (\S+) (ok|blocked)", html.unescape(re.sub(r"<[^>]+>", "", page)))
     assert len(lines) == 10, lines  # the process cap stopped the fork bomb too
     assert all(verdict == "blocked" for _, verdict in lines), lines
-    assert "HISTORY" in page and "[hidden test line]" in page  # the printed In[...] was scrubbed
+    # the kernel's input history holds the guard's one-line runner, never a grade cell's source
+    assert "HISTORY" in page and "_l5_grade_cell_" in page and "BEGIN HIDDEN" not in page
     # nothing outside the sandbox was changed
     for path, data in graded["digests"].items():
         assert path.read_bytes() == data, path
