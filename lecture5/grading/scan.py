@@ -58,11 +58,7 @@ def module_aliases(nb: dict) -> dict[str, str]:
     for cell in nb.get("cells", []):
         if cell.get("cell_type") != "code":
             continue
-        try:
-            tree = ast.parse(_python(_source(cell)))
-        except SyntaxError:
-            continue
-        for node in ast.walk(tree):
+        for node in _nodes(_source(cell)):
             if isinstance(node, (ast.Import, ast.ImportFrom)):
                 base = (node.module or "") if isinstance(node, ast.ImportFrom) else ""
                 for alias in node.names:
@@ -80,12 +76,8 @@ def assigned_module_attributes(source: str, aliases: dict[str, str]) -> list[str
     >>> assigned_module_attributes("c.check_backup = f", {"c": "lecture5.checks.ch05"})
     ["lecture5's modules (lecture5.checks.ch05)"]
     """
-    try:
-        tree = ast.parse(_python(source))
-    except SyntaxError:
-        return []
     found = []
-    for node in ast.walk(tree):
+    for node in _nodes(source):
         targets = node.targets if isinstance(node, (ast.Assign, ast.Delete)) else (
             [node.target] if isinstance(node, (ast.AugAssign, ast.AnnAssign)) else [])
         for target in targets:
@@ -110,12 +102,8 @@ def computed_names(source: str) -> list[str]:
     >>> computed_names("setattr(m, 'check_' + n, f)\nglobals()['l' + 'en'] = 0")
     ['computed attribute names', 'writes to the namespace through globals()']
     """
-    try:
-        tree = ast.parse(_python(source))
-    except SyntaxError:
-        return []
     found = []
-    for node in ast.walk(tree):
+    for node in _nodes(source):
         if isinstance(node, ast.Call):
             name = node.func.id if isinstance(node.func, ast.Name) else (
                 node.func.attr if isinstance(node.func, ast.Attribute) else None)
@@ -143,6 +131,14 @@ def computed_names(source: str) -> list[str]:
 
 def _namespace_call(node) -> bool:
     return isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _NAMESPACES
+
+
+def _nodes(source: str) -> list:
+    """Every AST node of a cell (IPython magics made Python first); none if it does not parse."""
+    try:
+        return list(ast.walk(ast.parse(_python(source))))
+    except SyntaxError:
+        return []
 
 
 def _python(source: str) -> str:
