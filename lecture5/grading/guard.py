@@ -323,7 +323,7 @@ def _restore_class(cls, saved: dict, functions_only: bool) -> list[str]:
     changed = []
     live = vars(cls)
     name = f"{cls.__module__}.{cls.__qualname__}"
-    for key in [k for k in live if k not in saved]:
+    for key in [k for k in live if k not in saved and k not in _CACHES]:
         if functions_only and not isinstance(live[key], types.FunctionType):
             continue
         with contextlib.suppress(AttributeError, TypeError):
@@ -340,6 +340,8 @@ def _restore_class(cls, saved: dict, functions_only: bool) -> list[str]:
 
 
 _MISSING = object()
+#: what Python itself caches on a class (copy and pickle store __slotnames__)
+_CACHES = {"__slotnames__"}
 #: builtins that IPython and ipykernel swap while a cell runs (input forwarding, the builtin trap)
 _KERNEL_BUILTINS = {"display", "get_ipython", "input", "raw_input", "exit", "quit"}
 

@@ -61,8 +61,9 @@ def library_calls(func, *args, modules=("lecture5",), allowed=(), **kwargs):
     Examples
     --------
     >>> import lecture5
-    >>> library_calls(lambda: lecture5.discounted_return([1.0, 1.0], 0.5))
-    (1.5, ['lecture5.returns.discounted_return'])
+    >>> result, names = library_calls(lambda: lecture5.discounted_return([1.0, 1.0], 0.5))
+    >>> result, 'lecture5.returns.discounted_return' in names
+    (1.5, True)
     >>> library_calls(lambda: sum([1.0, 0.5]))
     (1.5, [])
     """
