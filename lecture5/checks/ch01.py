@@ -9,8 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..mdp import LEFT, RIGHT, STAY, hallway
-from . import check_choice, fail, passed, require
-from .ch00 import _no_library
+from . import Case, check_choice, check_function, fail
 
 __all__ = ["check_hallway_arrays", "diagnose_hallway_arrays", "check_quiz"]
 
@@ -74,27 +73,22 @@ def diagnose_hallway_arrays(P, R, n_tiles: int) -> str | None:
     return None
 
 
+def _pair(label, out, what):
+    if not isinstance(out, tuple) or len(out) != 2:
+        fail(label, "hallway_arrays must return the pair (P, R).")
+    return out
+
+
+def _case(n):
+    prefix = "" if n == 4 else f"your 4-tile arrays are right, but for n_tiles = {n}: "
+    return Case(f"hallway_arrays({n})", (n,), prefix=prefix,
+                judge=lambda out: diagnose_hallway_arrays(*out, n_tiles=n))
+
+
 def check_hallway_arrays(hallway_arrays) -> None:
     """Check ``hallway_arrays(n_tiles)`` → ``(P, R)`` on 4 tiles, then on other sizes."""
-    require(hallway_arrays, _LABEL)
-    if not callable(hallway_arrays):
-        fail(_LABEL, f"hallway_arrays must be a function, got {type(hallway_arrays).__name__}.")
-    _no_library(_LABEL, hallway_arrays, 4)
-    for n in (4, 2, 6):
-        try:
-            out = hallway_arrays(n)
-        except NotImplementedError:
-            raise
-        except Exception as exc:  # noqa: BLE001
-            fail(_LABEL, f"hallway_arrays({n}) raised {type(exc).__name__}: {exc}.")
-        if not isinstance(out, tuple) or len(out) != 2:
-            fail(_LABEL, "hallway_arrays must return the pair (P, R).")
-        hint = diagnose_hallway_arrays(*out, n_tiles=n)
-        if hint is not None:
-            if n != 4:
-                hint = f"your 4-tile arrays are right, but for n_tiles = {n}: {hint}"
-            fail(_LABEL, hint)
-    passed(_LABEL, "P and R match the hallway for 4 tiles, and for 2 and 6 tiles too.")
+    check_function(_LABEL, hallway_arrays, name="hallway_arrays", cases=[_case(n) for n in (4, 2, 6)],
+                   convert=_pair, success="P and R match the hallway for 4 tiles, and for 2 and 6 tiles too.")
 
 
 def check_quiz(choice) -> None:

@@ -7,135 +7,137 @@ import numpy as np
 
 from ..mdp import LEFT, RIGHT, STAY, hallway, stay_put, toward_dock
 from ..trajectories import reach_probability, right_left_policy
-from . import check_choice, fail, passed, require, _as_number
-from .ch00 import _no_library
+from . import (Case, Mistake, as_array, as_number, call_student, check_choice, check_function, check_value,
+               fail, first_hint, passed)
 
 __all__ = ["check_policy_08", "check_sample_trajectory",
            "check_reach_estimate", "check_quiz"]
 
+_SWAP = [RIGHT, STAY, LEFT]
+_SWAPPED = "left and right are swapped: the action order is 0 = left, 1 = stay, 2 = right."
+
 
 def check_policy_08(policy) -> None:
     """Check the 0.8-right / 0.2-left policy of the 6-tile hallway (stay on the dock)."""
-    label = "Exercise 2.1 (policy_08)"
-    require(policy, label)
-    mdp = hallway()
-    ref = right_left_policy(mdp)
-    try:
-        pi = np.asarray(policy, dtype=float)
-    except (TypeError, ValueError):
-        fail(label, "policy_08 must be a numeric array of shape (S, A).")
-    if pi.shape == (3, 6):
-        fail(label, "the array is transposed: a policy is indexed policy[s, a], shape (S, A).")
-    if pi.shape != ref.shape:
-        fail(label, f"a policy of the 6-tile hallway has shape (S, A) = (6, 3); yours has shape {pi.shape}.")
-    if np.any(pi < 0) or np.abs(pi.sum(axis=1) - 1).max() > 1e-9:
-        fail(label, "each row policy[s, :] is a distribution over actions: non-negative, summing to 1.")
-    if np.allclose(pi[:5], ref[:5, [RIGHT, STAY, LEFT]]):
-        fail(label, "left and right are swapped: the action order is 0 = left, 1 = stay, 2 = right.")
-    if not np.allclose(pi[:5], ref[:5]):
-        fail(label, "on tiles 0 to 4 the robot steps right with probability 0.8 and left with 0.2, "
-                    "and never stays.")
-    if not np.allclose(pi[5], ref[5]):
-        fail(label, "on the dock (tile 5) the robot stays with probability 1.")
-    passed(label)
+    ref = right_left_policy(hallway())
+    check_value(
+        "Exercise 2.1 (policy_08)", policy, convert=as_array, answers=[(lambda: ref, "")],
+        compare=lambda pi, want: pi.shape == want.shape and np.allclose(pi, want),
+        mistakes=[
+            Mistake("the array is transposed: a policy is indexed policy[s, a], shape (S, A).",
+                    test=lambda pi: pi.shape == (3, 6)),
+            Mistake(lambda pi: f"a policy of the 6-tile hallway has shape (S, A) = (6, 3); yours has shape "
+                               f"{pi.shape}.", test=lambda pi: pi.shape != ref.shape),
+            Mistake("each row policy[s, :] is a distribution over actions: non-negative, summing to 1.",
+                    test=lambda pi: np.any(pi < 0) or np.abs(pi.sum(axis=1) - 1).max() > 1e-9),
+            Mistake(_SWAPPED, test=lambda pi: np.allclose(pi[:5], ref[:5, _SWAP])),
+            Mistake("on tiles 0 to 4 the robot steps right with probability 0.8 and left with 0.2, and never "
+                    "stays.", test=lambda pi: not np.allclose(pi[:5], ref[:5])),
+        ],
+        otherwise="on the dock (tile 5) the robot stays with probability 1.")
 
 
-def _states(out, label):
+_LABEL_2 = "Exercise 2.2 (sample_trajectory)"
+_ONE_STEP = "a horizon of H steps visits H + 1 states s_0, ..., s_H."
+
+
+def _states(label, out, what=None):
     try:
         return [int(s) for s in out]
     except (TypeError, ValueError):
         fail(label, "sample_trajectory must return the visited states s_0, s_1, ... as a list of ints.")
 
 
-def check_sample_trajectory(sample_trajectory) -> None:
-    """Check ``sample_trajectory(mdp, policy, start, horizon, rng)`` → [s_0, ..., s_T]."""
-    label = "Exercise 2.2 (sample_trajectory)"
-    require(sample_trajectory, label)
-    mdp = hallway()
+def _walk(mdp, policy_name, policy, start, horizon, expected, otherwise, *mistakes):
+    """A case whose trajectory is known: ``expected``, else the first mistake it shows, else ``otherwise``."""
+    return Case(f"sample_trajectory(mdp, {policy_name}, {start}, {horizon}, rng)",
+                (mdp, policy, start, horizon, np.random.default_rng(0)), prefix="",
+                judge=lambda got: None if got == expected else first_hint(got, mistakes) or otherwise)
+
+
+def _walks(mdp):
     left = np.zeros((6, 3))
     left[:, LEFT] = 1.0
+    return [
+        _walk(mdp, "always_right", toward_dock(mdp), 0, 10, [0, 1, 2, 3, 4, 5],
+              "with 'always right' from tile 0 and a long horizon, the robot should walk tile by tile to the "
+              "dock and stop there.",
+              Mistake("the start state s_0 is missing: the list begins with s_0, then s_1, ...",
+                      test=lambda got: got == [1, 2, 3, 4, 5]),
+              Mistake("the trajectory must begin with the start state s_0.",
+                      test=lambda got: got[:1] not in ([], [0])),
+              Mistake("the rollout must stop once it reaches the dock (a terminal state).",
+                      test=lambda got: len(got) > 6 and got[:6] == [0, 1, 2, 3, 4, 5]),
+              Mistake("with 'always right' the robot moved left: the action order is 0 = left, 1 = stay, "
+                      "2 = right.", test=lambda got: got[1:2] == [0])),
+        _walk(mdp, "always_stay", stay_put(mdp), 2, 3, [2, 2, 2, 2],
+              "with 'always stay' the robot must stay on its tile for every step of the horizon.",
+              Mistake("one step too few: " + _ONE_STEP, test=lambda got: len(got) == 3),
+              Mistake("one step too many: " + _ONE_STEP, test=lambda got: len(got) == 5)),
+        _walk(mdp, "always_left", left, 1, 3, [1, 0, 0, 0],
+              "with 'always left' from tile 1 the robot reaches tile 0 and then bumps the wall."),
+        _walk(mdp, "always_right", toward_dock(mdp), 5, 4, [5],
+              "starting on the dock, the trajectory is just [5]: nothing happens after a terminal state."),
+    ]
 
-    def run(policy, start, horizon, seed=0):
-        try:
-            return _states(sample_trajectory(mdp, policy, start, horizon, np.random.default_rng(seed)), label)
-        except NotImplementedError:
-            raise
-        except Exception as exc:  # noqa: BLE001
-            fail(label, f"sample_trajectory raised {type(exc).__name__}: {exc}.")
 
-    _no_library(label, sample_trajectory, mdp, right_left_policy(mdp), 3, 5, np.random.default_rng(0))
-    right = run(toward_dock(mdp), 0, 10)
-    if right == [1, 2, 3, 4, 5]:
-        fail(label, "the start state s_0 is missing: the list begins with s_0, then s_1, ...")
-    if right and right[0] != 0:
-        fail(label, "the trajectory must begin with the start state s_0.")
-    if len(right) > 6 and right[:6] == [0, 1, 2, 3, 4, 5]:
-        fail(label, "the rollout must stop once it reaches the dock (a terminal state).")
-    if right != [0, 1, 2, 3, 4, 5]:
-        if right and right[1:2] == [0]:
-            fail(label, "with 'always right' the robot moved left: the action order is 0 = left, "
-                        "1 = stay, 2 = right.")
-        fail(label, "with 'always right' from tile 0 and a long horizon, the robot should walk tile by "
-                    "tile to the dock and stop there.")
-    stay = run(stay_put(mdp), 2, 3)
-    if len(stay) == 3:
-        fail(label, "one step too few: a horizon of H steps visits H + 1 states s_0, ..., s_H.")
-    if len(stay) == 5:
-        fail(label, "one step too many: a horizon of H steps visits H + 1 states s_0, ..., s_H.")
-    if stay != [2, 2, 2, 2]:
-        fail(label, "with 'always stay' the robot must stay on its tile for every step of the horizon.")
-    if run(left, 1, 3) != [1, 0, 0, 0]:
-        fail(label, "with 'always left' from tile 1 the robot reaches tile 0 and then bumps the wall.")
-    if run(toward_dock(mdp), 5, 4) != [5]:
-        fail(label, "starting on the dock, the trajectory is just [5]: nothing happens after a terminal state.")
+def _check_sampling(label, sample_trajectory, mdp) -> None:
+    """Reproducible from the rng, random across seeds, and 0.8/0.2 in its first steps."""
     p08 = right_left_policy(mdp)
-    if any(run(p08, 0, 12, seed=k) != run(p08, 0, 12, seed=k) for k in range(10)):
-        fail(label, "two calls with the same seed gave different trajectories: draw every random "
-                    "number from the rng argument, never from np.random directly.")
-    if len({tuple(run(p08, 3, 6, seed=s)) for s in range(20)}) == 1:
+
+    def run(start, horizon, rng):
+        return _states(label, call_student(label, sample_trajectory, mdp, p08, start, horizon, rng,
+                                           what="sample_trajectory"))
+
+    seed = np.random.default_rng
+    if any(run(0, 12, seed(k)) != run(0, 12, seed(k)) for k in range(10)):
+        fail(label, "two calls with the same seed gave different trajectories: draw every random number "
+                    "from the rng argument, never from np.random directly.")
+    if len({tuple(run(3, 6, seed(s))) for s in range(20)}) == 1:
         fail(label, "20 different seeds all gave the same trajectory: the actions must be sampled from "
                     "policy[s] with the rng, not always the most likely one.")
-    rng = np.random.default_rng(2024)
-    firsts = []
-    for _ in range(1500):
-        try:
-            firsts.append(_states(sample_trajectory(mdp, p08, 3, 1, rng), label)[-1])
-        except NotImplementedError:
-            raise
-        except Exception as exc:  # noqa: BLE001
-            fail(label, f"sample_trajectory raised {type(exc).__name__}: {exc}.")
-    share_right = float(np.mean(np.array(firsts) == 4))
+    rng = seed(2024)
+    share_right = float(np.mean([run(3, 1, rng)[-1] == 4 for _ in range(1500)]))
     if abs(share_right - 0.2) < 0.05:
         fail(label, "the robot steps right about 20% of the time under the 0.8-right policy: are the "
                     "action columns swapped?")
     if abs(share_right - 0.8) > 0.05:
-        fail(label, "under the 0.8-right policy the share of first steps to the right is off: sample "
-                    "the action from policy[s], then the next state from P[s, a].")
-    passed(label, "Deterministic cases, reproducibility and the 0.8/0.2 statistics all check out.")
+        fail(label, "under the 0.8-right policy the share of first steps to the right is off: sample the "
+                    "action from policy[s], then the next state from P[s, a].")
+
+
+def check_sample_trajectory(sample_trajectory) -> None:
+    """Check ``sample_trajectory(mdp, policy, start, horizon, rng)`` → [s_0, ..., s_T]."""
+    mdp = hallway()
+    check_function(_LABEL_2, sample_trajectory, name="sample_trajectory", cases=_walks(mdp),
+                   convert=_states, success=None)
+    _check_sampling(_LABEL_2, sample_trajectory, mdp)
+    passed(_LABEL_2, "Deterministic cases, reproducibility and the 0.8/0.2 statistics all check out.")
 
 
 def check_reach_estimate(p_hat, n_robots: int = 2000, horizon: int = 4, start: int = 3) -> None:
     """Check a Monte Carlo estimate of P(at the dock within ``horizon`` steps from ``start``)."""
-    label = "Exercise 2.3 (p_hat)"
-    require(p_hat, label)
-    x = _as_number(p_hat, label)
-    if not 0.0 <= x <= 1.0:
-        fail(label, "a probability lies between 0 and 1.")
-    if abs(x * n_robots - round(x * n_robots)) > 1e-6:
-        fail(label, f"p_hat should be the fraction of your {n_robots} sampled robots that reached the dock.")
     mdp = hallway()
-    exact = reach_probability(mdp, right_left_policy(mdp), start, horizon)
-    if abs(x - exact) <= 0.03:
+
+    def reach(p_right=0.8, steps=horizon):
+        return reach_probability(mdp, right_left_policy(mdp, p_right), start, steps)
+
+    def detail(x, exact):
         std_err = (exact * (1 - exact) / n_robots) ** 0.5
-        passed(label, f"The exact probability is {exact:.4f}; your estimate is off by {abs(x - exact):.4f}, "
-                      f"about {abs(x - exact) / std_err:.1f} standard errors of a {n_robots}-robot average.")
-        return
-    if abs(x - reach_probability(mdp, right_left_policy(mdp), start, horizon - 1)) <= 0.03:
-        fail(label, "that looks like the estimate for one step fewer: did your horizon stop early?")
-    if abs(x - reach_probability(mdp, right_left_policy(mdp, 0.2), start, horizon)) <= 0.03:
-        fail(label, "that looks like the policy with left and right swapped.")
-    fail(label, "your estimate is too far from the exact probability for sampling noise: count a robot "
-                "when its trajectory ends on the dock within the horizon.")
+        return (f"The exact probability is {exact:.4f}; your estimate is off by {abs(x - exact):.4f}, "
+                f"about {abs(x - exact) / std_err:.1f} standard errors of a {n_robots}-robot average.")
+
+    check_value(
+        "Exercise 2.3 (p_hat)", p_hat, convert=as_number, answers=[(reach, detail)],
+        compare=lambda x, y: abs(x - y) <= 0.03,
+        rules=[Mistake("a probability lies between 0 and 1.", test=lambda x: not 0.0 <= x <= 1.0),
+               Mistake(f"p_hat should be the fraction of your {n_robots} sampled robots that reached the dock.",
+                       test=lambda x: abs(x * n_robots - round(x * n_robots)) > 1e-6)],
+        mistakes=[Mistake("that looks like the estimate for one step fewer: did your horizon stop early?",
+                          lambda: reach(steps=horizon - 1)),
+                  Mistake("that looks like the policy with left and right swapped.", lambda: reach(0.2))],
+        otherwise="your estimate is too far from the exact probability for sampling noise: count a robot "
+                  "when its trajectory ends on the dock within the horizon.")
 
 
 def check_quiz(choice) -> None:

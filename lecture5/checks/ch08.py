@@ -14,7 +14,7 @@ import numpy as np
 
 from ..cliff import expected_cliff_cost
 from ..cliff_sims import cliff_cost_std
-from . import CheckFailed, answer_hash, call_student, check_choice, fail, passed, require
+from . import CheckFailed, answer_hash, as_number, call_student, check_choice, fail, passed, require
 from ..grading.hidden import library_calls
 
 __all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "reveal_model_ratio", "check_question", "Z_TOL"]
@@ -186,9 +186,7 @@ def check_ratio(ratio) -> None:
     """Check the measured growth of the cost from H = 50 to H = 200 at ε = 0.02 (1 decimal)."""
     label = "Exercise 8.3"
     require(ratio, label)
-    from . import _as_number
-
-    x = _as_number(ratio, label)
+    x = as_number(label, ratio)
     h = answer_hash(x, 1)
     if h in _RATIO_OK:
         passed(label, "More than the naive 4×, clearly less than the bound's 16×: at H = 200, εH = 4, and a "
@@ -206,9 +204,7 @@ def reveal_model_ratio(ratio) -> None:
     never shown to a student who has not found it. Never raises.
     """
     try:
-        from . import _as_number
-
-        ok = ratio is not None and answer_hash(_as_number(ratio, "ratio"), 1) in _RATIO_OK
+        ok = ratio is not None and answer_hash(as_number("ratio", ratio), 1) in _RATIO_OK
     except CheckFailed:
         ok = False
     if not ok:
