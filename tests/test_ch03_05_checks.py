@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5 import value_sims
 from lecture5.checks import CheckFailed, answer_hash, ch03, ch04, ch05
+from lecture5.grading.hidden import library_calls
 
 _NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
 
@@ -157,11 +157,11 @@ def test_library_calls_sees_through_wrappers_and_ignores_allowed_names():
     def wrapper(r, g):
         return l5.Trajectory(np.zeros(len(r) + 1, int), np.zeros(len(r), int), np.asarray(r)).discounted_return(g)
 
-    result, calls = ch03.library_calls(wrapper, [1.0, 2.0], 0.5)
+    result, calls = library_calls(wrapper, [1.0, 2.0], 0.5)
     assert result == 2.0 and "lecture5.returns.discounted_return" in calls
-    _, calls = ch03.library_calls(good_return, [1.0, 2.0], 0.5)
+    _, calls = library_calls(good_return, [1.0, 2.0], 0.5)
     assert calls == []
-    _, calls = ch03.library_calls(lambda: l5.hallway(3), modules=("lecture5.evaluation",))
+    _, calls = library_calls(lambda: l5.hallway(3), modules=("lecture5.evaluation",))
     assert calls == []
 
 
@@ -223,8 +223,8 @@ def test_mc_check_names_the_mistake_and_hides_the_exact_value(words):
     message = _fails(ch04.check_mc_value, WRONG_MC[words])
     assert words in message, message
     mdp = l5.hallway()
-    exact = l5.evaluate_exact(mdp, value_sims.lean_toward_dock(mdp, 0.8), 0.9).tolist() + \
-        l5.evaluate_exact(mdp, value_sims.lean_toward_dock(mdp, 0.8), 0.8).tolist()
+    exact = l5.evaluate_exact(mdp, l5.mdp.lean_toward_dock(mdp, 0.8), 0.9).tolist() + \
+        l5.evaluate_exact(mdp, l5.mdp.lean_toward_dock(mdp, 0.8), 0.8).tolist()
     _assert_no_value(message, [v for v in exact if v != 0.0], allowed=[0.9, 0.8, 1, 4, 5, 0])
 
 
@@ -333,7 +333,7 @@ def test_policy_evaluation_check_names_the_mistake_and_hides_the_values(words):
     assert words in message, message
     m10 = l5.hallway(10)
     expected = [v for v in l5.evaluate_exact(m10, l5.toward_dock(m10), 0.9).tolist() +
-                l5.evaluate_exact(m10, value_sims.lean_toward_dock(m10, 0.8), 0.95).tolist() if abs(v) > 1e-9]
+                l5.evaluate_exact(m10, l5.mdp.lean_toward_dock(m10, 0.8), 0.95).tolist() if abs(v) > 1e-9]
     _assert_no_value(message, expected, allowed=[10, 0.9, 0.95, 80, 20, 4, 1e-10, 0.05, 5, 1, 0.5])
 
 

@@ -6,14 +6,13 @@ naming the likely mistake. No message contains an expected value.
 
 from __future__ import annotations
 
-import math
+from functools import partial
 
 import numpy as np
 
-from . import call_student, check_choice, check_number, fail, passed, require
-from ..grading.hidden import library_calls
+from . import Case, Library, Mistake, as_number, check_choice, check_function, check_number
 
-__all__ = ["check_hand_return", "check_return_function", "check_quiz", "library_calls", "call_student"]
+__all__ = ["check_hand_return", "check_return_function", "check_quiz"]
 
 # answer_hash values (3 decimals) of the hand computation and of its typical mistakes.
 _HAND_RETURN = "854ab34e313a4bd8"
@@ -56,24 +55,6 @@ def check_quiz(answer) -> None:
 
 
 # ---------------------------------------------------------------------------
-# Helpers shared with the checks of chapters 4 and 5.
-
-def _as_float(label, value, context):
-    if value is None:
-        fail(label, f"{context} returned None: did you forget the `return` statement?")
-    if isinstance(value, (list, tuple)) or (isinstance(value, np.ndarray) and value.ndim > 0):
-        fail(label, f"{context} returned a {type(value).__name__}; return one number, the sum "
-                    "Σ γ^t r_t, not the list of discounted rewards.")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        fail(label, f"{context} returned {type(value).__name__}; return one number (a float).")
-    if not math.isfinite(x):
-        fail(label, f"{context} returned {x!r}; a finite list of finite rewards has a finite return.")
-    return x
-
-
-# ---------------------------------------------------------------------------
 # Exercise 3.2: discounted_return(rewards, gamma).
 
 _CASES = [
@@ -84,68 +65,50 @@ _CASES = [
 ]
 
 
-def _weights_sum(rewards, weights):
+def _weighted(rewards, weights):
     return float(sum(w * r for w, r in zip(weights, rewards)))
 
 
-def _mistakes(rewards, gamma):
-    """Values that typical wrong implementations return, each with its hint."""
-    T = len(rewards)
-    out = [
-        (_weights_sum(rewards, [gamma ** (t + 1) for t in range(T)]),
-         "Off by a factor of γ: did your exponent start at 1 (γ^(t+1))? The first reward gets γ^0 = 1."),
-        (_weights_sum(rewards[::-1], [gamma ** t for t in range(T)]),
-         "The weights run the wrong way: r_0, the first reward, gets weight γ^0 = 1 and the last reward "
-         "the smallest weight. Did you reverse the list, or count the exponents down from the end?"),
-        (float(sum(rewards)),
-         "You added the rewards without discounting: multiply r_t by γ^t before adding."),
-        (_weights_sum(rewards, [gamma * t for t in range(T)]),
-         "You multiplied by γ·t; the weight is the power γ^t (gamma ** t)."),
-        (_weights_sum(rewards, [1.0] * (T - 1) + [gamma ** (T - 1)]),
-         "Only the last reward is discounted; every reward r_t gets its own weight γ^t."),
-        (_weights_sum(rewards[1:], [gamma ** t for t in range(1, T)]),
-         "The first reward r_0 is missing from your sum: does your loop start at 1?"),
-        (_weights_sum(rewards[:-1], [gamma ** t for t in range(T - 1)]),
-         "The last reward is missing from your sum: does your loop stop one step early?"),
-    ]
-    return out
-
-
 def _reference(rewards, gamma):
-    return _weights_sum(rewards, [gamma ** t for t in range(len(rewards))])
+    return _weighted(rewards, [gamma ** t for t in range(len(rewards))])
+
+
+#: What typical wrong implementations return, each with its hint.
+_MISTAKES = [
+    Mistake("Off by a factor of γ: did your exponent start at 1 (γ^(t+1))? The first reward gets γ^0 = 1.",
+            lambda r, g: _weighted(r, [g ** (t + 1) for t in range(len(r))])),
+    Mistake("The weights run the wrong way: r_0, the first reward, gets weight γ^0 = 1 and the last reward the "
+            "smallest weight. Did you reverse the list, or count the exponents down from the end?",
+            lambda r, g: _reference(list(r)[::-1], g)),
+    Mistake("You added the rewards without discounting: multiply r_t by γ^t before adding.",
+            lambda r, g: float(sum(r))),
+    Mistake("You multiplied by γ·t; the weight is the power γ^t (gamma ** t).",
+            lambda r, g: _weighted(r, [g * t for t in range(len(r))])),
+    Mistake("Only the last reward is discounted; every reward r_t gets its own weight γ^t.",
+            lambda r, g: _weighted(r, [1.0] * (len(r) - 1) + [g ** (len(r) - 1)])),
+    Mistake("The first reward r_0 is missing from your sum: does your loop start at 1?",
+            lambda r, g: _weighted(r[1:], [g ** t for t in range(1, len(r))])),
+    Mistake("The last reward is missing from your sum: does your loop stop one step early?",
+            lambda r, g: _reference(r[:-1], g)),
+    Mistake("your result has the wrong sign.", lambda r, g: -_reference(r, g)),
+]
+
+
+def _case(rewards, gamma, otherwise=None, shown=None):
+    name = f"discounted_return({shown or rewards}, {gamma})"
+    return Case(name, (rewards, gamma), otherwise=otherwise, prefix=None if otherwise is None else f"{name} ")
 
 
 def check_return_function(discounted_return) -> None:
     """Check ``discounted_return(rewards, gamma)`` = Σ_t γ^t r_t on several cases, and diagnose mistakes."""
-    label = "Exercise 3.2"
-    require(discounted_return, label)
-    for rewards, gamma in _CASES:
-        context = f"discounted_return({rewards}, {gamma})"
-        got = _as_float(label, call_student(label, discounted_return, list(rewards), gamma,
-                                            what=context), context)
-        want = _reference(rewards, gamma)
-        if abs(got - want) <= 1e-9 * max(1.0, abs(want)):
-            continue
-        for value, hint in _mistakes(rewards, gamma):
-            if abs(got - value) <= 1e-9 * max(1.0, abs(value)):
-                fail(label, f"on {context}: {hint}")
-        if abs(got + want) <= 1e-9 * max(1.0, abs(want)):
-            fail(label, f"on {context}: your result has the wrong sign.")
-        fail(label, f"on {context}: your result is not Σ_t γ^t r_t. Write out the weights γ^0, γ^1, ... "
-                    "next to the rewards and check each product.")
-    context = "discounted_return([], 0.9)"
-    got = call_student(label, discounted_return, [], 0.9,
-                       what=f"{context} (an episode with no rewards)")
-    got = _as_float(label, got, context)
-    if got != 0.0:
-        fail(label, f"{context} should be 0: an empty sum is zero.")
-    context = "discounted_return(np.array([1.0, -2.0, 3.0, 0.5]), 0.7)"
-    got = _as_float(label, call_student(label, discounted_return, np.array(_CASES[0][0]), 0.7,
-                                        what=f"{context} (a numpy array)"), context)
-    if abs(got - _reference(*_CASES[0])) > 1e-9:
-        fail(label, f"{context} differs from the same rewards given as a list: treat any sequence alike.")
-    _, calls = library_calls(discounted_return, [1.0, 2.0, 3.0], 0.5)
-    if calls:
-        fail(label, f"your function calls lecture5's own code ({', '.join(calls)}); write the sum yourself. "
-                    "The graded tests give no points to a function that calls the library.")
-    passed(label, "Σ_t γ^t r_t on every case, including the empty episode and numpy input.")
+    check_function(
+        "Exercise 3.2", discounted_return, name="discounted_return", reference=_reference, mistakes=_MISTAKES,
+        cases=[_case(r, g) for r, g in _CASES] + [
+            _case([], 0.9, "should be 0: an empty sum is zero."),
+            _case(np.array(_CASES[0][0]), 0.7, "differs from the same rewards given as a list: treat any "
+                  "sequence alike.", shown=f"np.array({_CASES[0][0]})")],
+        convert=partial(as_number, meaning="the sum Σ γ^t r_t, not the list of discounted rewards"),
+        otherwise="your result is not Σ_t γ^t r_t. Write out the weights γ^0, γ^1, ... next to the rewards "
+                  "and check each product.",
+        library=Library(advice="write the sum yourself.", case=_case([1.0, 2.0, 3.0], 0.5)),
+        success="Σ_t γ^t r_t on every case, including the empty episode and numpy input.")

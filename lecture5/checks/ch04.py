@@ -12,9 +12,7 @@ import numpy as np
 from ..evaluation import evaluate_exact, policy_reward
 from ..mdp import hallway, toward_dock
 from ..value_sims import lean_toward_dock, return_variance
-from . import check_choice, fail, passed, require
-from . import call_student
-from ..grading.hidden import library_calls
+from . import Mistake, as_number, call_student, check_choice, fail, passed, require
 
 __all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES"]
 
@@ -43,24 +41,29 @@ def check_quiz(answer) -> None:
 
 
 def _estimate(label, mc_value, mdp, policy, start, gamma, n, seed):
-    context = f"mc_value(mdp, policy, start={start}, gamma={gamma}, n_episodes={n}, rng=...)"
-    out = call_student(label, mc_value, mdp, policy, start, gamma, n, np.random.default_rng(seed),
-                       what=context)
-    if out is None:
-        fail(label, f"{context} returned None: did you forget the `return` statement?")
-    if isinstance(out, (list, tuple)) or (isinstance(out, np.ndarray) and out.size != 1):
-        fail(label, f"{context} returned a {type(out).__name__}; return one number, the average of "
-                    "the sampled returns.")
-    try:
-        x = float(out)
-    except (TypeError, ValueError):
-        fail(label, f"{context} returned {type(out).__name__}; return one number (a float).")
-    if not math.isfinite(x):
-        fail(label, f"{context} returned {x!r}; an average of finite returns is finite.")
-    return x
+    what = f"mc_value(mdp, policy, start={start}, gamma={gamma}, n_episodes={n}, rng=...)"
+    out = call_student(label, mc_value, mdp, policy, start, gamma, n, np.random.default_rng(seed), what=what)
+    return as_number(label, out, what, meaning="the average of the sampled returns")
+
+
+def _mistakes(mdp, policy, start, gamma):
+    """Values that typical wrong estimates approach, each with its hint."""
+    exact = evaluate_exact(mdp, policy, gamma)[start]
+    return [
+        Mistake("your estimate looks like the average of the *first* reward only. Add up the discounted "
+                "rewards of the whole episode.", lambda: policy_reward(mdp, policy)[start]),
+        Mistake("your estimate matches the policy 'always step right', not the stochastic policy you were "
+                "given. Draw each action from policy[s] (or use l5.rollout with it).",
+                lambda: evaluate_exact(mdp, toward_dock(mdp), gamma)[start]),
+        Mistake("your estimate looks undiscounted. Weight the reward of step t by γ^t.",
+                lambda: evaluate_exact(mdp, policy, 1.0)[start]),
+        Mistake("your estimate is off by about a factor of γ: the first reward of an episode gets weight "
+                "γ^0 = 1.", lambda: gamma * exact),
+    ]
 
 
 def _diagnose(label, est, mdp, policy, start, gamma, n):
+    """``(exact, standard error)`` if ``est`` is within _N_SE standard errors of V^π(start); else a hint."""
     exact = evaluate_exact(mdp, policy, gamma)[start]
     se = math.sqrt(return_variance(mdp, policy, gamma)[start] / n)
     if abs(est - exact) <= _N_SE * se:
@@ -70,22 +73,9 @@ def _diagnose(label, est, mdp, policy, start, gamma, n):
     if abs(est) > bound:
         fail(label, f"{where}: your estimate is larger than any single return can be. Did you reset the "
                     "return to 0 at the start of every episode?")
-    r_first = policy_reward(mdp, policy)[start]
-    deterministic = evaluate_exact(mdp, toward_dock(mdp), gamma)[start]
-    undiscounted = evaluate_exact(mdp, policy, 1.0)[start]
-    close = _N_SE * max(se, 1e-3)
-    candidates = [
-        (r_first, "your estimate looks like the average of the *first* reward only. Add up the "
-                  "discounted rewards of the whole episode."),
-        (deterministic, "your estimate matches the policy 'always step right', not the stochastic policy "
-                        "you were given. Draw each action from policy[s] (or use l5.rollout with it)."),
-        (undiscounted, "your estimate looks undiscounted. Weight the reward of step t by γ^t."),
-        (gamma * exact, "your estimate is off by about a factor of γ: the first reward of an episode "
-                        "gets weight γ^0 = 1."),
-    ]
-    distance, hint = min(((abs(est - value), hint) for value, hint in candidates), key=lambda x: x[0])
-    if distance <= close:
-        fail(label, f"{where}: {hint}")
+    nearest = min(_mistakes(mdp, policy, start, gamma), key=lambda m: abs(est - m.compute()))
+    if abs(est - nearest.compute()) <= _N_SE * max(se, 1e-3):
+        fail(label, f"{where}: {nearest.hint}")
     fail(label, f"{where}: your estimate is more than {_N_SE:g} standard errors away from V^π(s). Check "
                 "that each episode starts at `start`, runs until the dock (or `horizon` steps), and "
                 "that you average the discounted returns of all episodes.")
@@ -103,18 +93,13 @@ def check_mc_value(mc_value) -> None:
         exact, se = _diagnose(label, est, mdp, policy, start, gamma, _N_EPISODES)
         lines.append(f"tile {start}, γ = {gamma}: your estimate {est:.4f}, exact V^π {exact:.4f} "
                      f"({(est - exact) / se:+.1f} standard errors)")
-    a = _estimate(label, mc_value, mdp, policy, 1, 0.9, 200, 5)
-    b = _estimate(label, mc_value, mdp, policy, 1, 0.9, 200, 5)
+    a, b, c = (_estimate(label, mc_value, mdp, policy, 1, 0.9, 200, seed) for seed in (5, 5, 6))
     if a != b:
         fail(label, "two calls with generators seeded alike gave different estimates: draw every random "
                     "number from the `rng` you are given (not from np.random or a new generator).")
-    c = _estimate(label, mc_value, mdp, policy, 1, 0.9, 200, 6)
     if a == c:
         fail(label, "your estimate does not change with the random seed: it must be an average of "
                     "*sampled* returns, drawn with `rng`.")
-    _, calls = library_calls(mc_value, mdp, policy, 1, 0.9, 20, np.random.default_rng(0),
-                             modules=FORBIDDEN_MODULES)
-    if calls:
-        fail(label, f"your function calls {', '.join(calls)}; estimate the value by sampling (l5.rollout "
-                    "is allowed). The graded tests give no points to an exact solve.")
+    call_student(label, mc_value, mdp, policy, 1, 0.9, 20, np.random.default_rng(0), what="mc_value",
+                 modules=FORBIDDEN_MODULES, advice="estimate the value by sampling (l5.rollout is allowed).")
     passed(label, "\n  " + "\n  ".join(lines))

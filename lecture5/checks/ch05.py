@@ -7,17 +7,16 @@ A failing check names the likely mistake; no message contains an expected value.
 from __future__ import annotations
 
 import contextlib
-import math
+from dataclasses import replace
+from functools import partial
 
 import numpy as np
 
 from ..evaluation import bellman_backup as _lib_backup
 from ..evaluation import evaluate_exact, evaluation_sweeps
-from ..mdp import RIGHT, TabularMDP, hallway, toward_dock
+from ..mdp import TabularMDP, hallway, toward_dock
 from ..value_sims import lean_toward_dock
-from . import CheckFailed, check_choice, check_number, fail, passed, require
-from . import call_student
-from ..grading.hidden import library_calls
+from . import Case, Library, Mistake, as_vector, check_choice, check_function, check_number, close
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
            "FORBIDDEN_MODULES", "practice_mdp", "reference_backup_for"]
@@ -95,51 +94,54 @@ def practice_mdp() -> TabularMDP:
 def _sweep_in_place(mdp, policy, V, gamma, order):
     V = np.array(V, dtype=float)
     for s in order:
-        if mdp.terminal[s]:
-            V[s] = 0.0
-            continue
-        V[s] = sum(policy[s, a] * (mdp.R[s, a] + gamma * mdp.P[s, a] @ V) for a in range(mdp.n_actions))
+        V[s] = 0.0 if mdp.terminal[s] else sum(
+            policy[s, a] * (mdp.R[s, a] + gamma * mdp.P[s, a] @ V) for a in range(mdp.n_actions))
     return V
 
 
-def _backup_mistakes(mdp, policy, V, gamma):
-    """(wrong value, hint) pairs for the typical mistakes in one sweep."""
-    V = np.asarray(V, dtype=float)
-    P_pi = np.einsum("sa,sat->st", policy, mdp.P)
-    r_pi = np.einsum("sa,sa->s", policy, mdp.R)
-    live = ~mdp.terminal
-    n = mdp.n_states
-    out = [(V.copy(), "Your function returns V unchanged: compute and return the new values.")]
-    out.append((_sweep_in_place(mdp, policy, V, gamma, range(n)),
-                "You updated V in place, so later states already saw new values of earlier ones. One "
-                "synchronous sweep computes every new value from the *old* V: build a new array."))
-    out.append((_sweep_in_place(mdp, policy, V, gamma, range(n - 1, -1, -1)),
-                "You updated V in place (from the last state down). One synchronous sweep computes every "
-                "new value from the *old* V: build a new array."))
-    out.append((r_pi + gamma * P_pi @ V,
-                "Terminal states must stay at 0: set V_new[mdp.terminal] = 0 after the sweep."))
-    held = r_pi + P_pi @ V
-    held[~live] = 0.0
-    out.append((held, "γ is missing: the next state's value is discounted, V ← r_π + γ P_π V."))
-    for a in range(mdp.n_actions):
-        wrong = mdp.R[:, a] + gamma * P_pi @ V
-        wrong[~live] = 0.0
-        out.append((wrong, "Your rewards are those of one fixed action. Weight r(s, a) by π(a|s) and sum "
-                           "over the actions: r_π(s) = Σ_a π(a|s) r(s, a)."))
-        wrong = r_pi + gamma * mdp.P[:, a] @ V
-        wrong[~live] = 0.0
-        out.append((wrong, "Your next-state values follow one fixed action. Weight p(s'|s, a) by π(a|s): "
-                           "P_π(s, s') = Σ_a π(a|s) p(s'|s, a)."))
-    for agg, what in ((mdp.R.mean(axis=1), "averaged"), (mdp.R.sum(axis=1), "summed"),
-                      (mdp.R.max(axis=1), "maximised")):
-        wrong = agg + gamma * P_pi @ V
-        wrong[~live] = 0.0
-        out.append((wrong, f"You {what} r(s, a) over the actions without the policy's weights; use "
-                           "r_π(s) = Σ_a π(a|s) r(s, a)."))
-    wrong = gamma * (r_pi + P_pi @ V)
-    wrong[~live] = 0.0
-    out.append((wrong, "You discounted the reward of this step too; only the next state's value gets γ."))
-    return out
+def _held(values, mdp):
+    values = np.array(values, dtype=float)
+    values[mdp.terminal] = 0.0
+    return values
+
+
+def _r_pi(mdp, policy):
+    return np.einsum("sa,sa->s", policy, mdp.R)
+
+
+def _P_pi(mdp, policy):
+    return np.einsum("sa,sat->st", policy, mdp.P)
+
+
+_REWARD_MIX = "use r_π(s) = Σ_a π(a|s) r(s, a)."
+
+#: Typical mistakes in one sweep, each given as what it computes from (mdp, policy, V, gamma).
+_BACKUP_MISTAKES = [
+    Mistake("Your function returns V unchanged: compute and return the new values.", lambda m, p, V, g: V),
+    Mistake("You updated V in place, so later states already saw new values of earlier ones. One synchronous "
+            "sweep computes every new value from the *old* V: build a new array.",
+            lambda m, p, V, g: _sweep_in_place(m, p, V, g, range(m.n_states))),
+    Mistake("You updated V in place (from the last state down). One synchronous sweep computes every new "
+            "value from the *old* V: build a new array.",
+            lambda m, p, V, g: _sweep_in_place(m, p, V, g, range(m.n_states - 1, -1, -1))),
+    Mistake("Terminal states must stay at 0: set V_new[mdp.terminal] = 0 after the sweep.",
+            lambda m, p, V, g: _r_pi(m, p) + g * _P_pi(m, p) @ V),
+    Mistake("γ is missing: the next state's value is discounted, V ← r_π + γ P_π V.",
+            lambda m, p, V, g: _held(_r_pi(m, p) + _P_pi(m, p) @ V, m)),
+    Mistake("Your rewards are those of one fixed action. Weight r(s, a) by π(a|s) and sum over the actions: "
+            "r_π(s) = Σ_a π(a|s) r(s, a).",
+            test=lambda out, m, p, V, g: any(close(out, _held(m.R[:, a] + g * _P_pi(m, p) @ V, m))
+                                             for a in range(m.n_actions))),
+    Mistake("Your next-state values follow one fixed action. Weight p(s'|s, a) by π(a|s): "
+            "P_π(s, s') = Σ_a π(a|s) p(s'|s, a).",
+            test=lambda out, m, p, V, g: any(close(out, _held(_r_pi(m, p) + g * m.P[:, a] @ V, m))
+                                             for a in range(m.n_actions))),
+    *[Mistake(f"You {what} r(s, a) over the actions without the policy's weights; " + _REWARD_MIX,
+              lambda m, p, V, g, agg=agg: _held(agg(m.R, axis=1) + g * _P_pi(m, p) @ V, m))
+      for agg, what in ((np.mean, "averaged"), (np.sum, "summed"), (np.max, "maximised"))],
+    Mistake("You discounted the reward of this step too; only the next state's value gets γ.",
+            lambda m, p, V, g: _held(g * (_r_pi(m, p) + _P_pi(m, p) @ V), m)),
+]
 
 
 def _backup_cases():
@@ -157,46 +159,30 @@ def _backup_cases():
     ]
 
 
-def _as_vector(label, out, n, context):
-    if out is None:
-        fail(label, f"{context} returned None: did you forget the `return` statement?")
-    try:
-        arr = np.asarray(out, dtype=float)
-    except (TypeError, ValueError):
-        fail(label, f"{context} returned {type(out).__name__}; return the new values as an array of shape (S,).")
-    if arr.shape != (n,):
-        fail(label, f"{context} returned shape {arr.shape}; return one value per state, shape ({n},).")
-    if not np.all(np.isfinite(arr)):
-        fail(label, f"{context} returned a value that is not finite.")
-    return arr
+def _case(call, mdp, args, context):
+    """A case of a code-lab function, its result validated as one value per state of ``mdp``."""
+    what = f"{call} on {context}"
+    return Case(what, (mdp, *args), prefix=f"{what}: ",
+                convert=lambda label, out, name: as_vector(label, out, mdp.n_states, name))
+
+
+def _wrong_states(got, want, mdp, *args):
+    bad = [mdp.state_names[s] for s in np.flatnonzero(np.abs(got - want) > 1e-9)]
+    return (f"the new values of {', '.join(bad)} do not match "
+            "V(s) = Σ_a π(a|s) [r(s, a) + γ Σ_s' p(s'|s, a) V(s')].")
 
 
 def check_backup(bellman_backup) -> None:
     """Check one synchronous sweep ``bellman_backup(mdp, policy, V, gamma)`` and diagnose mistakes."""
-    label = "Exercise 5.2"
-    require(bellman_backup, label)
-    for name, mdp, policy, V, gamma in _backup_cases():
-        context = f"bellman_backup on {name}, γ = {gamma}"
-        V_in = V.copy()
-        out = _as_vector(label, call_student(label, bellman_backup, mdp, policy, V_in, gamma, what=context),
-                         mdp.n_states, context)
-        if not np.array_equal(V_in, V):
-            fail(label, f"{context}: your function changed the V it was given. Build a new array; the "
-                        "sweep reads only the old values.")
-        want = _lib_backup(mdp, policy, V, gamma)
-        if np.allclose(out, want, atol=1e-9, rtol=0):
-            continue
-        for wrong, hint in _backup_mistakes(mdp, policy, V, gamma):
-            if np.allclose(out, wrong, atol=1e-9, rtol=0):
-                fail(label, f"{context}: {hint}")
-        bad = [mdp.state_names[s] for s in np.flatnonzero(np.abs(out - want) > 1e-9)]
-        fail(label, f"{context}: the new values of {', '.join(bad)} do not match "
-                    "V(s) = Σ_a π(a|s) [r(s, a) + γ Σ_s' p(s'|s, a) V(s')].")
-    _, calls = library_calls(bellman_backup, *_backup_cases()[2][1:], modules=FORBIDDEN_MODULES)
-    if calls:
-        fail(label, f"your function calls {', '.join(calls)}; write the sweep yourself. The graded tests "
-                    "give no points to a function that calls the library's backup.")
-    passed(label, "one synchronous sweep, terminal states held at 0, on hallways and on a random MDP.")
+    cases = [_case("bellman_backup", mdp, (policy, V, gamma), f"{name}, γ = {gamma}")
+             for name, mdp, policy, V, gamma in _backup_cases()]
+    check_function(
+        "Exercise 5.2", bellman_backup, name="bellman_backup", cases=cases, reference=_lib_backup,
+        mistakes=_BACKUP_MISTAKES, otherwise=_wrong_states,
+        keep_inputs="your function changed the V it was given. Build a new array; the sweep reads only the "
+                    "old values.",
+        library=Library(FORBIDDEN_MODULES, advice="write the sweep yourself.", case=cases[2]),
+        success="one synchronous sweep, terminal states held at 0, on hallways and on a random MDP.")
 
 
 # ---------------------------------------------------------------------------
@@ -230,47 +216,48 @@ def reference_backup_for(func):
         namespace["bellman_backup"] = saved
 
 
+def _sweeps_done(out, mdp, policy, gamma, tol):
+    """k if ``out`` is the value after a fixed k ≤ 60 sweeps from V = 0, else None."""
+    history = evaluation_sweeps(mdp, policy, gamma, n_sweeps=60)
+    return next((k for k in range(1, 61) if close(out, history[k])), None)
+
+
+_EVALUATION_MISTAKES = [
+    Mistake("you returned the starting guess. Sweep until the values stop moving.",
+            test=lambda out, *args: np.allclose(out, 0.0)),
+    Mistake(lambda out, *args: f"your values are those after a fixed {_sweeps_done(out, *args)} sweep(s), short "
+                               "of the fixed point. Repeat until the largest change of a sweep is below tol.",
+            test=lambda out, *args: _sweeps_done(out, *args) is not None),
+]
+
+
+def _evaluation_cases():
+    m10, pm = hallway(10), practice_mdp()
+    lean = lean_toward_dock(m10, 0.8)
+    exact = evaluate_exact(m10, lean, 0.9)
+    cases = [_case("policy_evaluation", mdp, (policy, gamma, 1e-10), f"{name}, γ = {gamma}, tol = 1e-10")
+             for name, mdp, policy, gamma in (
+                 ("the 10-tile hallway, 'always right'", m10, toward_dock(m10), 0.9),
+                 ("the 10-tile hallway, right 80% / left 20%", m10, lean, 0.95),
+                 ("a 4-state MDP with random moves", pm, np.array([[0.3, 0.7], [0.6, 0.4], [0.5, 0.5], [1.0, 0.0]]),
+                  0.7))]
+    loose = replace(_case("policy_evaluation", m10, (lean, 0.9, 0.05), "tol = 0.05"), prefix="", judge=lambda out: (
+        "with tol = 0.05 your function still sweeps all the way to the fixed point: stop as soon as the largest "
+        "change in one sweep is below tol." if close(out, exact) else None))
+    return cases + [loose]
+
+
 def check_policy_evaluation(policy_evaluation) -> None:
     """Check that ``policy_evaluation`` sweeps to the fixed point V^π (with a correct backup swapped in)."""
-    label = "Exercise 5.3"
-    require(policy_evaluation, label)
+    cases = _evaluation_cases()
+    spied = replace(cases[1], name=cases[1].name.replace("1e-10", "1e-8"), args=cases[1].args[:3] + (1e-8,))
     with reference_backup_for(policy_evaluation):
-        _check_policy_evaluation(label, policy_evaluation)
-
-
-def _check_policy_evaluation(label, policy_evaluation) -> None:
-    m10 = hallway(10)
-    pm = practice_mdp()
-    cases = [
-        ("the 10-tile hallway, 'always right'", m10, toward_dock(m10), 0.9),
-        ("the 10-tile hallway, right 80% / left 20%", m10, lean_toward_dock(m10, 0.8), 0.95),
-        ("a 4-state MDP with random moves", pm, np.array([[0.3, 0.7], [0.6, 0.4], [0.5, 0.5], [1.0, 0.0]]), 0.7),
-    ]
-    for name, mdp, policy, gamma in cases:
-        context = f"policy_evaluation on {name}, γ = {gamma}, tol = 1e-10"
-        out = _as_vector(label, call_student(label, policy_evaluation, mdp, policy, gamma, 1e-10, what=context),
-                         mdp.n_states, context)
-        exact = evaluate_exact(mdp, policy, gamma)
-        if np.allclose(out, exact, atol=1e-7, rtol=0):
-            continue
-        if np.allclose(out, 0.0):
-            fail(label, f"{context}: you returned the starting guess. Sweep until the values stop moving.")
-        history = evaluation_sweeps(mdp, policy, gamma, n_sweeps=60)
-        for k in range(1, 61):
-            if np.allclose(out, history[k], atol=1e-9, rtol=0):
-                fail(label, f"{context}: your values are those after a fixed {k} sweep(s), short of the "
-                            "fixed point. Repeat until the largest change of a sweep is below tol.")
-        fail(label, f"{context}: your values are not the fixed point of the backup (this check runs your "
-                    "function with a correct bellman_backup). Check that you start from V = 0, feed each "
-                    "sweep's output into the next one, and stop only when max |V_new − V| < tol.")
-    lean = lean_toward_dock(m10, 0.8)
-    loose = _as_vector(label, call_student(label, policy_evaluation, m10, lean, 0.9, 0.05,
-                                           what="policy_evaluation with tol = 0.05"), 10, "tol = 0.05")
-    if np.allclose(loose, evaluate_exact(m10, lean, 0.9), atol=1e-9, rtol=0):
-        fail(label, "with tol = 0.05 your function still sweeps all the way to the fixed point: stop as "
-                    "soon as the largest change in one sweep is below tol.")
-    _, calls = library_calls(policy_evaluation, *cases[1][1:], 1e-8, modules=FORBIDDEN_MODULES)
-    if calls:
-        fail(label, f"your function calls {', '.join(calls)}; sweep with your own bellman_backup. The "
-                    "graded tests give no points to the library's evaluation.")
-    passed(label, "your sweeps reach V^π on both hallways and on the random MDP.")
+        check_function(
+            "Exercise 5.3", policy_evaluation, name="policy_evaluation", cases=cases,
+            reference=lambda mdp, policy, gamma, tol: evaluate_exact(mdp, policy, gamma),
+            compare=partial(close, tol=1e-7), mistakes=_EVALUATION_MISTAKES,
+            otherwise="your values are not the fixed point of the backup (this check runs your function with a "
+                      "correct bellman_backup). Check that you start from V = 0, feed each sweep's output into "
+                      "the next one, and stop only when max |V_new − V| < tol.",
+            library=Library(FORBIDDEN_MODULES, advice="sweep with your own bellman_backup.", case=spied),
+            success="your sweeps reach V^π on both hallways and on the random MDP.")

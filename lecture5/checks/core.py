@@ -226,7 +226,7 @@ def close(got, want, tol: float = 1e-9) -> bool:
 
 @dataclass(frozen=True)
 class Mistake:
-    """A known mistake and its hint (a string, or ``hint(got)`` for one that names the output's shape).
+    """A known mistake and its hint (a string, or ``hint(got, *args)``, e.g. to name the output's shape).
 
     ``compute(*args)`` returns what the mistaken solution gives on a case (``None``: the
     mistake does not apply there); or ``test(got, *args)`` is true when the output shows it.
@@ -248,7 +248,7 @@ def first_hint(got, mistakes: Sequence[Mistake], args=(), compare=close) -> str 
     """The hint of the first mistake that ``got`` shows, or None."""
     for m in mistakes:
         if m.matches(got, args, compare):
-            return m.hint(got) if callable(m.hint) else m.hint
+            return m.hint(got, *args) if callable(m.hint) else m.hint
     return None
 
 
@@ -258,13 +258,14 @@ class Case:
 
     ``prefix`` starts a hint about this case (default ``"on NAME: "``); ``otherwise`` replaces the
     exercise's fallback hint here; ``judge(got)`` replaces the comparison with the reference
-    (returns a hint, or None when ``got`` is right)."""
+    (returns a hint, or None when ``got`` is right); ``convert`` replaces the exercise's validator."""
 
     name: str
     args: tuple = ()
     prefix: str | None = None
     otherwise: str | None = None
     judge: Callable | None = None
+    convert: Callable | None = None
 
     def say(self, hint: str) -> str:
         return (f"on {self.name}: " if self.prefix is None else self.prefix) + hint
@@ -301,7 +302,7 @@ def _judge(case, got, reference, mistakes, compare, otherwise):
         return None
     hint = first_hint(got, mistakes, case.args, compare) or case.otherwise
     if hint is None:
-        hint = otherwise(got, want) if callable(otherwise) else otherwise
+        hint = otherwise(got, want, *case.args) if callable(otherwise) else otherwise
     return case.say(hint)
 
 
@@ -313,10 +314,10 @@ def check_function(label: str, func, *, name: str, cases: Sequence[Case], refere
     """Check a function answer: run it on ``cases``, compare with ``reference``, name the mistake.
 
     For each case in turn: call ``func`` on a copy of ``case.args`` (a crash becomes a hint),
-    validate the output with ``convert(label, out, case.name)``, fail with ``keep_inputs`` if the
+    validate the output with ``convert(label, out, case.name)`` (or the case's own), fail with ``keep_inputs`` if the
     call changed its arguments, then compare with ``reference(*case.args)``. At the first wrong
     case the hint is that of the first matching :class:`Mistake`, else ``case.otherwise``, else
-    ``otherwise`` (a string, or ``otherwise(got, want)``). Then the :class:`Library` spy, and the
+    ``otherwise`` (a string, or ``otherwise(got, want, *case.args)``). Then the :class:`Library` spy, and the
     pass message with ``success`` (``None``: no message, the caller checks more and reports).
 
     Examples
@@ -339,8 +340,8 @@ def check_function(label: str, func, *, name: str, cases: Sequence[Case], refere
     for case in cases:
         given = copy.deepcopy(case.args)
         got = call_student(label, func, *given, what=case.name, **spy)
-        if convert is not None:
-            got = convert(label, got, case.name)
+        if (case.convert or convert) is not None:
+            got = (case.convert or convert)(label, got, case.name)
         if keep_inputs and _changed(case.args, given):
             fail(label, case.say(keep_inputs))
         hint = _judge(case, got, reference, mistakes, compare, otherwise)
