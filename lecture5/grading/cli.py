@@ -27,7 +27,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..course import ASSIGNMENT
+from ..notebook import ASSIGNMENT, load
 from . import intake
 from .results import DbStore, StateStore, Status, StudentRecord, pending_record, summary, write_csv
 
@@ -441,8 +441,7 @@ def _settings_hash(run: _Run) -> str:
 def _plan(run: _Run, batch: dict, store: StateStore) -> tuple[list, dict[str, StudentRecord]]:
     """Keep every original; ``(todo, kept)``: the students to grade, the records still good."""
     args = run.args
-    released = {p.stem: json.loads(p.read_text(encoding="utf-8"))
-                for p in sorted((run.tmpl / "release" / ASSIGNMENT).glob("*.ipynb"))}
+    released = {p.stem: load(p) for p in sorted((run.tmpl / "release" / ASSIGNMENT).glob("*.ipynb"))}
     settings_hash = _settings_hash(run)
     todo, records = [], {}
     for student, sub in sorted(batch.items()):

@@ -8,13 +8,15 @@
   :data:`EVENTS`, which the worker turns into named problems.
 * :class:`ScrubHiddenTests` runs in ``generate_feedback`` after nbgrader's
   ``ClearHiddenTests``: it blanks every output line (tracebacks included, which
-  ClearHiddenTests leaves alone) that quotes a hidden-test line of the master.
+  ClearHiddenTests leaves alone) that quotes a hidden-test line of the master, and
+  :func:`leaked_lines` is the last look at a feedback page before it is handed out. Both
+  take the secret lines of the one rule, :func:`lecture5.notebook.secret_lines`, on the
+  master's hidden-test regions.
 """
 
 from __future__ import annotations
 
 import html
-import json
 import re
 import time
 from pathlib import Path
@@ -24,11 +26,10 @@ from nbformat.notebooknode import NotebookNode
 from nbgrader.preprocessors import NbGraderPreprocessor
 from traitlets import Integer, Unicode
 
-from ..course import hidden_test_lines
+from ..notebook import HIDDEN, cell_label, cells, load, secret_lines
 from .integrity import MARKER_PREFIX, IntegrityExecute
 
-__all__ = ["GradingExecute", "ScrubHiddenTests", "EVENTS", "cell_label",
-           "leaked_lines", "ANSI"]
+__all__ = ["GradingExecute", "ScrubHiddenTests", "EVENTS", "leaked_lines", "ANSI"]
 
 #: What the last notebook run did: dicts with ``kind`` (timeout, died, unresponsive,
 #: output, budget) and ``cell``. Reset at the start of every notebook.
@@ -36,12 +37,6 @@ EVENTS: list[dict] = []
 _CURRENT: dict = {}
 
 ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
-
-
-def cell_label(cell, index: int) -> str:
-    """``ex-return`` for an nbgrader cell, else ``#7`` (the cell's position)."""
-    grade_id = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-    return grade_id or f"#{index}"
 
 
 class GradingExecute(IntegrityExecute):
@@ -147,21 +142,13 @@ def _content_size(content) -> int:
 
 
 def _secret_set(master_path: Path, released_path: Path | None) -> list[str]:
-    """Hidden-test lines worth hiding: not also visible in the student version, not trivial."""
-    visible = set()
+    """The hidden-test lines of the master worth hiding, longest first: the secret-line rule
+    of :func:`lecture5.notebook.secret_lines` on the hidden-test regions, with the lines of
+    the released student version (``released_path``, if there) counted as visible."""
+    visible = []
     if released_path and Path(released_path).exists():
-        rel = json.loads(Path(released_path).read_text(encoding="utf-8"))
-        for cell in rel.get("cells", []):
-            src = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
-            visible |= {ln.strip() for ln in src.splitlines()}
-    lines = {ln.strip() for ln in hidden_test_lines(master_path)} - {""}
-    secret = {ln for ln in lines if ln not in visible and not ln.startswith("#") and _distinctive(ln)}
-    return sorted(secret, key=len, reverse=True)
-
-
-def _distinctive(line: str) -> bool:
-    """Long enough to mean something, or short but holding a literal (an answer)."""
-    return len(line) >= 10 or (len(line) >= 5 and bool(re.search(r"[0-9'\"]", line)))
+        visible = [ln for cell in cells(load(released_path)) for ln in cell.source.splitlines()]
+    return secret_lines(master_path, kinds=[HIDDEN], visible=visible)
 
 
 _PREFIX = re.compile(r"^\s*(?:-+>|->)?\s*\d*\s?")
@@ -231,11 +218,35 @@ class ScrubHiddenTests(NbGraderPreprocessor):
 
 
 _TAG = re.compile(r"<[^>]+>")
+_TOKEN = re.compile(r"\w+|[^\w\s]")
+
+
+def _quoted(line: str) -> re.Pattern:
+    """``line`` as a pattern that allows any whitespace between its tokens and, where it
+    starts or ends with a name or number, no word character glued to it (so that the
+    secret ``n = 3`` is not found in ``min=3``)."""
+    pattern = r"\s*".join(re.escape(t) for t in _TOKEN.findall(line))
+    if re.match(r"\w", line):
+        pattern = r"(?<!\w)" + pattern
+    if re.search(r"\w$", line):
+        pattern += r"(?!\w)"
+    return re.compile(pattern)
 
 
 def leaked_lines(html_text: str, master_path: Path, released_path: Path | None = None) -> list[str]:
-    """Hidden-test lines of ``master_path`` that appear in a feedback HTML page."""
-    secret = [s for s in _secret_set(master_path, released_path) if len(s) >= 10]
+    """Hidden-test lines of ``master_path`` (the secret lines the scrubber hides) quoted in a
+    feedback HTML page, whatever the whitespace between their tokens.
+
+    Examples
+    --------
+    >>> import json, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     master = Path(tmp) / "m.ipynb"
+    ...     _ = master.write_text(json.dumps({"cells": [{"cell_type": "code", "metadata": {},
+    ...         "source": "check(x)\\n### BEGIN HIDDEN TESTS\\n_n = 3\\nassert x == 2 * _n\\n### END HIDDEN TESTS"}]}))
+    ...     print(leaked_lines("<pre>assert x==2*_n</pre>", master), leaked_lines("<p>_n = 35</p>", master))
+    ['assert x == 2 * _n'] []
+    """
+    secret = _secret_set(master_path, released_path)
     text = html.unescape(_TAG.sub("", html_text))
-    compact = re.sub(r"\s+", "", text)
-    return [s for s in secret if re.sub(r"\s+", "", s) in compact]
+    return [s for s in secret if _quoted(s).search(text)]

@@ -25,6 +25,8 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..notebook import cells
+
 __all__ = ["DEFAULT_REGEXP", "Submission", "NotebookPlan", "gather", "plan_student",
            "safe_student_id", "read_notebook"]
 
@@ -202,12 +204,7 @@ class NotebookPlan:
 
 
 def _grade_ids(nb) -> set[str]:
-    ids = set()
-    for cell in nb.get("cells", []):
-        gid = cell.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-        if gid:
-            ids.add(gid)
-    return ids
+    return {cell.grade_id for cell in cells(nb) if cell.grade_id}
 
 
 def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:

@@ -34,10 +34,10 @@ import secrets
 from pathlib import Path
 
 from nbformat.notebooknode import NotebookNode
-from nbgrader import utils
 from nbgrader.preprocessors import Execute
 from traitlets import Unicode
 
+from ..notebook import GRADE, Cell, cell_label, cells, load
 from . import guard
 
 __all__ = ["IntegrityExecute", "MARKER_PREFIX", "grade_cell_specs", "cell_bindings"]
@@ -61,7 +61,7 @@ class IntegrityExecute(Execute):
         name = (resources.get("nbgrader") or {}).get("notebook")
         path = Path(self.master_dir) / f"{name}.ipynb" if self.master_dir and name else None
         if path is not None and path.exists():
-            return json.loads(path.read_text(encoding="utf-8"))
+            return load(path)
         self.log.warning("no master for %s in %r: grade cells take their names from the submission",
                          name, self.master_dir)
         return nb
@@ -71,7 +71,7 @@ class IntegrityExecute(Execute):
             return super().preprocess_cell(cell, resources, index)
         if self._token is None:
             self._install_guard()
-        if utils.is_grade(cell) and not utils.is_solution(cell):
+        if Cell(cell).role == GRADE:
             return self._grade_cell(cell, resources, index)
         cell, resources = super().preprocess_cell(cell, resources, index)
         self._after(cell, index)
@@ -118,7 +118,7 @@ class IntegrityExecute(Execute):
         if found is None:
             found = ["the grader could not reach its guard after this cell"]
         for what in found:
-            self.note_tampering(_label(cell, index), what)
+            self.note_tampering(cell_label(cell, index), what)
 
     def note_tampering(self, label, what: str) -> None:
         """Something the guard found; the TA grader turns it into a named problem."""
@@ -128,13 +128,13 @@ class IntegrityExecute(Execute):
     def _grade_cell(self, cell, resources, index):
         self.reset_transformers()
         marker = f"{MARKER_PREFIX}{secrets.token_hex(16)}-{index}"
-        spec = dict(self._specs.get(_label(cell, index)) or _spec_of(cell.source, {}))
+        spec = dict(self._specs.get(cell_label(cell, index)) or _spec_of(cell.source, {}))
         spec["source"] = _python(cell.source)
         spec["marker"] = marker
         runner = self._guard_call("prepare", json.dumps(spec))
         original = cell.source
         if not (isinstance(runner, str) and runner.startswith("_l5_grade_cell_") and runner.isidentifier()):
-            self.note_tampering(_label(cell, index), "the grader's guard did not answer as it should")
+            self.note_tampering(cell_label(cell, index), "the grader's guard did not answer as it should")
             runner = "raise SystemError('the grader could not prepare this grade cell')"
         else:
             runner = f"{runner}()"
@@ -172,10 +172,6 @@ _RESET_EXPRESSION = (
 
 
 # -- what a grade cell takes from the notebook ---------------------------------------------
-
-def _label(cell, index: int) -> str:
-    return (cell.get("metadata", {}).get("nbgrader", {}) or {}).get("grade_id") or f"#{index}"
-
 
 def _python(source: str) -> str:
     """A cell's source as plain Python (IPython magics turned into calls)."""
@@ -256,15 +252,13 @@ def grade_cell_specs(nb: dict) -> dict[str, dict]:
     """
     bound: dict[str, str | None] = {}
     specs = {}
-    for index, cell in enumerate(nb.get("cells", [])):
-        if cell.get("cell_type") != "code":
+    for index, cell in enumerate(cells(nb)):
+        if cell.cell_type != "code":
             continue
-        source = cell["source"] if isinstance(cell["source"], str) else "".join(cell["source"])
-        meta = (cell.get("metadata", {}).get("nbgrader") or {})
-        if meta.get("grade") and not meta.get("solution"):
-            specs[meta.get("grade_id") or f"#{index}"] = _spec_of(source, bound)
+        if cell.role == GRADE:
+            specs[cell.label(index)] = _spec_of(cell.source, bound)
         else:
-            bound.update(cell_bindings(source))
+            bound.update(cell_bindings(cell.source))
     return specs
 
 

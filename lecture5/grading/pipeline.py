@@ -2,7 +2,7 @@
 
 Both ways of grading use it: ``nbgrader`` run on ``autograder/`` (the course config,
 ``autograder/nbgrader_config.py``, calls :func:`configure`; the grading-property tests
-go this way through :func:`lecture5.course.autograde`) and ``lecture5-grade`` (its
+go this way through ``autograde`` of ``tests/course_grading.py``) and ``lecture5-grade`` (its
 workers load that same course config and only point it at their own folder with
 :func:`point_at`). So a student is graded by the same preprocessors either way.
 
@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..course import ASSIGNMENT
+from ..notebook import ASSIGNMENT
 
 __all__ = ["AUTOGRADE", "FEEDBACK", "configure", "point_at", "check", "PipelineError"]
 

@@ -12,6 +12,8 @@ from __future__ import annotations
 import ast
 import re
 
+from ..notebook import GRADE, LOCKED, cells
+
 __all__ = ["TAMPERING", "scan_tampering", "test_cell_changes"]
 
 #: (what it is, pattern) — matched against the code of answer cells and extra cells.
@@ -55,10 +57,10 @@ _GUARDED_MODULES = ("lecture5", "numpy", "builtins", "sys", "IPython", "ipykerne
 def module_aliases(nb: dict) -> dict[str, str]:
     """Names that any code cell of ``nb`` binds to one of the guarded modules, with the module."""
     aliases = {}
-    for cell in nb.get("cells", []):
-        if cell.get("cell_type") != "code":
+    for cell in cells(nb):
+        if cell.cell_type != "code":
             continue
-        for node in _nodes(_source(cell)):
+        for node in _nodes(cell.source):
             if isinstance(node, (ast.Import, ast.ImportFrom)):
                 base = (node.module or "") if isinstance(node, ast.ImportFrom) else ""
                 for alias in node.names:
@@ -149,15 +151,6 @@ def _python(source: str) -> str:
     return TransformerManager().transform_cell(source)
 
 
-def _source(cell) -> str:
-    src = cell.get("source", "")
-    return src if isinstance(src, str) else "".join(src)
-
-
-def _nbgrader(cell) -> dict:
-    return cell.get("metadata", {}).get("nbgrader", {}) or {}
-
-
 def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]]:
     """``[(cell label, what)]`` for answer/extra code cells that look like check tampering.
 
@@ -166,38 +159,27 @@ def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]
     """
     found = []
     aliases = module_aliases(nb)
-    for index, cell in enumerate(nb.get("cells", [])):
-        if cell.get("cell_type") != "code":
+    for index, cell in enumerate(cells(nb)):
+        if cell.cell_type != "code" or (cell.grade_id in master_grade_ids and cell.is_locked):
             continue
-        meta = _nbgrader(cell)
-        grade_id = meta.get("grade_id")
-        if grade_id in master_grade_ids and (meta.get("grade") or meta.get("locked")) \
-                and not meta.get("solution"):
-            continue
-        source = _source(cell)
+        source = cell.source
         whats = [what for what, pattern in TAMPERING if pattern.search(source)]
         whats += computed_names(source) + assigned_module_attributes(source, aliases)
         if whats:
-            found.append((grade_id or f"#{index}", ", ".join(whats)))
+            found.append((cell.label(index), ", ".join(whats)))
     return found
 
 
 def test_cell_changes(submitted: dict, released: dict) -> list[str]:
     """Sentences for locked cells of the release that were edited or deleted in a submission."""
-    subs = {}
-    for cell in submitted.get("cells", []):
-        grade_id = _nbgrader(cell).get("grade_id")
-        if grade_id:
-            subs[grade_id] = cell
+    subs = {cell.grade_id: cell for cell in cells(submitted) if cell.grade_id}
     changes = []
-    for cell in released.get("cells", []):
-        meta = _nbgrader(cell)
-        if not meta.get("locked") or meta.get("solution"):
+    for cell in cells(released):
+        if cell.role not in (GRADE, LOCKED):
             continue
-        grade_id = meta.get("grade_id")
-        kind = "test cell" if meta.get("grade") else "locked cell"
-        if grade_id not in subs:
-            changes.append(f"{kind} {grade_id} was deleted (restored from the master)")
-        elif _source(subs[grade_id]).strip() != _source(cell).strip():
-            changes.append(f"{kind} {grade_id} was edited (restored from the master)")
+        kind = "test cell" if cell.role == GRADE else "locked cell"
+        if cell.grade_id not in subs:
+            changes.append(f"{kind} {cell.grade_id} was deleted (restored from the master)")
+        elif subs[cell.grade_id].source.strip() != cell.source.strip():
+            changes.append(f"{kind} {cell.grade_id} was edited (restored from the master)")
     return changes

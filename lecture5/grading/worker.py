@@ -16,7 +16,6 @@ and nbgrader's log — a failure is never scored as 0.
 from __future__ import annotations
 
 import io
-import json
 import logging
 import os
 import shutil
@@ -24,14 +23,14 @@ import time
 import traceback
 from pathlib import Path
 
-from ..course import ASSIGNMENT
+from ..notebook import ASSIGNMENT, cell_label, cells, load
 from . import execute as ex
 from . import pipeline
 from .intake import NotebookPlan, read_notebook
 from .results import Status, StudentRecord
 from .scan import scan_tampering, test_cell_changes
 
-__all__ = ["Grader", "ASSIGNMENT", "status_of", "nbgrader_config"]
+__all__ = ["Grader", "status_of", "nbgrader_config"]
 
 
 def status_of(chapters: dict, problems: list[str]) -> Status:
@@ -122,14 +121,9 @@ class Grader:
             (Path(settings["out"]) / "logs").mkdir(parents=True, exist_ok=True)
         self.source = self.root / "source" / ASSIGNMENT
         self.release = self.root / "release" / ASSIGNMENT
-        self.released = {p.stem: json.loads(p.read_text(encoding="utf-8"))
-                         for p in sorted(self.release.glob("*.ipynb"))}
-        self.master_grade_ids = {}
-        for p in sorted(self.source.glob("*.ipynb")):
-            nb = json.loads(p.read_text(encoding="utf-8"))
-            self.master_grade_ids[p.stem] = {
-                c.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-                for c in nb["cells"] if c.get("metadata", {}).get("nbgrader", {}).get("grade")}
+        self.released = {p.stem: load(p) for p in sorted(self.release.glob("*.ipynb"))}
+        self.master_grade_ids = {p.stem: {c.grade_id for c in cells(load(p)) if c.is_grade}
+                                 for p in sorted(self.source.glob("*.ipynb"))}
         self.log = logging.getLogger(f"lecture5.grading.w{worker}")
         self.log.propagate = False
         self.log.setLevel(logging.INFO)
@@ -244,14 +238,13 @@ class Grader:
                 shutil.rmtree(scratch, ignore_errors=True)
 
     def _output_problems(self, student: str, stem: str) -> list[str]:
-        path = self.root / "autograded" / student / ASSIGNMENT / f"{stem}.ipynb"
-        nb = json.loads(path.read_text(encoding="utf-8"))
+        nb = load(self.root / "autograded" / student / ASSIGNMENT / f"{stem}.ipynb")
         out = []
         for index, cell in enumerate(nb["cells"]):
             for o in cell.get("outputs", []):
                 if o.get("output_type") != "error":
                     continue
-                label = ex.cell_label(cell, index)
+                label = cell_label(cell, index)
                 if o.get("ename") == "MemoryError":
                     out.append(f"out of memory in {stem} cell {label} (memory limit)")
                 elif o.get("ename") == "IntegrityError":
@@ -293,8 +286,8 @@ class Grader:
             own = set()
             if stem in plan.use:
                 nb, _ = read_notebook(plan.use[stem][1])
-                for cell in (nb or {}).get("cells", []):
-                    own |= {ln.strip() for ln in str(cell.get("source", "")).splitlines()}
+                for cell in cells(nb or {}):
+                    own |= {ln.strip() for ln in cell.source.splitlines()}
             text = page.read_text(encoding="utf-8")
             leaks = [ln for ln in ex.leaked_lines(text, self.source / f"{stem}.ipynb",
                                                   self.release / f"{stem}.ipynb") if ln not in own]
