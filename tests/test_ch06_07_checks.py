@@ -122,7 +122,7 @@ def test_rmse_mistakes_get_their_hint(which, hint, demos, reference):
 
 @pytest.mark.parametrize("letter", ["a", "b", "d"])
 def test_quiz6_wrong_letters_hint_without_naming_the_answer(letter):
-    msg = _fails_with(ch06.check_quiz, letter, hint=".")
+    msg = _fails_with(ch06.check_quiz, letter, hint=re.escape(ch06._QUIZ_HINTS[letter]))
     assert "(c)" not in msg.lower() and " c)" not in msg.lower()
 
 
@@ -170,7 +170,7 @@ def test_mean_fraction_mistakes_get_their_hint(reference):
 
 @pytest.mark.parametrize("letter", ["a", "b", "c"])
 def test_quiz7_wrong_letters_hint_without_naming_the_answer(letter):
-    msg = _fails_with(ch07.check_quiz, letter, hint=".")
+    msg = _fails_with(ch07.check_quiz, letter, hint=re.escape(ch07._QUIZ_HINTS[letter]))
     assert "(d)" not in msg.lower()
 
 

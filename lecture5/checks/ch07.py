@@ -7,11 +7,11 @@ naming the likely mistake. No message contains an expected value.
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
-from . import check_choice, fail, passed, require
-from .ch06 import _as_array, call_student
+from . import Case, Library, Mistake, as_number, check_choice, check_function, check_value
 
 __all__ = ["check_fraction_outside", "check_mean_fraction", "check_quiz",
            "MEAN_FRACTION_EPSILON", "MEAN_FRACTION_SEEDS"]
@@ -35,32 +35,30 @@ def _fraction(values, low, high):
     return sum(1 for y in values if y < low or y > high) / len(values)
 
 
+_FRACTION_MISTAKES = [
+    Mistake("You returned the fraction *inside* the band; the question asks for outside.",
+            lambda y, lo, hi: 1.0 - _fraction(y, lo, hi)),
+    Mistake("That is a count of steps: divide by the number of steps to get a fraction.",
+            lambda y, lo, hi: _fraction(y, lo, hi) * len(y) if len(y) > 1 else None),
+    Mistake("That looks like a percentage; return a fraction between 0 and 1.",
+            lambda y, lo, hi: 100.0 * _fraction(y, lo, hi)),
+    Mistake("The band need not be symmetric about 0: compare each offset with low and with high separately, "
+            "not |offset| with high.", lambda y, lo, hi: _fraction([abs(v) for v in y], -math.inf, hi)),
+    Mistake("An offset exactly on an edge of the band counts as inside: use < low and > high.",
+            lambda y, lo, hi: sum(1 for v in y if v <= lo or v >= hi) / len(y)),
+]
+
+
 def check_fraction_outside(fraction_outside_band) -> None:
     """Exercise 7.1: the fraction of offsets strictly below ``low`` or strictly above ``high``."""
-    label = "Exercise 7.1"
-    for values, low, high in _CASES:
-        arr = np.array(values)
-        raw = call_student(label, fraction_outside_band, arr.copy(), low, high, what="fraction_outside_band")
-        out = _as_array(label, raw, "fraction_outside_band")
-        if out.size != 1:
-            fail(label, f"fraction_outside_band returned {out.size} numbers; return one number, the fraction "
-                        "of all steps that are outside the band.")
-        x, ref = float(out.ravel()[0]), _fraction(values, low, high)
-        if abs(x - ref) < 1e-9:
-            continue
-        if abs(x - (1.0 - ref)) < 1e-9:
-            fail(label, "You returned the fraction *inside* the band; the question asks for outside.")
-        if abs(x - ref * len(values)) < 1e-9 and len(values) > 1:
-            fail(label, "That is a count of steps: divide by the number of steps to get a fraction.")
-        if abs(x - 100.0 * ref) < 1e-7:
-            fail(label, "That looks like a percentage; return a fraction between 0 and 1.")
-        if abs(x - _fraction([abs(y) for y in values], -math.inf, high)) < 1e-9:
-            fail(label, "The band need not be symmetric about 0: compare each offset with low and with high "
-                        "separately, not |offset| with high.")
-        if abs(x - sum(1 for y in values if y <= low or y >= high) / len(values)) < 1e-9:
-            fail(label, "An offset exactly on an edge of the band counts as inside: use < low and > high.")
-        fail(label, "Count the offsets below low or above high, and divide by the number of offsets.")
-    passed(label, "Your function measures the time spent outside the band.")
+    check_function(
+        "Exercise 7.1", fraction_outside_band, name="fraction_outside_band",
+        cases=[Case("fraction_outside_band", (np.array(v), lo, hi), prefix="") for v, lo, hi in _CASES],
+        reference=_fraction, mistakes=_FRACTION_MISTAKES,
+        convert=partial(as_number, meaning="the fraction of all steps that are outside the band"),
+        otherwise="Count the offsets below low or above high, and divide by the number of offsets.",
+        library=Library(advice="write it with numpy only, that is the exercise."),
+        success="Your function measures the time spent outside the band.")
 
 
 # ---------------------------------------------------------------------------
@@ -77,39 +75,33 @@ def _fractions(policy, start=1):
     return np.array(out)
 
 
+def _near(x, y, tol=1e-6):
+    return abs(x - y) <= tol
+
+
 def check_mean_fraction(value) -> None:
     """Exercise 7.2: the mean, over seeds 0..49 at ε = 0.1, of the clean clone's fraction outside the band."""
-    label = "Exercise 7.2"
-    require(value, label)
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        fail(label, f"expected a single number, got {type(value).__name__}.")
-    x = float(value)
-    if not math.isfinite(x):
-        fail(label, "expected a finite number.")
     clone = _fractions("clone")
-
-    def near(y, tol=1e-6):
-        return abs(x - y) <= tol
-
-    if near(float(clone.mean())):
-        passed(label, "Most of the clone's time is spent off the demonstrated band once ε is 0.1.")
-        return
-    if near(float(_fractions("recovery").mean())):
-        fail(label, "That is the clone trained on demonstrations with recoveries; this exercise is about "
-                    "world.w_clone, the clone fit on clean demos (policy='clone').")
-    if near(float(_fractions("expert").mean())):
-        fail(label, "That is the expert's fraction; run the clean clone (policy='clone').")
-    if near(float(clone[0])) or near(float(clone[-1])):
-        fail(label, "That is a single episode; average over the 50 seeds 0, 1, ..., 49.")
-    if near(float(_fractions("clone", start=0).mean())):
-        fail(label, "Leave out the start state s_0 (it is placed, not chosen by the policy): use "
-                    "episode.offsets[1:].")
-    if near(100.0 * float(clone.mean()), 1e-4):
-        fail(label, "That looks like a percentage; give the fraction between 0 and 1.")
-    if near(1.0 - float(clone.mean())):
-        fail(label, "That is the fraction inside the band.")
-    fail(label, f"Loop over seed = 0..{MEAN_FRACTION_SEEDS - 1}, run the clone at ε = {MEAN_FRACTION_EPSILON} "
-                "with l5.cliffwalk.run_episode, apply your function to offsets[1:], and average.")
+    mean = float(clone.mean())
+    check_value(
+        "Exercise 7.2", value, convert=as_number, compare=_near,
+        answers=[(lambda: mean, "Most of the clone's time is spent off the demonstrated band once ε is 0.1.")],
+        mistakes=[
+            Mistake("That is the clone trained on demonstrations with recoveries; this exercise is about "
+                    "world.w_clone, the clone fit on clean demos (policy='clone').",
+                    lambda: float(_fractions("recovery").mean())),
+            Mistake("That is the expert's fraction; run the clean clone (policy='clone').",
+                    lambda: float(_fractions("expert").mean())),
+            Mistake("That is a single episode; average over the 50 seeds 0, 1, ..., 49.",
+                    test=lambda x: _near(x, float(clone[0])) or _near(x, float(clone[-1]))),
+            Mistake("Leave out the start state s_0 (it is placed, not chosen by the policy): use "
+                    "episode.offsets[1:].", lambda: float(_fractions("clone", start=0).mean())),
+            Mistake("That looks like a percentage; give the fraction between 0 and 1.",
+                    test=lambda x: _near(x, 100.0 * mean, 1e-4)),
+            Mistake("That is the fraction inside the band.", lambda: 1.0 - mean),
+        ],
+        otherwise=f"Loop over seed = 0..{MEAN_FRACTION_SEEDS - 1}, run the clone at ε = {MEAN_FRACTION_EPSILON} "
+                  "with l5.cliffwalk.run_episode, apply your function to offsets[1:], and average.")
 
 
 # ---------------------------------------------------------------------------
