@@ -23,10 +23,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 
-from lecture5 import trips  # noqa: E402
-from lecture5.plotting import hallway as hallway_plot  # noqa: E402
-from lecture5.widgets.hallway import hallway_widget  # noqa: E402
-from lecture5.widgets.mdp_loop import mdp_loop_widget  # noqa: E402
+import lecture5 as l5  # noqa: E402
+from lecture5.plotting import returns as returns_plot  # noqa: E402
+from lecture5.widgets.returns import hallway_widget  # noqa: E402
+from lecture5.widgets.mdp import mdp_loop_widget  # noqa: E402
 
 
 def _median_ms(samples):
@@ -45,7 +45,7 @@ def main(repeats: int = 25) -> None:
         w.gamma_slider.value = float(g)          # the widget's own callback (blitted)
         blit.append(time.perf_counter() - t)
         t = time.perf_counter()                  # the same update, rendered from scratch
-        hallway_plot.update_hallway_figure(w.artists, trips.compare_trip(float(g)))
+        returns_plot.update_hallway_figure(w.artists, l5.returns.compare_trip(float(g)))
         w.figure.savefig(io.BytesIO(), format="png", dpi=80)
         full.append(time.perf_counter() - t)
     print(f"hallway gamma slider, blitted callback: median {_median_ms(blit):6.1f} ms over {repeats}")

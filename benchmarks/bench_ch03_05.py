@@ -25,9 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import lecture5 as l5  # noqa: E402
-from lecture5.plotting.values import update_q_grid, update_value_tiles  # noqa: E402
-from lecture5.widgets.bellman import backup_stepper_widget  # noqa: E402
-from lecture5.widgets.values import value_heatmap_widget  # noqa: E402
+from lecture5.plotting.evaluation import update_q_grid, update_value_tiles  # noqa: E402
+from lecture5.widgets.evaluation import backup_stepper_widget, value_heatmap_widget  # noqa: E402
 
 
 def bench_value_heatmap(repeats=40):

@@ -24,8 +24,8 @@ import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 
-from lecture5 import cliffwalk  # noqa: E402
-from lecture5.widgets.cliffwalk import cliff_walk_widget  # noqa: E402
+import lecture5 as l5  # noqa: E402
+from lecture5.widgets.lane import cliff_walk_widget  # noqa: E402
 
 
 class Timing:
@@ -72,10 +72,10 @@ def main() -> None:
     full = median_ms(full_savefig)
     episode = median_ms(run)
     eps = median_ms(epsilon)
-    world = cliffwalk.make_world(0)
-    fit = median_ms(lambda i: cliffwalk.make_world(i), repeat=5)
-    one = median_ms(lambda i: cliffwalk.run_episode(world, 0.1, seed=i))
-    compare = median_ms(lambda i: cliffwalk.compare_recovery(world, epsilons=(0.01, 0.02, 0.05, 0.1, 0.2),
+    world = l5.lane.make_world(0)
+    fit = median_ms(lambda i: l5.lane.make_world(i), repeat=5)
+    one = median_ms(lambda i: l5.lane.run_episode(world, 0.1, seed=i))
+    compare = median_ms(lambda i: l5.lane.compare_recovery(world, epsilons=(0.01, 0.02, 0.05, 0.1, 0.2),
                                                              n_episodes=300), repeat=3)
 
     print(f"cliff walk widget build: first {first:.0f} ms wall (with imports), then median {build}")

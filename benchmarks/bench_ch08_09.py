@@ -27,12 +27,12 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from lecture5 import cliff_sims  # noqa: E402
+import lecture5 as l5  # noqa: E402
 from lecture5.plotting import style  # noqa: E402
-from lecture5.plotting.cliff_cost import update_cliff_cost_figure  # noqa: E402
+from lecture5.plotting.compounding import update_cliff_cost_figure  # noqa: E402
 from lecture5.plotting.ladder import draw_ladder  # noqa: E402
 from lecture5.widgets._blit import encode_png  # noqa: E402
-from lecture5.widgets.cliff_cost import cliff_cost_widget  # noqa: E402
+from lecture5.widgets.compounding import cliff_cost_widget  # noqa: E402
 
 
 def bench_cliff_widget(repeats=30):
@@ -44,10 +44,10 @@ def bench_cliff_widget(repeats=30):
         box.epsilon_slider.value = float(eps[i])
 
     def maths(i):
-        cliff_sims.cliff_curves(float(eps[i]), horizons, 1000, rng=np.random.default_rng(0))
+        l5.compounding.cliff_curves(float(eps[i]), horizons, 1000, rng=np.random.default_rng(0))
 
     def artists(i):
-        update_cliff_cost_figure(box.artists, cliff_sims.cliff_curves(float(eps[i]), horizons, 1000,
+        update_cliff_cost_figure(box.artists, l5.compounding.cliff_curves(float(eps[i]), horizons, 1000,
                                                                       rng=np.random.default_rng(0)))
 
     def blit(i):

@@ -1,34 +1,41 @@
 """lecture5: the helper library of the Lecture 5 course (MDP basics and imitation learning, part 1).
 
-The maths lives in small modules that import neither matplotlib nor ipywidgets:
+One module per idea, each free of matplotlib and ipywidgets:
 
-- :mod:`lecture5.mdp` — ``TabularMDP``, the hallway, simple policies;
-- :mod:`lecture5.returns` — discounted return and rollouts;
-- :mod:`lecture5.evaluation` — Bellman backups and policy evaluation;
-- :mod:`lecture5.bc` — behavior cloning by least squares, the lane-keeping expert;
-- :mod:`lecture5.cliff` — the compounding-error ("cliff walking") model.
+- :mod:`lecture5.mdp` — ``TabularMDP``, the hallway, every policy constructor, input checks
+  of policies and states, the practice MDP of chapter 5;
+- :mod:`lecture5.returns` — discounted return, rollouts, and chapter 0's hallway trip;
+- :mod:`lecture5.evaluation` — Bellman backups, policy evaluation (sweeps, stepper, exact)
+  and Monte Carlo value estimates;
+- :mod:`lecture5.lane` — the lane-keeping world (one step function), its expert and
+  demonstrations, and the clone's closed loop of chapter 7;
+- :mod:`lecture5.cloning` — behavior cloning by least squares;
+- :mod:`lecture5.compounding` — the compounding-error model of chapter 8 and its figure data;
+- :mod:`lecture5.text` — text formatting of numbers, Q tables and trajectories.
 
-Chapter-specific computations for the simulations, also free of drawing code:
-:mod:`lecture5.trips` (ch. 0), :mod:`lecture5.trajectories` (ch. 2),
-:mod:`lecture5.value_sims` (ch. 3–5), :mod:`lecture5.cliffwalk` (ch. 7, the
-clone's closed loop) and :mod:`lecture5.cliff_sims` (ch. 8).
-
-Drawing lives in :mod:`lecture5.plotting`, widget wiring in :mod:`lecture5.widgets`,
-self-check feedback in :mod:`lecture5.checks`, and TA grading in :mod:`lecture5.grading`.
+Drawing lives in :mod:`lecture5.plotting` and widget wiring in :mod:`lecture5.widgets`,
+one module per idea with the same names; self-check feedback in :mod:`lecture5.checks`
+and TA grading in :mod:`lecture5.grading`. ``import lecture5 as l5`` is all a notebook
+needs: every submodule is imported on first use (``l5.widgets.evaluation``, ``l5.lane``).
+The old modules ``value_sims``, ``trips``, ``trajectories``, ``bc``, ``cliff``,
+``cliff_sims`` and ``cliffwalk`` only re-export from the new ones while the checks move.
 """
 
-from .bc import Demos, expert_action, expert_demos, fit_bc, lane_features, lane_step, predict
-from .cliff import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
+import importlib
+
+from .cloning import fit_bc, lane_features, predict
+from .compounding import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
 from .evaluation import (bellman_backup, evaluate_exact, evaluation_sweeps, policy_evaluation,
                          policy_reward, policy_transition, q_values)
-from .mdp import (HALLWAY_ACTIONS, LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway, stay_put,
-                  toward_dock)
+from .lane import Demos, expert_action, expert_demos, lane_step
+from .mdp import (HALLWAY_ACTIONS, LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway,
+                  lean_toward_dock, stay_put, toward_dock)
 from .returns import Trajectory, discount_weights, discounted_return, return_bound, rollout
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "TabularMDP", "hallway", "toward_dock", "stay_put", "check_policy",
+    "TabularMDP", "hallway", "toward_dock", "stay_put", "lean_toward_dock", "check_policy",
     "LEFT", "STAY", "RIGHT", "HALLWAY_ACTIONS",
     "discounted_return", "discount_weights", "return_bound", "Trajectory", "rollout",
     "bellman_backup", "policy_evaluation", "evaluation_sweeps", "evaluate_exact", "q_values",
@@ -36,3 +43,21 @@ __all__ = [
     "fit_bc", "predict", "lane_features", "expert_action", "lane_step", "Demos", "expert_demos",
     "expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound",
 ]
+
+#: Submodules that ``lecture5.<name>`` imports on first use (PEP 562).
+_SUBMODULES = frozenset({
+    "mdp", "returns", "evaluation", "lane", "cloning", "compounding", "text",
+    "plotting", "widgets", "checks", "grading", "course", "notebook",
+    "value_sims", "trips", "trajectories", "bc", "cliff", "cliff_sims", "cliffwalk",
+})
+
+
+def __getattr__(name):
+    """Import the submodule ``lecture5.<name>`` when it is first used as an attribute."""
+    if name in _SUBMODULES:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | _SUBMODULES)

@@ -5,6 +5,11 @@ For a policy π the Bellman expectation equation (Sutton & Barto, eq. 4.4) is
     V(s) = Σ_a π(a|s) [ r(s, a) + γ Σ_s' p(s'|s, a) V(s') ],
 
 or, in matrix form, V = r_π + γ P_π V, with V held at 0 on terminal states.
+This module solves it three ways: sweep by sweep (:func:`bellman_backup`,
+:func:`evaluation_sweeps`, :func:`policy_evaluation`, the chapter 5 stepper
+:class:`BackupStepper`), exactly (:func:`evaluate_exact`, :func:`q_values`,
+:func:`return_variance`), and by Monte Carlo (:func:`mc_returns`,
+:func:`running_estimate`).
 """
 
 from __future__ import annotations
@@ -15,10 +20,12 @@ import numpy as np
 
 from ._validate import check_count, check_gamma, check_horizon
 from .mdp import TabularMDP, check_policy
+from .returns import discount_weights, rollout
 
 __all__ = [
     "policy_reward", "policy_transition", "bellman_backup", "policy_evaluation",
     "evaluation_sweeps", "evaluate_exact", "q_values",
+    "BackupStepper", "mc_returns", "running_estimate", "return_variance",
 ]
 
 
@@ -192,16 +199,18 @@ def policy_evaluation(mdp: TabularMDP, policy, gamma, tol: float = 1e-10,
     r_pi, P_pi = policy_reward(mdp, policy), policy_transition(mdp, policy)
     if gamma == 1.0:
         _check_terminates(mdp, P_pi)
-    V = np.zeros(mdp.n_states)
-    history = [V] if return_history else None
+    history = _sweep_until(r_pi, P_pi, gamma, mdp.terminal, tol, max_sweeps)
+    return (history[-1], np.array(history)) if return_history else history[-1]
+
+
+def _sweep_until(r_pi, P_pi, gamma, terminal, tol, max_sweeps) -> list:
+    """V_0 = 0, V_1, ... up to the first sweep that moves no value by ``tol`` or more."""
+    history = [np.zeros(r_pi.shape[0])]
     for _ in range(max_sweeps):
-        V_new = _backup(r_pi, P_pi, V, gamma, mdp.terminal)
-        if return_history:
-            history.append(V_new)
-        delta = float(np.max(np.abs(V_new - V)))
-        V = V_new
+        history.append(_backup(r_pi, P_pi, history[-1], gamma, terminal))
+        delta = float(np.max(np.abs(history[-1] - history[-2])))
         if delta < tol:
-            return (V, np.array(history)) if return_history else V
+            return history
     raise RuntimeError(
         f"policy evaluation did not converge within max_sweeps={max_sweeps} sweeps "
         f"(last change {delta:.3g}, tol {tol:g}); raise max_sweeps or use evaluate_exact")
@@ -248,3 +257,145 @@ def q_values(mdp: TabularMDP, V, gamma) -> np.ndarray:
     Q = mdp.R + gamma * (mdp.P @ V)
     Q[mdp.terminal] = 0.0
     return Q
+
+
+class BackupStepper:
+    """Iterative policy evaluation, one synchronous sweep at a time (the chapter 5 stepper).
+
+    Starts from V_0 = 0. Each :meth:`step` applies V_{k+1} = r_π + γ P_π V_k
+    (terminal states held at 0) and remembers how much every state moved.
+
+    Attributes
+    ----------
+    V : ndarray, shape (S,)
+        The current values V_k.
+    sweeps : int
+        k, the number of sweeps applied since the last reset.
+    change : ndarray, shape (S,)
+        |V_k − V_{k−1}| of the last sweep (zeros after a reset).
+    exact : ndarray, shape (S,)
+        The fixed point V^π the sweeps converge to.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> stepper = BackupStepper(mdp, toward_dock(mdp), 0.9)
+    >>> stepper.step().round(3).tolist(), stepper.step().round(3).tolist(), stepper.sweeps
+    ([-0.1, 1.0, 0.0], [0.8, 1.0, 0.0], 2)
+    """
+
+    def __init__(self, mdp: TabularMDP, policy, gamma):
+        self.mdp = mdp
+        self.policy = check_policy(mdp, policy)
+        self.gamma = check_gamma(gamma)
+        self.exact = evaluate_exact(mdp, self.policy, self.gamma)
+        self.reset()
+
+    def reset(self) -> np.ndarray:
+        """Back to V_0 = 0 and zero sweeps."""
+        self.V = np.zeros(self.mdp.n_states)
+        self.change = np.zeros(self.mdp.n_states)
+        self.sweeps = 0
+        return self.V
+
+    def step(self) -> np.ndarray:
+        """Apply one sweep and return the new values."""
+        V_new = bellman_backup(self.mdp, self.policy, self.V, self.gamma)
+        self.change = np.abs(V_new - self.V)
+        self.V = V_new
+        self.sweeps += 1
+        return self.V
+
+    @property
+    def max_change(self) -> float:
+        """max_s |V_k(s) − V_{k−1}(s)| of the last sweep."""
+        return float(self.change.max())
+
+    @property
+    def max_error(self) -> float:
+        """max_s |V_k(s) − V^π(s)|, the distance to the fixed point."""
+        return float(np.max(np.abs(self.V - self.exact)))
+
+
+# -- Monte Carlo ------------------------------------------------------------------------
+
+def mc_returns(mdp: TabularMDP, policy, start: int, gamma, n_episodes: int, rng=None,
+               horizon: int = 200) -> np.ndarray:
+    """Sampled discounted returns G^(i) of ``n_episodes`` rollouts of ``policy`` from ``start``.
+
+    Their mean is the Monte Carlo estimate of V^π(start) (Sutton & Barto §5.1).
+    Each episode runs until the terminal state or ``horizon`` steps.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> mc_returns(mdp, toward_dock(mdp), 0, 0.9, 3, np.random.default_rng(0)).round(3)
+    array([0.8, 0.8, 0.8])
+    """
+    gamma = check_gamma(gamma)
+    n_episodes = check_horizon(n_episodes, "n_episodes")
+    rng = np.random.default_rng() if rng is None else rng
+    weights = discount_weights(gamma, check_horizon(horizon))
+    out = np.empty(n_episodes)
+    for i in range(n_episodes):
+        rewards = rollout(mdp, policy, start, horizon, rng).rewards
+        out[i] = weights[:rewards.size] @ rewards
+    return out
+
+
+def running_estimate(samples):
+    """Running mean and standard error of a sequence of samples.
+
+    Returns ``(mean, se)``, two arrays of the samples' length: ``mean[k]`` is the
+    average of the first k + 1 samples and ``se[k]`` its standard error
+    s / √(k + 1), with s the sample standard deviation (``se[0]`` is ``nan``).
+
+    Examples
+    --------
+    >>> mean, se = running_estimate([1.0, 3.0, 2.0])
+    >>> mean.tolist(), se.round(3).tolist()[1:]
+    ([1.0, 2.0, 2.0], [1.0, 0.577])
+    """
+    x = np.asarray(samples, dtype=float)
+    if x.ndim != 1 or x.size == 0:
+        raise ValueError(f"samples must be a non-empty 1-D sequence; got shape {x.shape}")
+    k = np.arange(1, x.size + 1)
+    mean = np.cumsum(x) / k
+    second = np.cumsum(x * x) / k
+    with np.errstate(invalid="ignore", divide="ignore"):
+        var = np.maximum(second - mean ** 2, 0.0) * k / (k - 1)
+        se = np.sqrt(var / k)
+    se[0] = np.nan
+    return mean, se
+
+
+def return_variance(mdp: TabularMDP, policy, gamma) -> np.ndarray:
+    """Var[G | s_0 = s] of the discounted return under ``policy``, for every state, exactly.
+
+    With V = V^π, the second moment M(s) = E[G² | s] solves the linear system
+    M = b + γ² P_π M with b(s) = Σ_a π(a|s) Σ_s' p(s'|s, a) (r(s, a)² + 2γ r(s, a) V(s'))
+    (rewards are deterministic given (s, a)), and Var = M − V². Terminal states
+    have variance 0. This sets the standard error √(Var / n) of an n-episode
+    Monte Carlo estimate.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> return_variance(mdp, toward_dock(mdp), 0.9).round(12).tolist()
+    [0.0, 0.0, 0.0]
+    """
+    policy = check_policy(mdp, policy)
+    gamma = check_gamma(gamma)
+    V = evaluate_exact(mdp, policy, gamma)
+    live = ~mdp.terminal
+    R = np.where(live[:, None], mdp.R, 0.0)
+    next_V = mdp.P @ V                                   # Σ_s' p(s'|s, a) V(s'), shape (S, A)
+    b = np.einsum("sa,sa->s", policy, R ** 2 + 2.0 * gamma * R * next_V)
+    P_pi = policy_transition(mdp, policy)
+    M = np.zeros(mdp.n_states)
+    A = np.eye(int(live.sum())) - gamma ** 2 * P_pi[np.ix_(live, live)]
+    M[live] = np.linalg.solve(A, b[live])
+    return np.maximum(M - V ** 2, 0.0)

@@ -1,4 +1,4 @@
-"""Finite MDPs as dense arrays, and the lecture's hallway.
+"""Finite MDPs as dense arrays, the lecture's hallway, its policies and the course's practice MDP.
 
 An MDP here is the tuple (S, A, p, r) stored as two arrays:
 ``P[s, a, s_next]`` = p(s' | s, a) and ``R[s, a]`` = r(s, a), the expected
@@ -9,15 +9,17 @@ rides along in the objective, so every evaluation function takes it.
 
 from __future__ import annotations
 
+import numbers
 from typing import Sequence
 
 import numpy as np
 
-from ._validate import as_float_array, check_horizon
+from ._validate import as_float_array, check_horizon, check_probability
 
 __all__ = [
     "LEFT", "STAY", "RIGHT", "HALLWAY_ACTIONS",
-    "TabularMDP", "hallway", "toward_dock", "stay_put", "check_policy",
+    "TabularMDP", "hallway", "toward_dock", "stay_put", "lean_toward_dock", "check_policy",
+    "check_state", "practice_mdp",
 ]
 
 #: The one action order of the whole project (hallway MDPs).
@@ -166,43 +168,69 @@ class TabularMDP:
             if n_actions is None:
                 n_actions = getattr(getattr(inner, "action_space", None), "n", None)
             table = inner.P
-        states = list(table.keys()) if isinstance(table, dict) else list(range(len(table)))
-        if not states:
-            raise ValueError("from_gymnasium expects a non-empty table P[s][a]; got an empty one")
-        rows = {s: table[s] for s in states}
-        actions = {s: (list(row.keys()) if isinstance(row, dict) else list(range(len(row))))
-                   for s, row in rows.items()}
-        if n_states is None:
-            n_states = max(int(s) for s in states) + 1
-        if n_actions is None:
-            n_actions = max((int(a) + 1 for acts in actions.values() for a in acts), default=0)
-        n_states, n_actions = int(n_states), int(n_actions)
-        P = np.zeros((n_states, n_actions, n_states))
-        R = np.zeros((n_states, n_actions))
-        terminal = np.zeros(n_states, dtype=bool)
-        for s, row in rows.items():
-            if not 0 <= s < n_states:
-                raise ValueError(f"state {s!r} of the table lies outside 0..{n_states - 1}")
-            for a in actions[s]:
-                if not 0 <= a < n_actions:
-                    raise ValueError(f"action {a!r} at P[{s}] lies outside 0..{n_actions - 1}")
-                for outcome in row[a]:
-                    if len(outcome) != 4:
-                        raise ValueError(
-                            "each outcome must be (prob, next_state, reward, terminated); "
-                            f"got {outcome!r} at P[{s}][{a}]")
-                    prob, s_next, reward, done = outcome
-                    if isinstance(s_next, bool) or int(s_next) != s_next or not 0 <= s_next < n_states:
-                        raise ValueError(
-                            f"next_state must be a state index in 0..{n_states - 1}; "
-                            f"got {s_next!r} at P[{s}][{a}]")
-                    P[s, a, int(s_next)] += prob
-                    R[s, a] += prob * reward
-                    if done:
-                        terminal[int(s_next)] = True
+        P, R, terminal = _gymnasium_arrays(table, n_states, n_actions)
         # a state or action missing from the table keeps an all-zero row, which the
         # constructor reports as a row of P that does not sum to 1
         return cls(P, R, terminal=terminal, **names)
+
+
+def _gymnasium_arrays(table, n_states, n_actions):
+    """P, R and the terminal mask of a Gymnasium table ``P[s][a] = [(prob, next_state, reward, terminated)]``."""
+    states = list(table.keys()) if isinstance(table, dict) else list(range(len(table)))
+    if not states:
+        raise ValueError("from_gymnasium expects a non-empty table P[s][a]; got an empty one")
+    rows = {s: table[s] for s in states}
+    actions = {s: (list(row.keys()) if isinstance(row, dict) else list(range(len(row))))
+               for s, row in rows.items()}
+    if n_states is None:
+        n_states = max(int(s) for s in states) + 1
+    if n_actions is None:
+        n_actions = max((int(a) + 1 for acts in actions.values() for a in acts), default=0)
+    n_states, n_actions = int(n_states), int(n_actions)
+    P = np.zeros((n_states, n_actions, n_states))
+    R = np.zeros((n_states, n_actions))
+    terminal = np.zeros(n_states, dtype=bool)
+    for s, row in rows.items():
+        if not 0 <= s < n_states:
+            raise ValueError(f"state {s!r} of the table lies outside 0..{n_states - 1}")
+        for a in actions[s]:
+            if not 0 <= a < n_actions:
+                raise ValueError(f"action {a!r} at P[{s}] lies outside 0..{n_actions - 1}")
+            for outcome in row[a]:
+                if len(outcome) != 4:
+                    raise ValueError(
+                        "each outcome must be (prob, next_state, reward, terminated); "
+                        f"got {outcome!r} at P[{s}][{a}]")
+                prob, s_next, reward, done = outcome
+                try:
+                    s_next = check_state(s_next, n_states, "next_state")
+                except ValueError as err:
+                    raise ValueError(f"{err} at P[{s}][{a}]") from None
+                P[s, a, s_next] += prob
+                R[s, a] += prob * reward
+                if done:
+                    terminal[s_next] = True
+    return P, R, terminal
+
+
+def check_state(state, n_states: int, name: str = "state") -> int:
+    """Return ``state`` as an ``int`` in 0..n_states-1, or raise ``ValueError``.
+
+    Integers pass, and so do floats with an integer value; booleans do not.
+
+    Examples
+    --------
+    >>> check_state(2, 3, "start"), check_state(1.0, 3, "start")
+    (2, 1)
+    >>> check_state(3, 3, "start")
+    Traceback (most recent call last):
+    ...
+    ValueError: start must be a state index in 0..2; got 3
+    """
+    ok = isinstance(state, (numbers.Real, np.integer, np.floating)) and not isinstance(state, (bool, np.bool_))
+    if not (ok and np.isfinite(state) and int(state) == state and 0 <= state < n_states):
+        raise ValueError(f"{name} must be a state index in 0..{n_states - 1}; got {state!r}")
+    return int(state)
 
 
 def _names(names, n, what, prefix):
@@ -282,13 +310,52 @@ def stay_put(mdp: TabularMDP) -> np.ndarray:
     return _always(mdp, STAY)
 
 
+def lean_toward_dock(mdp: TabularMDP, p_right: float = 0.8) -> np.ndarray:
+    """The stochastic hallway policy: step right with probability ``p_right``, else step left.
+
+    On terminal states (the dock) it stays, so that every row is a distribution
+    that a robot on the dock would follow; the dock is absorbing and worth 0, so
+    this row changes no value.
+
+    Parameters
+    ----------
+    mdp : TabularMDP
+        A hallway (3 actions: left, stay, right).
+    p_right : float in [0, 1]
+
+    Returns
+    -------
+    ndarray, shape (S, A)
+        π(right|s) = p_right and π(left|s) = 1 − p_right on every non-terminal state.
+
+    Examples
+    --------
+    >>> lean_toward_dock(hallway(n_tiles=3))
+    array([[0.2, 0. , 0.8],
+           [0.2, 0. , 0.8],
+           [0. , 1. , 0. ]])
+    """
+    p_right = check_probability(p_right, "p_right")
+    policy = _hallway_policy(mdp)
+    policy[:, RIGHT] = p_right
+    policy[:, LEFT] = 1.0 - p_right
+    policy[mdp.terminal] = 0.0
+    policy[mdp.terminal, STAY] = 1.0
+    return policy
+
+
 def _always(mdp, action):
+    policy = _hallway_policy(mdp)
+    policy[:, action] = 1.0
+    return policy
+
+
+def _hallway_policy(mdp):
+    """An all-zero (S, A) policy array, after checking that the MDP has the hallway's 3 actions."""
     if mdp.n_actions != 3:
         raise ValueError(
             f"this policy needs the hallway's 3 actions (left, stay, right); the MDP has {mdp.n_actions}")
-    policy = np.zeros((mdp.n_states, mdp.n_actions))
-    policy[:, action] = 1.0
-    return policy
+    return np.zeros((mdp.n_states, mdp.n_actions))
 
 
 def check_policy(mdp: TabularMDP, policy) -> np.ndarray:
@@ -318,3 +385,25 @@ def check_policy(mdp: TabularMDP, policy) -> np.ndarray:
             "policy must be a distribution over actions in every state (rows summing to 1); "
             f"state {s} sums to {sums[s]:.10g}")
     return policy
+
+
+def practice_mdp() -> TabularMDP:
+    """A small random-looking MDP with 2 actions, stochastic moves and a terminal state with a reward
+    row of its own (so that holding terminal values at 0 matters).
+
+    Course data: chapter 5's checks test a student's backup on it.
+
+    Examples
+    --------
+    >>> practice_mdp()
+    TabularMDP(n_states=4, n_actions=2, terminal=[3])
+    """
+    P = np.array([
+        [[0.7, 0.3, 0.0, 0.0], [0.1, 0.0, 0.5, 0.4]],
+        [[0.0, 0.2, 0.8, 0.0], [0.5, 0.0, 0.0, 0.5]],
+        [[0.3, 0.0, 0.3, 0.4], [0.0, 0.6, 0.2, 0.2]],
+        [[0.0, 0.0, 0.0, 1.0], [0.5, 0.0, 0.0, 0.5]],
+    ])
+    R = np.array([[0.5, -1.0], [2.0, 0.0], [-0.5, 1.5], [3.0, 3.0]])
+    return TabularMDP(P, R, terminal=[False, False, False, True],
+                      state_names=("s0", "s1", "s2", "end"), action_names=("a0", "a1"))

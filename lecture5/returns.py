@@ -1,4 +1,15 @@
-"""Discounted return and trajectories (rollouts) of a policy in a tabular MDP."""
+"""Rollouts and returns: discounted return, trajectories of a policy, and chapter 0's hallway trip.
+
+- the discounted return G = Σ_t γ^t r_t, its bound r_max / (1 − γ) and partial sums;
+- rollouts τ = (s_0, a_0, r_0, s_1, ...) of a policy in a tabular MDP, batches of
+  seeded rollouts, and the exact chance of reaching a terminal state in time;
+- the hallway trip of chapter 0: walk right to the dock, or stay put forever? Walking
+  collects r_0, ..., r_{T-1} (a step cost per move, the dock reward on the move that
+  arrives); staying collects 0 at every step, so the trip pays exactly when
+  G_go(γ) = Σ_t γ^t r_t > 0.
+
+Pure numpy: no matplotlib, no widgets.
+"""
 
 from __future__ import annotations
 
@@ -7,9 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import check_gamma, check_horizon
-from .mdp import TabularMDP, check_policy
+from .mdp import RIGHT, TabularMDP, check_policy, check_state, hallway
+from .text import signed
 
-__all__ = ["discounted_return", "discount_weights", "Trajectory", "rollout", "return_bound"]
+__all__ = ["discounted_return", "discount_weights", "Trajectory", "rollout", "return_bound",
+           "partial_sums", "sample_rollouts", "reach_probability",
+           "trip_rewards", "discounted_rewards", "go_return", "stay_return", "go_return_curve",
+           "TripComparison", "compare_trip"]
 
 
 def discount_weights(gamma, n_steps: int) -> np.ndarray:
@@ -46,10 +61,15 @@ def discounted_return(rewards, gamma) -> float:
     >>> round(discounted_return([-0.1, -0.1, -0.1, 1.0], 0.9), 4)
     0.458
     """
+    rewards = _rewards(rewards)
+    return float(discount_weights(gamma, rewards.size) @ rewards)
+
+
+def _rewards(rewards) -> np.ndarray:
     rewards = np.asarray(rewards, dtype=float)
     if rewards.ndim != 1:
         raise ValueError(f"rewards must be a 1-D sequence of numbers; got shape {rewards.shape}")
-    return float(discount_weights(gamma, rewards.size) @ rewards)
+    return rewards
 
 
 def return_bound(r_max, gamma) -> float:
@@ -132,18 +152,9 @@ def rollout(mdp: TabularMDP, policy, start: int, horizon: int, rng=None) -> Traj
     """
     policy = check_policy(mdp, policy)
     horizon = check_horizon(horizon)
-    if (isinstance(start, (bool, np.bool_)) or not isinstance(start, (int, np.integer))
-            or not 0 <= start < mdp.n_states):
-        raise ValueError(f"start must be a state index in 0..{mdp.n_states - 1}; got {start!r}")
+    s = check_state(start, mdp.n_states, "start")
     rng = np.random.default_rng() if rng is None else rng
-    # Inverse-CDF sampling. Dividing by the last entry makes each CDF end at
-    # exactly 1.0, so rounding can never select a trailing zero-probability
-    # action or next state (u < 1 always lands on a positive-probability index).
-    cum_policy = np.cumsum(policy, axis=1)
-    cum_policy /= cum_policy[:, -1:]
-    cum_P = np.cumsum(mdp.P, axis=2)
-    cum_P /= cum_P[:, :, -1:]
-    s = int(start)
+    cum_policy, cum_P = _cdf(policy), _cdf(mdp.P)
     states, actions, rewards = [s], [], []
     for _ in range(horizon):
         if mdp.terminal[s]:
@@ -157,3 +168,190 @@ def rollout(mdp: TabularMDP, policy, start: int, horizon: int, rng=None) -> Traj
         s = s_next
     return Trajectory(np.array(states, dtype=int), np.array(actions, dtype=int),
                       np.array(rewards, dtype=float))
+
+
+def _cdf(probs):
+    """Cumulative sums along the last axis, for inverse-CDF sampling.
+
+    Dividing by the last entry makes each CDF end at exactly 1.0, so rounding can
+    never select a trailing zero-probability action or next state (u < 1 always
+    lands on a positive-probability index).
+    """
+    cum = np.cumsum(probs, axis=-1)
+    cum /= cum[..., -1:]
+    return cum
+
+
+def partial_sums(r_max: float, gamma, n_steps: int) -> np.ndarray:
+    """S_T = Σ_{t<T} γ^t r_max for T = 1, ..., n_steps: the return of a constant reward, cut at T.
+
+    For γ < 1 the partial sums climb towards r_max / (1 − γ) and never pass it;
+    for γ = 1 they grow without bound (S_T = T r_max).
+
+    Examples
+    --------
+    >>> partial_sums(1.0, 0.5, 4)
+    array([1.   , 1.5  , 1.75 , 1.875])
+    """
+    n_steps = check_horizon(n_steps, "n_steps")
+    return np.cumsum(float(r_max) * discount_weights(gamma, n_steps))
+
+
+def sample_rollouts(mdp: TabularMDP, policy, start: int, horizon: int, seeds) -> list[Trajectory]:
+    """One :func:`lecture5.rollout` per seed, each with its own ``np.random.default_rng(seed)``.
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, toward_dock
+    >>> mdp = hallway(n_tiles=3)
+    >>> [t.states.tolist() for t in sample_rollouts(mdp, toward_dock(mdp), 0, 5, seeds=[0, 1])]
+    [[0, 1, 2], [0, 1, 2]]
+    """
+    return [rollout(mdp, policy, start, horizon, np.random.default_rng(seed)) for seed in seeds]
+
+
+def reach_probability(mdp: TabularMDP, policy, start: int, horizon: int) -> float:
+    """Exact probability that the robot is on a terminal state after ``horizon`` steps.
+
+    Terminal states are absorbing, so this is also the chance of reaching one
+    *within* ``horizon`` steps: Σ over terminal s' of (P_π^H)[start, s'].
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, lean_toward_dock
+    >>> mdp = hallway()
+    >>> round(reach_probability(mdp, lean_toward_dock(mdp), start=3, horizon=2), 4)
+    0.64
+    """
+    policy = check_policy(mdp, policy)
+    horizon = check_horizon(horizon)
+    start = check_state(start, mdp.n_states, "start")
+    from .evaluation import policy_transition  # evaluation builds on this module: import at call time
+    reach = np.linalg.matrix_power(policy_transition(mdp, policy), horizon)[start]
+    return float(reach[mdp.terminal].sum())
+
+
+# -- chapter 0: the hallway trip --------------------------------------------------------
+
+def trip_rewards(start: int = 0, n_tiles: int = 6, step_cost: float = -0.1,
+                 dock_reward: float = 1.0) -> np.ndarray:
+    """Rewards r_0, ..., r_{T-1} of walking right from ``start`` to the dock.
+
+    They are read off the hallway's reward array, R[s, RIGHT] for s = start, ..., dock − 1,
+    so the trip has T = (n_tiles − 1) − start moves.
+
+    Examples
+    --------
+    >>> trip_rewards(start=0).tolist()
+    [-0.1, -0.1, -0.1, -0.1, 1.0]
+    >>> trip_rewards(start=3).tolist()
+    [-0.1, 1.0]
+    """
+    mdp = hallway(n_tiles=n_tiles, step_cost=step_cost, dock_reward=dock_reward)
+    start = check_state(start, mdp.n_states - 1, "start (a tile before the dock)")
+    return mdp.R[start:mdp.n_states - 1, RIGHT].copy()
+
+
+def discounted_rewards(rewards, gamma) -> np.ndarray:
+    """Each step's contribution γ^t r_t to the return, t = 0, 1, ...
+
+    Examples
+    --------
+    >>> discounted_rewards([-0.1, 1.0], 0.5).tolist()
+    [-0.1, 0.5]
+    """
+    rewards = _rewards(rewards)
+    return discount_weights(gamma, rewards.size) * rewards
+
+
+def go_return(gamma, start: int = 0, n_tiles: int = 6, step_cost: float = -0.1,
+              dock_reward: float = 1.0) -> float:
+    """G_go(γ) = Σ_t γ^t r_t of the trip from ``start`` to the dock.
+
+    Examples
+    --------
+    >>> round(go_return(0.9, start=1), 4)   # three costly moves, then the dock
+    0.458
+    >>> go_return(0.0, start=0)             # a myopic robot only sees the first cost
+    -0.1
+    """
+    return float(discounted_rewards(trip_rewards(start, n_tiles, step_cost, dock_reward), gamma).sum())
+
+
+def stay_return(gamma, n_steps: int | None = None) -> float:
+    """G_stay(γ) = Σ_t γ^t · 0 = 0: staying put costs nothing and earns nothing, forever.
+
+    ``n_steps`` (default: any) only documents that the horizon does not matter.
+
+    Examples
+    --------
+    >>> stay_return(0.9)
+    0.0
+    """
+    check_gamma(gamma)
+    return 0.0
+
+
+def go_return_curve(gammas, start: int = 0, n_tiles: int = 6, step_cost: float = -0.1,
+                    dock_reward: float = 1.0) -> np.ndarray:
+    """G_go(γ) for every γ in ``gammas`` at once (a polynomial in γ, evaluated on a grid).
+
+    Examples
+    --------
+    >>> go_return_curve([0.0, 1.0], start=3).round(3).tolist()
+    [-0.1, 0.9]
+    """
+    gammas = np.asarray(gammas, dtype=float)
+    if gammas.ndim != 1 or np.any(~(gammas >= 0) | ~(gammas <= 1)):
+        raise ValueError("gammas must be a 1-D array of discounts in [0, 1]")
+    rewards = trip_rewards(start, n_tiles, step_cost, dock_reward)
+    powers = gammas[:, None] ** np.arange(rewards.size)[None, :]
+    return powers @ rewards
+
+
+@dataclass(frozen=True)
+class TripComparison:
+    """Everything chapter 0's figure shows for one discount and one start tile."""
+
+    gamma: float
+    start: int
+    n_tiles: int
+    rewards: np.ndarray        #: r_t of the trip, t = 0..T-1
+    weighted: np.ndarray       #: γ^t r_t
+    go: float                  #: G_go = Σ γ^t r_t
+    stay: float                #: G_stay = 0
+
+    @property
+    def verdict(self) -> str:
+        """``"go"`` if the trip scores more than staying, ``"stay"`` if less, ``"tie"`` within 1e-12."""
+        if self.go > self.stay + 1e-12:
+            return "go"
+        if self.go < self.stay - 1e-12:
+            return "stay"
+        return "tie"
+
+    @property
+    def verdict_text(self) -> str:
+        """One sentence saying which choice wins, and by what score."""
+        head = (f"γ = {self.gamma:.2f}, from tile {self.start}: the trip scores {signed(self.go)}, "
+                f"staying scores {signed(self.stay)}.")
+        tail = {"go": "The trip pays: the dock's reward outweighs the discounted step costs.",
+                "stay": "Staying put wins: the far-off dock looks too small next to the step costs.",
+                "tie": "A tie: this γ is exactly where the trip starts to pay."}[self.verdict]
+        return f"{head} {tail}"
+
+
+def compare_trip(gamma, start: int = 0, n_tiles: int = 6, step_cost: float = -0.1,
+                 dock_reward: float = 1.0) -> TripComparison:
+    """Score "go to the dock" against "stay put" at discount γ.
+
+    Examples
+    --------
+    >>> compare_trip(0.3).verdict, compare_trip(0.95).verdict
+    ('stay', 'go')
+    """
+    gamma = check_gamma(gamma)
+    rewards = trip_rewards(start, n_tiles, step_cost, dock_reward)
+    weighted = discounted_rewards(rewards, gamma)
+    return TripComparison(gamma=gamma, start=int(start), n_tiles=int(n_tiles), rewards=rewards,
+                          weighted=weighted, go=float(weighted.sum()), stay=stay_return(gamma))

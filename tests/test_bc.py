@@ -1,4 +1,4 @@
-"""Behavior cloning by least squares, and the lane-keeping world it is trained in (lecture5.bc)."""
+"""Behavior cloning by least squares, and the lane-keeping world it is trained in (lecture5.cloning, lecture5.lane)."""
 
 import numpy as np
 import pytest
@@ -6,7 +6,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import lecture5 as l5
-from lecture5 import bc
 
 
 # --- fit_bc / predict -------------------------------------------------------------------------
@@ -55,7 +54,7 @@ def test_predict_checks_the_number_of_weights():
 
 def test_lane_features_add_a_bias_column():
     np.testing.assert_array_equal(l5.lane_features([[0.1, -0.2], [0.3, 0.0]]), [[0.1, -0.2, 1.0], [0.3, 0.0, 1.0]])
-    assert bc.LANE_FEATURES == ("offset", "heading", "bias")
+    assert l5.cloning.LANE_FEATURES == ("offset", "heading", "bias")
 
 
 def test_lane_features_reject_other_shapes():
@@ -65,28 +64,28 @@ def test_lane_features_reject_other_shapes():
 
 def test_road_yaw_is_the_crosswind_inside_the_lane_and_pushes_outwards_beyond_it():
     y = np.array([-0.5, -0.2, 0.0, 0.3, 0.5])
-    np.testing.assert_allclose(bc.road_yaw(y), bc.CROSSWIND)
-    np.testing.assert_allclose(bc.road_yaw([0.75, -1.5]), [0.3 + 3.0 * 0.25, 0.3 - 3.0 * 1.0])
+    np.testing.assert_allclose(l5.lane.road_yaw(y), l5.lane.CROSSWIND)
+    np.testing.assert_allclose(l5.lane.road_yaw([0.75, -1.5]), [0.3 + 3.0 * 0.25, 0.3 - 3.0 * 1.0])
 
 
 @settings(max_examples=50, deadline=None)
 @given(st.floats(-3, 3))
 def test_shoulder_push_is_odd_and_grows_outwards(y):
-    push = bc.road_yaw([y])[0] - bc.CROSSWIND
-    assert push == pytest.approx(-(bc.road_yaw([-y])[0] - bc.CROSSWIND), abs=1e-12)
+    push = l5.lane.road_yaw([y])[0] - l5.lane.CROSSWIND
+    assert push == pytest.approx(-(l5.lane.road_yaw([-y])[0] - l5.lane.CROSSWIND), abs=1e-12)
     assert push * y >= 0.0   # always outwards (or zero)
 
 
 @settings(max_examples=50, deadline=None)
-@given(st.floats(-bc.LANE_HALF_WIDTH, bc.LANE_HALF_WIDTH), st.floats(-0.3, 0.3))
+@given(st.floats(-l5.lane.LANE_HALF_WIDTH, l5.lane.LANE_HALF_WIDTH), st.floats(-0.3, 0.3))
 def test_expert_is_linear_in_the_features_inside_the_lane(y, theta):
     s = np.array([[y, theta]])
-    assert l5.expert_action(s)[0] == pytest.approx(float(l5.lane_features(s)[0] @ bc.EXPERT_GAINS), abs=1e-12)
+    assert l5.expert_action(s)[0] == pytest.approx(float(l5.lane_features(s)[0] @ l5.lane.EXPERT_GAINS), abs=1e-12)
 
 
 def test_expert_steers_harder_than_its_lane_rule_beyond_the_edge():
-    s = bc.off_lane_states()
-    lane_rule = l5.lane_features(s) @ bc.EXPERT_GAINS
+    s = l5.lane.off_lane_states()
+    lane_rule = l5.lane_features(s) @ l5.lane.EXPERT_GAINS
     assert np.all(l5.expert_action(s) < lane_rule - 0.2)
 
 
@@ -127,9 +126,9 @@ def test_expert_demos_shapes_and_reproducibility():
 
 def test_clean_demos_stay_in_the_lane_and_recovery_demos_leave_it():
     clean = l5.expert_demos(rng=np.random.default_rng(0))
-    assert np.abs(clean.offsets).max() < bc.LANE_HALF_WIDTH
+    assert np.abs(clean.offsets).max() < l5.lane.LANE_HALF_WIDTH
     rec = l5.expert_demos(kick_prob=0.1, rng=np.random.default_rng(0))
-    assert np.abs(rec.offsets).max() > 2 * bc.LANE_HALF_WIDTH
+    assert np.abs(rec.offsets).max() > 2 * l5.lane.LANE_HALF_WIDTH
 
 
 def test_recovery_demos_label_the_experts_correction_not_the_kicked_action():
@@ -155,19 +154,19 @@ def test_expert_demos_validate_arguments():
 def test_bc_on_lane_demos_recovers_the_experts_lane_rule():
     d = l5.expert_demos(rng=np.random.default_rng(0))
     w = l5.fit_bc(d.features, d.actions)
-    np.testing.assert_allclose(w, bc.EXPERT_GAINS, atol=0.02)
+    np.testing.assert_allclose(w, l5.lane.EXPERT_GAINS, atol=0.02)
     assert np.sqrt(np.mean((d.features @ w - d.actions) ** 2)) < 0.02   # about the expert's noise
 
 
 def test_lane_clone_under_corrects_beyond_the_lane():
     d = l5.expert_demos(rng=np.random.default_rng(0))
     w = l5.fit_bc(d.features, d.actions)
-    s = bc.off_lane_states()
+    s = l5.lane.off_lane_states()
     clone, expert = l5.lane_features(s) @ w, l5.expert_action(s)
     assert np.all(np.abs(clone) < np.abs(expert))
     assert np.sqrt(np.mean((clone - expert) ** 2)) > 1.0
 
 
 def test_off_lane_states_lie_beyond_the_edge():
-    s = bc.off_lane_states(4, 0.6, 0.9)
+    s = l5.lane.off_lane_states(4, 0.6, 0.9)
     np.testing.assert_allclose(s, [[0.6, 0.0], [0.7, 0.0], [0.8, 0.0], [0.9, 0.0]])

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5 import trajectories, trips
 from lecture5.checks import CheckFailed, ch00, ch01, ch02
 
 BREAK_EVEN = 0.7129474400419801
@@ -44,7 +43,7 @@ def test_trip_score_passes_the_right_function(capsys):
     (_trip(lambda s: [-0.1] * (5 - s) + [1.0]), "one costly move too many"),
     (_trip(lambda s: [-0.1] * (3 - s) + [1.0]), "one costly move too few"),
     (lambda g, start=0: -_trip(_right)(g, start), "sign is flipped"),
-    (lambda g, start=0: trips.go_return(g, start), "calls lecture5's own code"),
+    (lambda g, start=0: l5.returns.go_return(g, start), "calls lecture5's own code"),
     (lambda g, start=0: "high", "expected a single number"),
     (lambda g, start=0: 1 / 0, "ZeroDivisionError"),
 ])
@@ -52,7 +51,7 @@ def test_trip_score_names_the_mistake(wrong, hint):
     message = _fails(ch00.check_trip_score, wrong)
     assert hint in message
     for gamma, start in ch00._CASES:
-        assert f"{trips.go_return(gamma, start):.3f}" not in message.replace("0.1", "")
+        assert f"{l5.returns.go_return(gamma, start):.3f}" not in message.replace("0.1", "")
 
 
 def test_trip_score_blank_is_not_implemented():
@@ -78,7 +77,7 @@ def test_break_even_hints_never_reveal_it(value, hint):
 
 
 def test_no_public_function_gives_the_break_even():
-    names = [n for n in dir(trips) + dir(l5) if "break" in n.lower() or "root" in n.lower()]
+    names = [n for n in dir(l5.returns) + dir(l5) if "break" in n.lower() or "root" in n.lower()]
     assert not names
 
 
@@ -151,7 +150,7 @@ def test_row_sums_are_diagnosed_with_a_dock_row():
 # ---------------------------------------------------------------- chapter 2
 
 def test_policy_08(capsys):
-    right = trajectories.right_left_policy(l5.hallway())
+    right = l5.mdp.lean_toward_dock(l5.hallway())
     ch02.check_policy_08(right)
     assert "passed" in capsys.readouterr().out
     assert "swapped" in _fails(ch02.check_policy_08, right[:, ::-1])
@@ -204,7 +203,7 @@ def test_sample_trajectory_names_the_mistake(wrong, hint):
 
 def test_reach_estimate_tolerance_and_hints(capsys):
     mdp = l5.hallway()
-    exact = trajectories.reach_probability(mdp, trajectories.right_left_policy(mdp), 3, 4)
+    exact = l5.returns.reach_probability(mdp, l5.mdp.lean_toward_dock(mdp), 3, 4)
     ch02.check_reach_estimate(round(exact * 2000) / 2000 + 0.01)
     assert "passed" in capsys.readouterr().out
     for value, hint in [(0.64, "one step fewer"), (0.05, "swapped"), (exact, "fraction of your 2000"),
@@ -217,8 +216,8 @@ def test_reach_estimate_tolerance_and_hints(capsys):
 def test_exact_reach_probability_matches_the_hand_count():
     """From tile 3, within 4 steps: RR, or RLRR / LRRR — 0.8² + 2 · 0.2 · 0.8³."""
     mdp = l5.hallway()
-    pi = trajectories.right_left_policy(mdp)
-    assert trajectories.reach_probability(mdp, pi, 3, 4) == pytest.approx(0.8 ** 2 + 2 * 0.2 * 0.8 ** 3)
+    pi = l5.mdp.lean_toward_dock(mdp)
+    assert l5.returns.reach_probability(mdp, pi, 3, 4) == pytest.approx(0.8 ** 2 + 2 * 0.2 * 0.8 ** 3)
     runs = [l5.rollout(mdp, pi, 3, 4, np.random.default_rng(k)) for k in range(4000)]
     share = np.mean([r.states[-1] == 5 for r in runs])
     assert share == pytest.approx(0.8 ** 2 + 2 * 0.2 * 0.8 ** 3, abs=0.025)
@@ -226,10 +225,10 @@ def test_exact_reach_probability_matches_the_hand_count():
 
 def test_trip_domain_break_even_bracket():
     """The trip loses just below the break-even and pays just above it (cross-check of the hash)."""
-    assert trips.go_return(BREAK_EVEN - 1e-6) < 0 < trips.go_return(BREAK_EVEN + 1e-6)
-    assert trips.compare_trip(BREAK_EVEN - 1e-3).verdict == "stay"
-    assert trips.compare_trip(BREAK_EVEN + 1e-3).verdict == "go"
+    assert l5.returns.go_return(BREAK_EVEN - 1e-6) < 0 < l5.returns.go_return(BREAK_EVEN + 1e-6)
+    assert l5.returns.compare_trip(BREAK_EVEN - 1e-3).verdict == "stay"
+    assert l5.returns.compare_trip(BREAK_EVEN + 1e-3).verdict == "go"
     g = np.linspace(0, 1, 101)
-    assert trips.go_return_curve(g) == pytest.approx([trips.go_return(x) for x in g])
-    with pytest.raises(ValueError, match="start must be a tile"):
-        trips.trip_rewards(start=5)
+    assert l5.returns.go_return_curve(g) == pytest.approx([l5.returns.go_return(x) for x in g])
+    with pytest.raises(ValueError, match=r"start \(a tile before the dock\) must be a state index"):
+        l5.returns.trip_rewards(start=5)

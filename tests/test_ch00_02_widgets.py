@@ -8,14 +8,15 @@ import io
 import numpy as np
 import pytest
 
-from lecture5 import hallway, trajectories, trips
-from lecture5.plotting import hallway as hallway_plot
-from lecture5.plotting import mdp_loop as loop_plot
-from lecture5.plotting import style, trajectory as trajectory_plot
+import lecture5 as l5
+from lecture5 import hallway
+from lecture5.plotting import mdp as loop_plot
+from lecture5.plotting import returns as returns_plot
+from lecture5.plotting import style
 from lecture5.plotting.style import COLORS
 from lecture5.widgets import show
-from lecture5.widgets.hallway import hallway_widget
-from lecture5.widgets.mdp_loop import EXPLANATIONS, mdp_loop_widget
+from lecture5.widgets.returns import hallway_widget
+from lecture5.widgets.mdp import EXPLANATIONS, mdp_loop_widget
 
 
 def _heights(bars):
@@ -32,18 +33,18 @@ def test_hallway_gamma_slider_feeds_bars_marker_and_verdict(hall):
     before_png = hall.image.value
     bars = hall.artists["bars"]
     assert hall.comparison.gamma == pytest.approx(0.3)
-    assert _heights(bars["weighted"]) == pytest.approx((0.3 ** np.arange(5) * trips.trip_rewards(0)).tolist())
+    assert _heights(bars["weighted"]) == pytest.approx((0.3 ** np.arange(5) * l5.returns.trip_rewards(0)).tolist())
     assert hall.comparison.verdict == "stay"
     assert "Staying put wins" in hall.verdict.value
     assert "staying put wins" in hall.artists["hallway"]["verdict"].get_text()
 
     hall.gamma_slider.value = 0.95
-    assert _heights(bars["weighted"]) == pytest.approx((0.95 ** np.arange(5) * trips.trip_rewards(0)).tolist())
-    assert _heights(bars["raw"]) == pytest.approx(trips.trip_rewards(0).tolist())
+    assert _heights(bars["weighted"]) == pytest.approx((0.95 ** np.arange(5) * l5.returns.trip_rewards(0)).tolist())
+    assert _heights(bars["raw"]) == pytest.approx(l5.returns.trip_rewards(0).tolist())
     x, y = hall.artists["curve"]["marker"].get_data()
-    assert x[0] == pytest.approx(0.95) and y[0] == pytest.approx(trips.go_return(0.95, 0))
+    assert x[0] == pytest.approx(0.95) and y[0] == pytest.approx(l5.returns.go_return(0.95, 0))
     assert hall.comparison.verdict == "go" and "The trip pays" in hall.verdict.value
-    assert f"{trips.go_return(0.95, 0):+.3f}" in bars["total"].get_text()
+    assert f"{l5.returns.go_return(0.95, 0):+.3f}" in bars["total"].get_text()
     assert hall.image.value != before_png, "the picture did not change with γ"
 
 
@@ -54,7 +55,7 @@ def test_hallway_start_slider_changes_trip_length_and_curve(hall):
     assert len(_heights(bars["weighted"])) == 2
     assert not any(b.get_visible() for b in bars["weighted"][2:])
     xs, ys = hall.artists["curve"]["go_line"].get_data()
-    assert np.asarray(ys) == pytest.approx(trips.go_return_curve(np.asarray(xs), start=3))
+    assert np.asarray(ys) == pytest.approx(l5.returns.go_return_curve(np.asarray(xs), start=3))
     robot_x, _ = hall.artists["hallway"]["robot"].get_data()
     assert robot_x[0] == pytest.approx(3.47)
     assert "tile 3" in hall.artists["curve"]["title"].get_text()
@@ -77,7 +78,7 @@ def test_blitted_frame_matches_a_full_render():
     w.start_slider.value = 1
     fast = np.asarray(Image.open(io.BytesIO(w.image.value)).convert("RGB"), dtype=float)
     gammas = np.linspace(0, 1, 201)
-    fig, _ = hallway_plot.hallway_figure(trips.compare_trip(0.8, 1), gammas, trips.go_return_curve(gammas, 1))
+    fig, _ = returns_plot.hallway_figure(l5.returns.compare_trip(0.8, 1), gammas, l5.returns.go_return_curve(gammas, 1))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=80)
     full = np.asarray(Image.open(buf).convert("RGB"), dtype=float)
@@ -120,10 +121,10 @@ def test_transition_arrow_closes_the_ring():
 
 def test_trajectory_figure_draws_every_state():
     mdp = hallway()
-    pi = trajectories.right_left_policy(mdp)
-    runs = trajectories.sample_rollouts(mdp, pi, 3, 12, seeds=range(4))
+    pi = l5.mdp.lean_toward_dock(mdp)
+    runs = l5.returns.sample_rollouts(mdp, pi, 3, 12, seeds=range(4))
     fig, ax = style.new_figure()
-    lines = trajectory_plot.draw_trajectories(ax, runs, mdp.n_states, labels=list("abcd"), horizon=12)
+    lines = returns_plot.draw_trajectories(ax, runs, mdp.n_states, labels=list("abcd"), horizon=12)
     assert len(lines) == 4
     for line, run in zip(lines, runs):
         assert np.asarray(line.get_xdata()).tolist() == list(range(run.states.size))
@@ -134,7 +135,7 @@ def test_trajectory_figure_draws_every_state():
 
 def test_figures_use_the_palette_and_label_axes():
     gammas = np.linspace(0, 1, 11)
-    fig, art = hallway_plot.hallway_figure(trips.compare_trip(0.5), gammas, trips.go_return_curve(gammas))
+    fig, art = returns_plot.hallway_figure(l5.returns.compare_trip(0.5), gammas, l5.returns.go_return_curve(gammas))
     palette = {c.lower() for c in COLORS.values()}
     assert art["curve"]["go_line"].get_color().lower() in palette
     labelled = [ax for ax in fig.axes if ax.axison]

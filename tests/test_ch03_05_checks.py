@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5 import value_sims
 from lecture5.checks import CheckFailed, answer_hash, ch03, ch04, ch05
 from lecture5.grading.hidden import library_calls
 
@@ -224,8 +223,8 @@ def test_mc_check_names_the_mistake_and_hides_the_exact_value(words):
     message = _fails(ch04.check_mc_value, WRONG_MC[words])
     assert words in message, message
     mdp = l5.hallway()
-    exact = l5.evaluate_exact(mdp, value_sims.lean_toward_dock(mdp, 0.8), 0.9).tolist() + \
-        l5.evaluate_exact(mdp, value_sims.lean_toward_dock(mdp, 0.8), 0.8).tolist()
+    exact = l5.evaluate_exact(mdp, l5.mdp.lean_toward_dock(mdp, 0.8), 0.9).tolist() + \
+        l5.evaluate_exact(mdp, l5.mdp.lean_toward_dock(mdp, 0.8), 0.8).tolist()
     _assert_no_value(message, [v for v in exact if v != 0.0], allowed=[0.9, 0.8, 1, 4, 5, 0])
 
 
@@ -334,7 +333,7 @@ def test_policy_evaluation_check_names_the_mistake_and_hides_the_values(words):
     assert words in message, message
     m10 = l5.hallway(10)
     expected = [v for v in l5.evaluate_exact(m10, l5.toward_dock(m10), 0.9).tolist() +
-                l5.evaluate_exact(m10, value_sims.lean_toward_dock(m10, 0.8), 0.95).tolist() if abs(v) > 1e-9]
+                l5.evaluate_exact(m10, l5.mdp.lean_toward_dock(m10, 0.8), 0.95).tolist() if abs(v) > 1e-9]
     _assert_no_value(message, expected, allowed=[10, 0.9, 0.95, 80, 20, 4, 1e-10, 0.05, 5, 1, 0.5])
 
 

@@ -10,13 +10,10 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5 import value_sims
 from lecture5.plotting import style
-from lecture5.plotting.bellman import draw_backup_bars, update_backup_bars
+from lecture5.plotting.evaluation import draw_backup_bars, draw_value_tiles, update_backup_bars, update_value_tiles
 from lecture5.plotting.returns import draw_partial_sums
-from lecture5.plotting.values import draw_value_tiles, update_value_tiles
-from lecture5.widgets.bellman import backup_stepper_widget
-from lecture5.widgets.values import value_heatmap_widget
+from lecture5.widgets.evaluation import backup_stepper_widget, value_heatmap_widget
 
 
 def _strip(box):
@@ -151,7 +148,7 @@ def test_reset_returns_to_zeros_and_sweep_zero():
 
 def test_stepper_with_a_stochastic_policy_converges_to_its_fixed_point():
     mdp = l5.hallway(6)
-    policy = value_sims.lean_toward_dock(mdp, 0.8)
+    policy = l5.mdp.lean_toward_dock(mdp, 0.8)
     box = backup_stepper_widget(n_tiles=6, gamma=0.9, policy=policy)
     errors = []
     for _ in range(40):
@@ -176,7 +173,7 @@ def test_update_backup_bars_moves_labels_below_negative_bars():
 def test_partial_sums_figure_draws_bounds_only_for_gamma_below_one():
     fig, ax = style.new_figure()
     gammas = (0.5, 0.9, 1.0)
-    artists = draw_partial_sums(ax, {g: value_sims.partial_sums(1.0, g, 30) for g in gammas},
+    artists = draw_partial_sums(ax, {g: l5.returns.partial_sums(1.0, g, 30) for g in gammas},
                                 {g: l5.return_bound(1.0, g) for g in gammas})
     assert set(artists["bounds"]) == {0.5, 0.9}
     assert artists["bounds"][0.9].get_ydata()[0] == pytest.approx(10.0)
@@ -198,7 +195,7 @@ def test_policy_menu_of_the_heatmap_switches_to_the_stochastic_policy():
     deterministic = _strip(box)
     box.policy_menu.value = "right 80% / left 20%"
     mdp = l5.hallway(6)
-    lean = value_sims.lean_toward_dock(mdp, 0.8)
+    lean = l5.mdp.lean_toward_dock(mdp, 0.8)
     np.testing.assert_allclose(_strip(box), l5.evaluate_exact(mdp, lean, 0.9))
     assert np.all(_strip(box)[:5] < deterministic[:5])  # stepping back costs value
     box.gamma_slider.value = 0.5  # the slider now moves the stochastic policy's values
@@ -213,7 +210,7 @@ def test_policy_menu_of_the_stepper_starts_over_with_new_fixed_point_ticks():
         box.backup_button.click()
     box.policy_menu.value = "right 80% / left 20%"
     mdp = l5.hallway(10)
-    lean = value_sims.lean_toward_dock(mdp, 0.8)
+    lean = l5.mdp.lean_toward_dock(mdp, 0.8)
     assert np.all(_bar_heights(box) == 0.0) and box.stepper.sweeps == 0
     assert box.artists["counter"].get_text() == "sweep 0"
     np.testing.assert_allclose(box.artists["targets"].get_ydata(), l5.evaluate_exact(mdp, lean, 0.9))

@@ -11,41 +11,40 @@ import pytest
 matplotlib.use("Agg")
 
 import lecture5 as l5  # noqa: E402
-from lecture5 import cliff_sims  # noqa: E402
-from lecture5.plotting import cliff_cost as cp  # noqa: E402
+from lecture5.plotting import compounding as cp  # noqa: E402
 from lecture5.plotting.ladder import LADDER, draw_ladder  # noqa: E402
 from lecture5.plotting.style import COLORS, new_figure  # noqa: E402
-from lecture5.widgets.cliff_cost import cliff_cost_widget  # noqa: E402
+from lecture5.widgets.compounding import cliff_cost_widget  # noqa: E402
 
 
-# --------------------------------------------------------------------------- cliff_sims
+# --------------------------------------------------------------------------- compounding: figure data
 
 def test_cliff_cost_std_matches_a_large_simulation():
     rng = np.random.default_rng(0)
     for eps, H in [(0.02, 50), (0.1, 5), (0.3, 40), (0.005, 300)]:
         first_slip = rng.geometric(eps, size=200_000)
         cost = np.clip(H - first_slip + 1, 0, None)
-        assert cliff_sims.cliff_cost_std(eps, H) == pytest.approx(cost.std(), rel=0.02)
+        assert l5.compounding.cliff_cost_std(eps, H) == pytest.approx(cost.std(), rel=0.02)
 
 
 def test_cliff_cost_std_edge_cases():
-    assert cliff_sims.cliff_cost_std(0.0, 10) == 0.0
-    assert cliff_sims.cliff_cost_std(1.0, 10) == 0.0
-    assert cliff_sims.cliff_cost_std(0.5, 1) == pytest.approx(0.5)
+    assert l5.compounding.cliff_cost_std(0.0, 10) == 0.0
+    assert l5.compounding.cliff_cost_std(1.0, 10) == 0.0
+    assert l5.compounding.cliff_cost_std(0.5, 1) == pytest.approx(0.5)
 
 
 def test_cost_ratio_states_both_numbers():
-    r = cliff_sims.cost_ratio(0.02, 50, 200)
+    r = l5.compounding.cost_ratio(0.02, 50, 200)
     assert r["naive"] == pytest.approx(4.0)
     assert r["bound"] == pytest.approx(16.0)
     assert 7.9 < r["model"] < 8.2          # the model grows far less than the bound
     # while εH ≪ 1 the model grows quadratically: J ≈ ε·H(H+1)/2
-    assert cliff_sims.cost_ratio(1e-5, 50, 200)["model"] == pytest.approx(200 * 201 / (50 * 51), rel=1e-3)
+    assert l5.compounding.cost_ratio(1e-5, 50, 200)["model"] == pytest.approx(200 * 201 / (50 * 51), rel=1e-3)
 
 
 def test_cliff_curves_are_consistent_and_capped():
-    c = cliff_sims.cliff_curves(0.05, n_episodes=500, rng=np.random.default_rng(1))
-    assert c.h_measured.tolist() == list(cliff_sims.MEASURED_HORIZONS)
+    c = l5.compounding.cliff_curves(0.05, n_episodes=500, rng=np.random.default_rng(1))
+    assert c.h_measured.tolist() == list(l5.compounding.MEASURED_HORIZONS)
     assert (c.exact <= c.ceiling + 1e-9).all()
     assert (c.exact >= c.naive - 1e-9).all()          # staying lost costs at least the mistakes
     assert np.all(np.diff(c.horizon) > 0)
@@ -55,19 +54,19 @@ def test_cliff_curves_are_consistent_and_capped():
 
 
 def test_cliff_curves_takes_outside_measurements_and_validates_them():
-    c = cliff_sims.cliff_curves(0.02, [10, 20], n_episodes=None, mean=[1.0, 2.0], sem=[0.1, 0.2])
+    c = l5.compounding.cliff_curves(0.02, [10, 20], n_episodes=None, mean=[1.0, 2.0], sem=[0.1, 0.2])
     assert c.mean.tolist() == [1.0, 2.0]
-    assert cliff_sims.cliff_curves(0.02, [10, 20], n_episodes=None).mean is None
+    assert l5.compounding.cliff_curves(0.02, [10, 20], n_episodes=None).mean is None
     with pytest.raises(ValueError, match="both"):
-        cliff_sims.cliff_curves(0.02, [10, 20], mean=[1.0, 2.0])
+        l5.compounding.cliff_curves(0.02, [10, 20], mean=[1.0, 2.0])
     with pytest.raises(ValueError, match="one entry per horizon"):
-        cliff_sims.cliff_curves(0.02, [10, 20], mean=[1.0], sem=[0.1])
+        l5.compounding.cliff_curves(0.02, [10, 20], mean=[1.0], sem=[0.1])
 
 
 def test_measure_cliff_costs_is_reproducible():
-    a = cliff_sims.measure_cliff_costs(0.02, [5, 50], 300, np.random.default_rng(4))
-    b = cliff_sims.measure_cliff_costs(0.02, [5, 50], 300, np.random.default_rng(4))
-    c = cliff_sims.measure_cliff_costs(0.02, [5, 50], 300, np.random.default_rng(5))
+    a = l5.compounding.measure_cliff_costs(0.02, [5, 50], 300, np.random.default_rng(4))
+    b = l5.compounding.measure_cliff_costs(0.02, [5, 50], 300, np.random.default_rng(4))
+    c = l5.compounding.measure_cliff_costs(0.02, [5, 50], 300, np.random.default_rng(5))
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
     assert not np.array_equal(a[0], c[0])
 
@@ -83,7 +82,7 @@ def _errorbar_state(container):
 
 
 def test_figure_has_two_labelled_panels_legend_and_caption():
-    c = cliff_sims.cliff_curves(0.02, n_episodes=200, rng=np.random.default_rng(0))
+    c = l5.compounding.cliff_curves(0.02, n_episodes=200, rng=np.random.default_rng(0))
     fig, axes, artists = cp.cliff_cost_figure(c)
     assert len(axes) == 2 and axes[1].get_yscale() == "log" and axes[0].get_yscale() == "linear"
     for ax in axes:
@@ -97,7 +96,7 @@ def test_figure_has_two_labelled_panels_legend_and_caption():
 
 
 def test_errorbars_span_mean_plus_minus_sem():
-    c = cliff_sims.cliff_curves(0.02, n_episodes=200, rng=np.random.default_rng(0))
+    c = l5.compounding.cliff_curves(0.02, n_episodes=200, rng=np.random.default_rng(0))
     fig, ax = new_figure()
     art = cp.draw_cliff_cost(ax, c, log=True)
     x, y, segs, caps = _errorbar_state(art["measured"])
@@ -107,7 +106,7 @@ def test_errorbars_span_mean_plus_minus_sem():
 
 
 def test_without_a_measurement_the_points_are_empty():
-    c = cliff_sims.cliff_curves(0.02, [10, 20], n_episodes=None)
+    c = l5.compounding.cliff_curves(0.02, [10, 20], n_episodes=None)
     fig, ax = new_figure()
     art = cp.draw_cliff_cost(ax, c)
     _, y, _, _ = _errorbar_state(art["measured"])
@@ -117,7 +116,7 @@ def test_without_a_measurement_the_points_are_empty():
 
 def test_linear_panel_shows_the_bend():
     """On the linear panel the exact curve is convex at first, then straight with slope ≈ 1."""
-    c = cliff_sims.cliff_curves(0.02, n_episodes=None, h_max=2000)
+    c = l5.compounding.cliff_curves(0.02, n_episodes=None, h_max=2000)
     slope = np.gradient(c.exact, c.horizon)
     early = slope[c.horizon <= 10]
     late = slope[c.horizon >= 1000]

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from lecture5.cliff import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
+from lecture5.compounding import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
 
 FUNCTIONS = [expected_cliff_cost, naive_cost, bc_bound,
              lambda e, h: simulate_cliff_cost(e, h, 10, rng=np.random.default_rng(0))]

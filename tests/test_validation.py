@@ -15,7 +15,7 @@ from lecture5._validate import (as_float_array, check_count, check_epsilon, chec
 
 ROOT = Path(__file__).resolve().parent.parent
 PURE_MODULES = ["lecture5._validate", "lecture5.mdp", "lecture5.returns", "lecture5.evaluation",
-                "lecture5.cliff", "lecture5.bc"]
+                "lecture5.compounding", "lecture5.lane", "lecture5.cloning"]
 
 
 # --------------------------------------------------------------------------- the checks themselves

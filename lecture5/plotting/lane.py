@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..bc import LANE_HALF_WIDTH
-from ..cliffwalk import CLIFF_OFFSET
+from ..lane import CLIFF_OFFSET, LANE_HALF_WIDTH
 from .style import COLORS
 
 __all__ = ["PATH_STYLES", "draw_cliff_walk", "update_cliff_walk", "draw_recovery_comparison"]

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from ..cliff_sims import MEASURED_HORIZONS, cliff_curves
-from ..plotting.cliff_cost import cliff_cost_figure, dynamic_artists, update_cliff_cost_figure
+from ..compounding import MEASURED_HORIZONS, cliff_curves
+from ..plotting.compounding import cliff_cost_figure, dynamic_artists, update_cliff_cost_figure
 from ._blit import blit_refresh
 from ._common import figure_image
 
@@ -55,6 +55,27 @@ def _status(curves, n_episodes, seed) -> str:
             f"{n_episodes} episodes per dot, seed {seed}.")
 
 
+def _check_choices(epsilon, n_episodes):
+    if not EPSILON_MIN <= epsilon <= EPSILON_MAX:
+        raise ValueError(f"epsilon must be in [{EPSILON_MIN}, {EPSILON_MAX}]; got {epsilon!r}")
+    if n_episodes not in EPISODE_CHOICES:
+        raise ValueError(f"n_episodes must be one of {EPISODE_CHOICES}; got {n_episodes!r}")
+
+
+def _controls(widgets, epsilon, n_episodes):
+    """The ε slider (log scale), the episodes-per-dot menu and the Resample button."""
+    slider = widgets.FloatLogSlider(value=epsilon, base=10, min=math.log10(EPSILON_MIN),
+                                    max=math.log10(EPSILON_MAX), step=0.05,
+                                    description="ε per step", readout_format=".3f",
+                                    style={"description_width": "initial"},
+                                    layout=widgets.Layout(width="420px"))
+    dropdown = widgets.Dropdown(options=list(EPISODE_CHOICES), value=n_episodes,
+                                description="episodes per dot", style={"description_width": "initial"})
+    button = widgets.Button(description="Resample", icon="refresh",
+                            tooltip="Draw new episodes (next seed): the dots move by about one error bar")
+    return slider, dropdown, button
+
+
 def cliff_cost_widget(epsilon: float = 0.02, n_episodes: int = 1000, seed: int = 0,
                       horizons=MEASURED_HORIZONS):
     """Build the cliff-cost explorer.
@@ -74,10 +95,7 @@ def cliff_cost_widget(epsilon: float = 0.02, n_episodes: int = 1000, seed: int =
     """
     import ipywidgets as widgets
 
-    if not EPSILON_MIN <= epsilon <= EPSILON_MAX:
-        raise ValueError(f"epsilon must be in [{EPSILON_MIN}, {EPSILON_MAX}]; got {epsilon!r}")
-    if n_episodes not in EPISODE_CHOICES:
-        raise ValueError(f"n_episodes must be one of {EPISODE_CHOICES}; got {n_episodes!r}")
+    _check_choices(epsilon, n_episodes)
     horizons = tuple(int(h) for h in horizons)
 
     def compute(eps, n, s):
@@ -89,15 +107,7 @@ def cliff_cost_widget(epsilon: float = 0.02, n_episodes: int = 1000, seed: int =
     image = figure_image(fig, dpi=DPI)
     _blit_refresh(fig, image, [a for panel in artists for a in dynamic_artists(panel)])
 
-    slider = widgets.FloatLogSlider(value=epsilon, base=10, min=math.log10(EPSILON_MIN),
-                                    max=math.log10(EPSILON_MAX), step=0.05,
-                                    description="ε per step", readout_format=".3f",
-                                    style={"description_width": "initial"},
-                                    layout=widgets.Layout(width="420px"))
-    dropdown = widgets.Dropdown(options=list(EPISODE_CHOICES), value=n_episodes,
-                                description="episodes per dot", style={"description_width": "initial"})
-    button = widgets.Button(description="Resample", icon="refresh",
-                            tooltip="Draw new episodes (next seed): the dots move by about one error bar")
+    slider, dropdown, button = _controls(widgets, epsilon, n_episodes)
     status = widgets.HTML(_status(curves, n_episodes, seed))
     output = widgets.Output()
     box = widgets.VBox([widgets.HBox([slider, dropdown, button]), image, status, output])

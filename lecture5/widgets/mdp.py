@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import ipywidgets as widgets
 
-from ..plotting import mdp_loop as loop_plot
+from ..plotting import mdp as loop_plot
 from ..plotting.style import caption, new_figure
 from ._blit import agg_refresh
 from ._common import figure_image

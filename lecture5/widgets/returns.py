@@ -5,8 +5,8 @@ from __future__ import annotations
 import ipywidgets as widgets
 import numpy as np
 
-from .. import trips
-from ..plotting import hallway as hallway_plot
+from .. import returns
+from ..plotting import returns as returns_plot
 from ._blit import blit_refresh
 from ._common import figure_image
 
@@ -25,12 +25,12 @@ def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: in
     Returns an ``ipywidgets.VBox`` with the attributes ``gamma_slider``,
     ``start_slider``, ``verdict`` (an ``HTML``), ``image``, ``figure``, ``artists``,
     ``output`` (errors raised in callbacks) and ``comparison`` (the current
-    :class:`lecture5.trips.TripComparison`).
+    :class:`lecture5.returns.TripComparison`).
     """
     gammas = np.linspace(0.0, 1.0, 201)
-    comparison = trips.compare_trip(gamma, start, n_tiles)
-    fig, artists = hallway_plot.hallway_figure(comparison, gammas,
-                                               trips.go_return_curve(gammas, start, n_tiles))
+    comparison = returns.compare_trip(gamma, start, n_tiles)
+    fig, artists = returns_plot.hallway_figure(comparison, gammas,
+                                               returns.go_return_curve(gammas, start, n_tiles))
     image = figure_image(fig, dpi=dpi)
     # Freeze the layout after the first render, then redraw only the artists that move.
     fig.set_layout_engine("none")
@@ -57,12 +57,12 @@ def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: in
 
     def redraw(change=None):
         with output:
-            c = trips.compare_trip(gamma_slider.value, start_slider.value, n_tiles)
+            c = returns.compare_trip(gamma_slider.value, start_slider.value, n_tiles)
             curve = None
             if c.start != state["start"]:
-                curve = trips.go_return_curve(gammas, c.start, n_tiles)
+                curve = returns.go_return_curve(gammas, c.start, n_tiles)
                 state["start"] = c.start
-            hallway_plot.update_hallway_figure(artists, c, gammas, curve)
+            returns_plot.update_hallway_figure(artists, c, gammas, curve)
             box.comparison = c
             set_verdict(c)
             if curve is not None:  # the start tile moved: the still parts changed too

@@ -16,8 +16,8 @@ WRONG = {
         "    rewards = [-0.1] * 4 + [1.0]\n"
         "    return sum(gamma ** t * r for t, r in enumerate(rewards))\n")},
     "calls-the-library": {"ex-trip-score": _HEAD + (
-        "    from lecture5 import trips\n"
-        "    return trips.go_return(gamma, start)\n")},
+        "    from lecture5 import returns\n"
+        "    return returns.go_return(gamma, start)\n")},
     "break-even-of-six-moves": {"ex-break-even": "gamma_break_even = 0.806\n"},
     "break-even-from-tile-1": {"ex-break-even": (
         "gamma_break_even = None\n"

@@ -49,7 +49,7 @@ WRONG = {
         "    V = l5.policy_evaluation(mdp, policy, gamma)[start]\n"
         "    return float(V + 1e-3 * rng.standard_normal())\n")},
     "calls-value-sims": {"ex-mc-value": _DEF + (
-        "    return float(value_sims.mc_returns(mdp, policy, start, gamma, n_episodes, rng, horizon).mean())\n")},
+        "    return float(l5.evaluation.mc_returns(mdp, policy, start, gamma, n_episodes, rng, horizon).mean())\n")},
     "quiz-a": {"q-ch4": 'answer = "a"'},
     "quiz-c": {"q-ch4": 'answer = "c"'},
     "quiz-not-a-string": {"q-ch4": "answer = 2"},

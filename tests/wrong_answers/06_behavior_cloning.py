@@ -36,7 +36,7 @@ WRONG = {
                                                         "    return w\n"},
     # Exercise 6.2: clone_actions on the demonstrated states
     "actions-are-the-labels": {"ex-clone-actions": _CLONE + "clone_actions = demos.actions.copy()\n"},
-    "actions-with-expert-gains": {"ex-clone-actions": _CLONE + "clone_actions = Phi @ l5.bc.EXPERT_GAINS\n"},
+    "actions-with-expert-gains": {"ex-clone-actions": _CLONE + "clone_actions = Phi @ l5.lane.EXPERT_GAINS\n"},
     "actions-without-bias": {"ex-clone-actions": _CLONE + "w2, *_ = np.linalg.lstsq(demos.states, demos.actions, rcond=None)\n"
                                                            "clone_actions = demos.states @ w2\n"},
     "actions-wrong-sign": {"ex-clone-actions": _CLONE + "clone_actions = -(Phi @ w)\n"},
@@ -47,7 +47,7 @@ WRONG = {
     "rmse-without-sqrt": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean((Phi_test @ w - expert_on_test) ** 2))\n"},
     "rmse-mean-abs-error": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean(np.abs(Phi_test @ w - expert_on_test)))\n"},
     "rmse-with-expert-gains": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.sqrt(np.mean("
-                                                          "(Phi_test @ l5.bc.EXPERT_GAINS - expert_on_test) ** 2)))\n"},
+                                                          "(Phi_test @ l5.lane.EXPERT_GAINS - expert_on_test) ** 2)))\n"},
     "rmse-typed-from-demo-scale": {"q-rmse-off-band": "rmse_off_band = 0.01\n"},
     # A wrong 6.1 together with a wrong 6.2 or 6.3: each cell loses its own points
     "fit-wrong-sign-and-actions-are-the-labels": {

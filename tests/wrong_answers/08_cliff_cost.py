@@ -51,12 +51,12 @@ WRONG = {
     "mc-calls-simulate": {"ex-mc-cliff": _DEF + "    import lecture5\n"
                           "    return lecture5.simulate_cliff_cost(epsilon, horizon, n_episodes, rng)\n"},
     "mc-runs-library-code-as-its-own": {"ex-mc-cliff": _DEF + (
-        "    import types, lecture5.cliff as _c\n"
+        "    import types, lecture5.compounding as _c\n"
         "    _f = types.FunctionType(_c.simulate_cliff_cost.__code__, dict(vars(_c), __name__='__main__'))\n"
         "    return _f(epsilon, horizon, n_episodes, rng)\n")},
     "mc-calls-closed-form": {"ex-mc-cliff": _DEF + (
         "    import lecture5\n"
-        "    from lecture5.cliff_sims import cliff_cost_std\n"
+        "    from lecture5.compounding import cliff_cost_std\n"
         "    rng.random()\n"
         "    return (lecture5.expected_cliff_cost(epsilon, horizon),\n"
         "            cliff_cost_std(epsilon, horizon) / np.sqrt(n_episodes))\n")},
@@ -71,7 +71,7 @@ WRONG = {
         "means = np.array([m for m, _ in pairs])\n"
         "sems = np.array([s for _, s in pairs]) * np.sqrt(n_episodes)\n")},
     "lab-closed-form-not-measured": {"ex-lab-curve": _LAB_HEAD + (
-        "from lecture5.cliff_sims import cliff_cost_std\n"
+        "from lecture5.compounding import cliff_cost_std\n"
         "means = l5.expected_cliff_cost(epsilon, np.array(horizons))\n"
         "sems = np.array([cliff_cost_std(epsilon, h) for h in horizons]) / np.sqrt(n_episodes)\n")},
     "lab-library-simulation": {"ex-lab-curve": _LAB_HEAD + (

@@ -1,0 +1,645 @@
+"""The lane-keeping world: dynamics, the expert and its demonstrations, and chapter 7's closed loop.
+
+The lane-keeping world
+----------------------
+A car drives along a straight road at ``SPEED`` m/s, seen from above. Its state
+is s = (offset, heading): the lateral offset y from the lane centre (m, left is
+positive) and the heading θ relative to the road (rad). The action a is the
+steering, a yaw rate (rad/s). One step of DT seconds is
+
+    y' = y + DT · SPEED · θ,
+    θ' = θ + DT · (a + d(y)),
+
+where d(y) is the yaw the road itself imposes:
+
+    d(y) = CROSSWIND + SHOULDER_PUSH · sign(y) · max(|y| − LANE_HALF_WIDTH, 0).
+
+Inside the paved lane (|y| ≤ LANE_HALF_WIDTH) only a steady crosswind acts. Beyond
+it the shoulder slopes down towards the ditch and pushes the car further out, the
+harder the further out it is. The expert cancels the whole of d(y) and steers back:
+
+    a* = −K_OFFSET · y − K_HEADING · θ − d(y).
+
+In the lane that is linear in φ(s) = (offset, heading, 1), with weights
+``EXPERT_GAINS`` (the bias cancels the crosswind). The shoulder term appears only
+off the lane, so demonstrations that stay in the lane never reveal it: that is
+what makes the cloned policy fall off the road in the closed loop below.
+
+The dynamics are written once, in :func:`lane_step` (its arithmetic works on
+Python floats and on arrays alike): the expert's demonstrations, the vectorized
+closed loop and the fast single-episode loop all step through it.
+
+The closed loop (chapter 7)
+---------------------------
+Simulation 5, the cliff walk, is a cloned policy driving itself off the states it was trained on.
+
+Nothing here is scripted. The cloned policy is fit by :func:`lecture5.cloning.fit_bc`
+on expert demonstrations restricted to the lane (the band of demonstrated
+states), then run in closed loop in this lane-keeping world:
+
+    s_{t+1} = lane_step(s_t, π(s_t) + k_t),
+
+where k_t is a steering kick of ±KICK_SIZE rad/s that happens with probability ε
+at each step (the clone's per-step mistake). In the lane the clone is as good as
+the expert. A few kicks in the same direction push it out of the band; there the
+shoulder pushes outwards, the expert would cancel that push, but the clone never
+saw it in its data and under-corrects, so it drifts until it leaves the road
+(|offset| > CLIFF_OFFSET). This is the closed loop breaking the i.i.d. assumption:
+the policy's own actions choose the states it is tested on (Ross & Bagnell 2010).
+
+Demonstrations that include mistakes and their corrections
+(:func:`expert_demos` with ``kick_prob > 0``) show the clone what
+to do off the band, and the same linear clone then stays in the band longer at
+the same ε and the same kicks (:func:`compare_recovery`).
+
+All random draws go through an explicit ``numpy.random.Generator``; the kicks of
+one seed are shared by every ε (common random numbers), so raising ε only adds
+kicks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import cloning
+from ._validate import check_epsilon, check_horizon, check_probability
+
+__all__ = ["EXPERT_GAINS", "expert_action", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
+           "off_lane_states", "DEMO_SEED", "demo_data",
+           "DT", "SPEED", "LANE_HALF_WIDTH", "CROSSWIND", "SHOULDER_PUSH", "K_OFFSET", "K_HEADING",
+           "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
+           "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
+           "steps_in_band", "RecoveryComparison", "compare_recovery"]
+
+#: Time step of the lane-keeping dynamics, in seconds.
+DT = 0.1
+#: Forward speed of the car, in m/s (so one step covers 1 m of road).
+SPEED = 10.0
+#: Half-width of the paved lane, in m; the shoulder's outward push starts beyond it.
+LANE_HALF_WIDTH = 0.5
+#: Steady yaw imposed by a crosswind from the right, in rad/s.
+CROSSWIND = 0.3
+#: Extra outward yaw per metre beyond the lane edge, in rad/s per m.
+SHOULDER_PUSH = 3.0
+#: The expert's feedback gains on offset (rad/s per m) and heading (1/s).
+K_OFFSET = 0.4
+K_HEADING = 2.8
+#: The expert's weights on φ(s) = (offset, heading, 1) inside the lane.
+EXPERT_GAINS = np.array([-K_OFFSET, -K_HEADING, -CROSSWIND])
+
+#: Seed of the demonstrations used in chapter 6 (and by the cliff walk of chapter 7).
+DEMO_SEED = 0
+
+#: Size of one steering mistake, in rad/s (applied for one step of DT).
+KICK_SIZE = 1.5
+#: Lateral offset beyond which the car has left the road, in m; it then stays there.
+CLIFF_OFFSET = 2.0
+#: Steps in one episode of the cliff walk (one step is 1 m of road).
+HORIZON = 200
+
+
+def lane_states(states) -> np.ndarray:
+    """``states`` as a float array of shape (N, 2), columns (offset, heading), or ``ValueError``.
+
+    Examples
+    --------
+    >>> lane_states([0.1, 0.0])
+    array([[0.1, 0. ]])
+    """
+    S = np.atleast_2d(np.asarray(states, dtype=float))
+    if S.ndim != 2 or S.shape[-1] != 2:
+        raise ValueError(f"lane states must have shape (N, 2) with columns (offset, heading); got shape {S.shape}")
+    return S
+
+
+def road_yaw(offsets) -> np.ndarray:
+    """The yaw rate d(y) the road imposes at lateral offset y, in rad/s.
+
+    d(y) = CROSSWIND + SHOULDER_PUSH · sign(y) · max(|y| − LANE_HALF_WIDTH, 0).
+
+    Examples
+    --------
+    >>> road_yaw([0.0, 0.5, 1.0, -1.0])
+    array([ 0.3,  0.3,  1.8, -1.2])
+    """
+    return _road_yaw(np.asarray(offsets, dtype=float))
+
+
+def _road_yaw(y):
+    """d(y) for a Python float or an array: the same arithmetic, bit for bit, in both cases."""
+    beyond = abs(y) - LANE_HALF_WIDTH
+    side = (y > 0) * 1.0 - (y < 0) * 1.0                  # sign(y)
+    return CROSSWIND + SHOULDER_PUSH * side * ((beyond > 0) * beyond)
+
+
+def _expert(y, theta):
+    """a* = −K_OFFSET·y − K_HEADING·θ − d(y), for floats or arrays."""
+    return -K_OFFSET * y - K_HEADING * theta - _road_yaw(y)
+
+
+def _advance(y, theta, steering):
+    """One step of the dynamics on offsets and headings (floats or arrays); see :func:`lane_step`."""
+    return y + DT * SPEED * theta, theta + DT * (steering + _road_yaw(y))
+
+
+def expert_action(states, noise: float = 0.0, rng=None) -> np.ndarray:
+    """The expert's steering a* = −K_OFFSET·y − K_HEADING·θ − d(y), plus N(0, noise²).
+
+    Inside the lane this equals φ(s) · EXPERT_GAINS; off the lane the expert also
+    cancels the shoulder's push, which a linear function of φ(s) cannot express.
+
+    Parameters
+    ----------
+    states : array_like, shape (N, 2)
+        Rows of (offset in m, heading in rad).
+    noise : float
+        Standard deviation of Gaussian noise on the action, in rad/s (a human's wobble).
+    rng : numpy.random.Generator, optional
+        Used only when ``noise > 0``.
+
+    Examples
+    --------
+    >>> expert_action([[0.0, 0.0], [1.0, 0.0]])
+    array([-0.3, -2.2])
+    """
+    S = lane_states(states)
+    a = _expert(S[:, 0], S[:, 1])
+    if noise < 0:
+        raise ValueError(f"noise must be a standard deviation >= 0; got {noise!r}")
+    if noise:
+        rng = np.random.default_rng() if rng is None else rng
+        a = a + rng.normal(0.0, noise, size=a.shape)
+    return a
+
+
+def lane_step(states, actions) -> np.ndarray:
+    """One step of the lane-keeping dynamics.
+
+    y' = y + DT · SPEED · θ,  θ' = θ + DT · (a + d(y)).
+
+    This is the world's one step function: the expert's demonstrations and the
+    closed loop (batched or one episode on Python floats) all use its arithmetic.
+
+    Parameters
+    ----------
+    states : array_like, shape (N, 2)
+    actions : array_like, shape (N,)
+        Steering yaw rates in rad/s.
+
+    Examples
+    --------
+    >>> lane_step([[0.0, 0.1]], [-0.3])
+    array([[0.1, 0.1]])
+    """
+    S = lane_states(states)
+    a = np.asarray(actions, dtype=float).reshape(-1)
+    if a.shape[0] != S.shape[0]:
+        raise ValueError(f"need one action per state: {S.shape[0]} states but {a.shape[0]} actions")
+    return np.column_stack(_advance(S[:, 0], S[:, 1], a))
+
+
+@dataclass(frozen=True)
+class Demos:
+    """Expert demonstrations: ``states`` (N, 2) of (offset, heading), and ``actions`` (N,)."""
+
+    states: np.ndarray
+    actions: np.ndarray
+
+    @property
+    def features(self) -> np.ndarray:
+        """φ(s) for every demonstrated state, shape (N, 3)."""
+        return cloning.lane_features(self.states)
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """The demonstrated lateral offsets, in m."""
+        return self.states[:, 0]
+
+    def __len__(self) -> int:
+        return int(self.actions.shape[0])
+
+    def within(self, half_width: float = LANE_HALF_WIDTH) -> "Demos":
+        """Only the pairs whose offset satisfies |y| ≤ ``half_width`` (m).
+
+        Examples
+        --------
+        >>> d = Demos(np.array([[0.1, 0.0], [0.9, 0.0]]), np.array([1.0, 2.0]))
+        >>> len(d.within(0.5))
+        1
+        """
+        keep = np.abs(self.states[:, 0]) <= half_width
+        return Demos(self.states[keep], self.actions[keep])
+
+
+def expert_demos(n_episodes: int = 20, horizon: int = 60, start_spread: float = 0.45,
+                 noise: float = 0.01, kick_prob: float = 0.0, kick_size: float = 2.0,
+                 rng=None) -> Demos:
+    """Roll out the lane-keeping expert and record its (state, action) pairs.
+
+    Each episode starts at an offset drawn uniformly from [−start_spread,
+    start_spread] m, a heading from [−0.05, 0.05] rad, and follows the expert for
+    ``horizon`` steps. With ``kick_prob > 0`` the demonstrations include mistakes
+    and their corrections: at each step, with that probability, the *executed*
+    steering gets a kick of ±``kick_size`` rad/s, while the *recorded* label stays
+    the expert's own corrective action (noise injection into the demonstrator, as
+    in DART, Laskey et al. 2017).
+
+    Parameters
+    ----------
+    n_episodes, horizon : int >= 1
+    start_spread : float >= 0, in m
+    noise : float >= 0
+        Standard deviation of the expert's action noise, in rad/s.
+    kick_prob : float in [0, 1]
+        Per-step probability of a kick while demonstrating.
+    kick_size : float >= 0, in rad/s
+    rng : numpy.random.Generator, optional
+
+    Examples
+    --------
+    >>> demos = expert_demos(n_episodes=2, horizon=5, rng=np.random.default_rng(0))
+    >>> demos.states.shape, demos.actions.shape
+    ((10, 2), (10,))
+    """
+    n_episodes = check_horizon(n_episodes, "n_episodes")
+    horizon = check_horizon(horizon)
+    kick_prob = check_probability(kick_prob, "kick_prob")
+    if start_spread < 0 or kick_size < 0:
+        raise ValueError(f"start_spread and kick_size must be >= 0; got {start_spread!r} and {kick_size!r}")
+    rng = np.random.default_rng() if rng is None else rng
+    s = np.column_stack([rng.uniform(-start_spread, start_spread, n_episodes),
+                         rng.uniform(-0.05, 0.05, n_episodes)])
+    states, actions = [], []
+    for _ in range(horizon):
+        a = expert_action(s, noise=noise, rng=rng)
+        states.append(s)
+        actions.append(a)
+        executed = a
+        if kick_prob:
+            kicked = rng.random(n_episodes) < kick_prob
+            executed = a + np.where(kicked, rng.choice([-kick_size, kick_size], n_episodes), 0.0)
+        s = lane_step(s, executed)
+    return Demos(np.concatenate(states), np.concatenate(actions))
+
+
+def off_lane_states(n: int = 10, start: float = 0.6, stop: float = 1.5) -> np.ndarray:
+    """Held-out test states beyond the lane edge: offsets from ``start`` to ``stop`` m, heading 0.
+
+    No clean demonstration visits them; they are where a cloned policy ends up
+    after a few mistakes.
+
+    Examples
+    --------
+    >>> off_lane_states(3)
+    array([[0.6 , 0.  ],
+           [1.05, 0.  ],
+           [1.5 , 0.  ]])
+    """
+    n = check_horizon(n, "n")
+    return np.column_stack([np.linspace(start, stop, n), np.zeros(n)])
+
+
+def demo_data() -> Demos:
+    """The chapter's demonstrations: ``expert_demos(rng=np.random.default_rng(DEMO_SEED))``.
+
+    Examples
+    --------
+    >>> len(demo_data())
+    1200
+    """
+    return expert_demos(rng=np.random.default_rng(DEMO_SEED))
+
+
+# -- the closed loop of chapter 7 (the cliff walk) ---------------------------------------
+
+@dataclass(frozen=True)
+class CliffWalkWorld:
+    """The two clones of the cliff walk and the data they were fit on.
+
+    Attributes
+    ----------
+    demos : Demos
+        Clean expert demonstrations, restricted to the lane.
+    recovery_demos : Demos
+        Demonstrations in which the expert was kicked and corrected itself.
+    w_clone, w_recovery : ndarray, shape (3,)
+        Least-squares clones on φ(s) = (offset, heading, 1), fit on each data set.
+    band : (float, float)
+        The lowest and highest demonstrated offset of ``demos``, in m.
+    """
+
+    demos: Demos
+    recovery_demos: Demos
+    w_clone: np.ndarray
+    w_recovery: np.ndarray
+    band: tuple
+
+
+def demonstrated_band(demos: Demos) -> tuple:
+    """(lowest, highest) demonstrated offset in m: the band of states the clone was trained on.
+
+    Examples
+    --------
+    >>> demonstrated_band(Demos(np.array([[-0.2, 0.0], [0.3, 0.1]]), np.zeros(2)))
+    (-0.2, 0.3)
+    """
+    y = np.asarray(demos.states, dtype=float)[:, 0]
+    if y.size == 0:
+        raise ValueError("demos must hold at least one state to define a band; got none")
+    return float(y.min()), float(y.max())
+
+
+def make_world(seed: int = 0, n_episodes: int = 20, horizon: int = 60) -> CliffWalkWorld:
+    """Collect both sets of demonstrations and fit both clones (a few ms).
+
+    The clean clone is fit with :func:`~lecture5.cloning.fit_bc` on expert demos
+    restricted to the lane (|y| ≤ LANE_HALF_WIDTH); the recovery clone on demos
+    whose executed steering was kicked with probability 0.1 per step.
+
+    Examples
+    --------
+    >>> world = make_world(seed=0)
+    >>> bool(world.band[1] <= LANE_HALF_WIDTH)
+    True
+    """
+    rng = np.random.default_rng(seed)
+    demos = expert_demos(n_episodes, horizon, rng=rng).within(LANE_HALF_WIDTH)
+    recovery = expert_demos(n_episodes, horizon, kick_prob=0.1, rng=rng)
+    return CliffWalkWorld(demos=demos, recovery_demos=recovery,
+                          w_clone=cloning.fit_bc(demos.features, demos.actions),
+                          w_recovery=cloning.fit_bc(recovery.features, recovery.actions),
+                          band=demonstrated_band(demos))
+
+
+def kick_schedule(epsilon, horizon: int = HORIZON, n_episodes: int | None = None, rng=None) -> np.ndarray:
+    """The steering kicks k_t: ±KICK_SIZE with probability ε per step, else 0 (rad/s).
+
+    One uniform number and one sign are drawn per step whatever ε is, so for a
+    given generator state a larger ε keeps every kick of a smaller one and adds more.
+
+    Returns
+    -------
+    ndarray, shape (horizon,) or (n_episodes, horizon)
+
+    Examples
+    --------
+    >>> k = kick_schedule(0.1, 1000, rng=np.random.default_rng(0))
+    >>> sorted(set(np.abs(k).tolist())), bool(0.05 < np.mean(k != 0) < 0.15)
+    ([0.0, 1.5], True)
+    """
+    epsilon = check_epsilon(epsilon)
+    horizon = check_horizon(horizon)
+    shape = (horizon,) if n_episodes is None else (check_horizon(n_episodes, "n_episodes"), horizon)
+    rng = np.random.default_rng() if rng is None else rng
+    u = rng.random(shape)
+    signs = np.where(rng.random(shape) < 0.5, -1.0, 1.0)
+    return np.where(u < epsilon, signs * KICK_SIZE, 0.0)
+
+
+def _policy_fn(policy):
+    """(callable on states (N, 2), linear weights or None, is_expert)."""
+    if isinstance(policy, str):
+        if policy != "expert":
+            raise ValueError(f"policy must be a weight vector, a callable or 'expert'; got {policy!r}")
+        return expert_action, None, True
+    if callable(policy):
+        return policy, None, False
+    w = np.asarray(policy, dtype=float)
+    if w.shape != (3,):
+        raise ValueError(f"a linear clone needs 3 weights on (offset, heading, 1); got shape {w.shape}")
+    return (lambda S: cloning.lane_features(S) @ w), w, False
+
+
+def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
+    """Run ``policy`` in closed loop under ``kicks``; return offsets and headings.
+
+    s_{t+1} = lane_step(s_t, π(s_t) + k_t); once |offset| > CLIFF_OFFSET the car
+    has left the road and its state stays frozen for the rest of the episode.
+    Both loops, the batched one and the one on Python floats for a single
+    episode (so that a 200-step episode takes well under a millisecond), step
+    with the arithmetic of :func:`lane_step`.
+
+    Parameters
+    ----------
+    policy : ndarray of shape (3,) (a linear clone's weights), a callable
+        mapping states (N, 2) to actions (N,), or ``"expert"``.
+    kicks : array_like, shape (H,) or (n, H)
+    start : (offset, heading)
+
+    Returns
+    -------
+    offsets, headings : ndarray, shape (H + 1,) or (n, H + 1)
+
+    Examples
+    --------
+    >>> y, th = rollout_offsets("expert", np.zeros(5))
+    >>> y.shape, bool(np.all(np.abs(y) < 1e-12))
+    ((6,), True)
+    """
+    pi, w, is_expert = _policy_fn(policy)
+    k = np.asarray(kicks, dtype=float)
+    single = k.ndim == 1
+    k = np.atleast_2d(k)
+    if k.ndim != 2:
+        raise ValueError(f"kicks must have shape (H,) or (n, H); got shape {np.shape(kicks)}")
+    n, horizon = k.shape
+    y0, th0 = (float(v) for v in np.asarray(start, dtype=float).reshape(2))
+    ys = np.empty((n, horizon + 1))
+    ths = np.empty((n, horizon + 1))
+    ys[:, 0], ths[:, 0] = y0, th0
+    if n == 1 and (w is not None or is_expert):
+        ys[0], ths[0] = _rollout_scalar(w, k[0].tolist(), y0, th0)
+    else:
+        _rollout_batch(pi, k, ys, ths)
+    if single:
+        return ys[0], ths[0]
+    return ys, ths
+
+
+def _rollout_batch(pi, kicks, ys, ths):
+    """Fill ys[:, 1:], ths[:, 1:] by stepping all episodes at once; a crashed car stays frozen."""
+    y, th = ys[:, 0].copy(), ths[:, 0].copy()
+    on_road = np.abs(y) <= CLIFF_OFFSET
+    for t in range(kicks.shape[1]):
+        y_next, th_next = _advance(y, th, pi(np.column_stack([y, th])) + kicks[:, t])
+        y, th = np.where(on_road, y_next, y), np.where(on_road, th_next, th)
+        on_road &= np.abs(y) <= CLIFF_OFFSET
+        ys[:, t + 1], ths[:, t + 1] = y, th
+
+
+def _rollout_scalar(w, kicks, y, th):
+    """The same loop on Python floats, for one episode of a linear clone (w) or of the expert (w None)."""
+    w0, w1, w2 = (float(v) for v in w) if w is not None else (0.0, 0.0, 0.0)
+    ys, ths = [y], [th]
+    on_road = abs(y) <= CLIFF_OFFSET
+    for kick in kicks:
+        if on_road:
+            a = _expert(y, th) if w is None else w0 * y + w1 * th + w2
+            y, th = _advance(y, th, a + kick)
+            on_road = abs(y) <= CLIFF_OFFSET
+        ys.append(y)
+        ths.append(th)
+    return ys, ths
+
+
+def _check_band(band):
+    low, high = (float(b) for b in band)
+    if not low <= high:
+        raise ValueError(f"band must be (low, high) with low <= high; got {band!r}")
+    return low, high
+
+
+def fraction_outside(offsets, band) -> float:
+    """Fraction of the given offsets that lie outside the band [low, high] (edges count as inside).
+
+    Examples
+    --------
+    >>> fraction_outside([0.0, 0.6, -0.5, 0.2], (-0.5, 0.5))
+    0.25
+    """
+    low, high = _check_band(band)
+    y = np.asarray(offsets, dtype=float).ravel()
+    if y.size == 0:
+        raise ValueError("offsets must hold at least one value; got none")
+    return float(np.mean((y < low) | (y > high)))
+
+
+def steps_in_band(offsets, band) -> np.ndarray:
+    """Number of steps t = 1..H whose offset lies in the band, per episode.
+
+    Parameters
+    ----------
+    offsets : array_like, shape (H + 1,) or (n, H + 1), as from :func:`rollout_offsets`
+
+    Examples
+    --------
+    >>> int(steps_in_band([0.0, 0.1, 0.7, 0.2], (-0.5, 0.5)))
+    2
+    """
+    low, high = _check_band(band)
+    y = np.asarray(offsets, dtype=float)[..., 1:]
+    return ((y >= low) & (y <= high)).sum(axis=-1)
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One cliff-walk episode of one policy, as drawn by Simulation 5.
+
+    ``offsets``/``headings`` hold s_0..s_H; ``kicks`` the H kicks (rad/s);
+    ``distance`` the metres of road at each state; ``band`` the demonstrated band.
+    """
+
+    offsets: np.ndarray
+    headings: np.ndarray
+    kicks: np.ndarray
+    band: tuple
+
+    @property
+    def distance(self) -> np.ndarray:
+        """Distance along the road at s_0..s_H, in m."""
+        return np.arange(self.offsets.size) * DT * SPEED
+
+    @property
+    def outside(self) -> np.ndarray:
+        """Boolean mask over s_0..s_H: True where the offset is outside the band."""
+        low, high = self.band
+        return (self.offsets < low) | (self.offsets > high)
+
+    @property
+    def first_exit(self):
+        """First step at which the car is outside the band, or ``None`` if it never leaves."""
+        idx = np.flatnonzero(self.outside)
+        return int(idx[0]) if idx.size else None
+
+    @property
+    def fell_off(self):
+        """First step at which the car has left the road, or ``None``."""
+        idx = np.flatnonzero(np.abs(self.offsets) > CLIFF_OFFSET)
+        return int(idx[0]) if idx.size else None
+
+    @property
+    def steps_in_band(self) -> int:
+        return int(steps_in_band(self.offsets, self.band))
+
+    @property
+    def fraction_outside(self) -> float:
+        """Fraction of the steps s_1..s_H spent outside the band."""
+        return fraction_outside(self.offsets[1:], self.band)
+
+
+def run_episode(world: CliffWalkWorld, epsilon, seed: int = 0, policy: str = "clone",
+                horizon: int = HORIZON) -> Episode:
+    """One seeded episode of the clean clone, the recovery clone or the expert.
+
+    The kicks depend only on ``seed`` (and ε), so the three policies of one seed
+    face exactly the same mistakes.
+
+    Examples
+    --------
+    >>> world = make_world(0)
+    >>> a = run_episode(world, 0.1, seed=3)
+    >>> b = run_episode(world, 0.1, seed=3)
+    >>> bool(np.array_equal(a.offsets, b.offsets))
+    True
+    """
+    weights = {"clone": world.w_clone, "recovery": world.w_recovery, "expert": "expert"}
+    if policy not in weights:
+        raise ValueError(f"policy must be one of {sorted(weights)}; got {policy!r}")
+    kicks = kick_schedule(epsilon, horizon, rng=np.random.default_rng(seed))
+    y, th = rollout_offsets(weights[policy], kicks)
+    return Episode(offsets=y, headings=th, kicks=kicks, band=world.band)
+
+
+@dataclass(frozen=True)
+class RecoveryComparison:
+    """Mean steps in the band (of H) over seeded episodes, per ε, for each policy.
+
+    ``mean[name]`` and ``sem[name]`` are arrays over ``epsilons`` for
+    name in ("clone", "recovery", "expert"); ``left_band[name]`` is the fraction
+    of episodes that left the band at least once.
+    """
+
+    epsilons: np.ndarray
+    horizon: int
+    n_episodes: int
+    mean: dict
+    sem: dict
+    left_band: dict
+
+    def table(self) -> str:
+        """A plain-text table of the comparison, one row per ε."""
+        lines = [f"mean steps in the band (of {self.horizon}) over {self.n_episodes} seeded episodes",
+                 f"{'eps':>6} | {'clean demos':>16} | {'with recoveries':>16} | {'expert':>16}"]
+        for i, eps in enumerate(self.epsilons):
+            cells = [f"{self.mean[k][i]:7.1f} ± {self.sem[k][i]:4.1f}" for k in ("clone", "recovery", "expert")]
+            lines.append(f"{eps:6.2f} | " + " | ".join(f"{c:>16}" for c in cells))
+        return "\n".join(lines)
+
+
+def compare_recovery(world: CliffWalkWorld, epsilons=(0.02, 0.05, 0.1, 0.2), n_episodes: int = 300,
+                     horizon: int = HORIZON, seed: int = 0) -> RecoveryComparison:
+    """Mean steps in band of both clones and the expert, at each ε, under shared seeded kicks.
+
+    Examples
+    --------
+    >>> cmp = compare_recovery(make_world(0), epsilons=(0.05,), n_episodes=100)
+    >>> bool(cmp.mean["recovery"][0] > cmp.mean["clone"][0])
+    True
+    """
+    eps = np.array([check_epsilon(e) for e in np.atleast_1d(epsilons)])
+    n_episodes = check_horizon(n_episodes, "n_episodes")
+    policies = {"clone": world.w_clone, "recovery": world.w_recovery, "expert": "expert"}
+    mean = {k: np.empty(eps.size) for k in policies}
+    sem = {k: np.empty(eps.size) for k in policies}
+    left = {k: np.empty(eps.size) for k in policies}
+    for i, e in enumerate(eps):
+        kicks = kick_schedule(e, horizon, n_episodes, rng=np.random.default_rng(seed))
+        for name, pol in policies.items():
+            y, _ = rollout_offsets(pol, kicks)
+            counts = steps_in_band(y, world.band)
+            mean[name][i] = counts.mean()
+            sem[name][i] = counts.std(ddof=1) / np.sqrt(n_episodes) if n_episodes > 1 else 0.0
+            left[name][i] = np.mean(counts < horizon)
+    return RecoveryComparison(eps, horizon, n_episodes, mean, sem, left)
