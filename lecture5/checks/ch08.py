@@ -14,8 +14,8 @@ import numpy as np
 
 from ..cliff import expected_cliff_cost
 from ..cliff_sims import cliff_cost_std
-from . import CheckFailed, answer_hash, as_number, call_student, check_choice, fail, passed, require
-from ..grading.hidden import library_calls
+from . import (CheckFailed, answer_hash, as_number, call_student, check_choice, check_number, fail, passed,
+               require)
 
 __all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "reveal_model_ratio", "check_question", "Z_TOL"]
 
@@ -93,41 +93,34 @@ def _diagnose_sem(sem, n_episodes, std):
     return None
 
 
+def _run(label, mc_cliff_cost, epsilon, horizon, n, seed, **spy):
+    """``(mean, sem, what)`` of one call ``mc_cliff_cost(epsilon, horizon, n, rng)``."""
+    what = f"mc_cliff_cost({epsilon}, {horizon}, {n}, rng)"
+    out = call_student(label, mc_cliff_cost, epsilon, horizon, n, np.random.default_rng(seed), what=what, **spy)
+    return (*_pair(label, out, what), what)
+
+
 def check_mc_cliff_cost(mc_cliff_cost) -> None:
     """Check ``mc_cliff_cost(epsilon, horizon, n_episodes, rng) -> (mean, sem)`` against the closed form."""
     label = "Exercise 8.1"
     require(mc_cliff_cost, label)
-    what = "mc_cliff_cost(0.05, 20, 200, rng)"
-    _, calls = library_calls(call_student, label, mc_cliff_cost, 0.05, 20, 200, np.random.default_rng(5),
-                             what=what)
-    if calls:
-        fail(label, f"your function calls lecture5's own code ({', '.join(calls)}). Simulate the episodes "
-                    "yourself: the graded tests give no points to a function that calls the library.")
-    small = (0.1, 5, 2000)
-    what = "mc_cliff_cost(0.1, 5, 2000, rng)"
-    runs = [_pair(label, call_student(label, mc_cliff_cost, *small, np.random.default_rng(seed), what=what), what)
-            for seed in (7, 7, 8)]
+    _run(label, mc_cliff_cost, 0.05, 20, 200, 5, modules=("lecture5",),
+         advice="Simulate the episodes yourself.")
+    runs = [_run(label, mc_cliff_cost, 0.1, 5, 2000, seed) for seed in (7, 7, 8)]
     if runs[0] != runs[1]:
-        fail(label, f"{what} gave different results for the same seed: draw every random number from "
+        fail(label, f"{runs[0][2]} gave different results for the same seed: draw every random number from "
                     "the `rng` argument (rng.random(...)), not from np.random.* or a new generator.")
     if runs[0] == runs[2]:
         fail(label, "two different seeds gave the very same result: use the `rng` you are given, do not make "
                     "your own generator inside the function.")
     for epsilon, horizon, n, seed in _CASES:
-        what = f"mc_cliff_cost({epsilon}, {horizon}, {n}, rng)"
-        mean, sem = _pair(label, call_student(label, mc_cliff_cost, epsilon, horizon, n,
-                                       np.random.default_rng(seed), what=what), what)
+        mean, sem, what = _run(label, mc_cliff_cost, epsilon, horizon, n, seed)
         std = cliff_cost_std(epsilon, horizon)
-        hint = _diagnose_mean(mean, epsilon, horizon, std / math.sqrt(n))
-        if hint:
-            fail(label, f"on {what}: {hint}")
-        hint = _diagnose_sem(sem, n, std)
+        hint = _diagnose_mean(mean, epsilon, horizon, std / math.sqrt(n)) or _diagnose_sem(sem, n, std)
         if hint:
             fail(label, f"on {what}: {hint}")
     for epsilon, horizon, want in ((0.0, 10, 0.0), (1.0, 7, 7.0)):
-        what = f"mc_cliff_cost({epsilon}, {horizon}, 50, rng)"
-        mean, sem = _pair(label, call_student(label, mc_cliff_cost, epsilon, horizon, 50, np.random.default_rng(3),
-                                       what=what), what)
+        mean, sem, what = _run(label, mc_cliff_cost, epsilon, horizon, 50, 3)
         if abs(mean - want) > 1e-9 or abs(sem) > 1e-9:
             kind = "never slips, so every episode" if epsilon == 0 else "slips at the first step, so every episode"
             fail(label, f"{what}: with ε = {epsilon} the policy {kind} costs the same; check your mean and "
@@ -158,10 +151,8 @@ def check_lab(horizons, means, sems, epsilon, n_episodes) -> None:
         fail(label, "your means are the naive ε·H, a prediction, not a measurement: run your mc_cliff_cost.")
     for h, mean, sem in zip(horizons, m.tolist(), s.tolist()):
         std = cliff_cost_std(epsilon, int(h))
-        hint = _diagnose_mean(mean, epsilon, int(h), std / math.sqrt(n_episodes))
-        if hint:
-            fail(label, f"at H = {h}: {hint}")
-        hint = _diagnose_sem(sem, n_episodes, std)
+        hint = _diagnose_mean(mean, epsilon, int(h), std / math.sqrt(n_episodes)) or \
+            _diagnose_sem(sem, n_episodes, std)
         if hint:
             fail(label, f"at H = {h}: {hint}")
     if all(abs(mean - expected_cliff_cost(epsilon, int(h))) < 1e-9 for h, mean in zip(horizons, m.tolist())):
@@ -184,17 +175,11 @@ _RATIO_HINTS = {
 
 def check_ratio(ratio) -> None:
     """Check the measured growth of the cost from H = 50 to H = 200 at ε = 0.02 (1 decimal)."""
-    label = "Exercise 8.3"
-    require(ratio, label)
-    x = as_number(label, ratio)
-    h = answer_hash(x, 1)
-    if h in _RATIO_OK:
-        passed(label, "More than the naive 4×, clearly less than the bound's 16×: at H = 200, εH = 4, and a "
-                      "clone that is already lost cannot lose more than one step per step.")
-        return
-    fail(label, _RATIO_HINTS.get(h, "Compute the model's expected cost at H = 200 and at H = 50 (closed form, or "
-                                    "your Monte Carlo with at least 100 000 episodes), divide, and round to "
-                                    "1 decimal."))
+    check_number(ratio, label="Exercise 8.3", answer=_RATIO_OK, decimals=1, hints=_RATIO_HINTS,
+                 otherwise="Compute the model's expected cost at H = 200 and at H = 50 (closed form, or your "
+                           "Monte Carlo with at least 100 000 episodes), divide, and round to 1 decimal.",
+                 explanation="More than the naive 4×, clearly less than the bound's 16×: at H = 200, εH = 4, and "
+                             "a clone that is already lost cannot lose more than one step per step.")
 
 
 def reveal_model_ratio(ratio) -> None:
