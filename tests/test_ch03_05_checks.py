@@ -338,7 +338,7 @@ def test_policy_evaluation_check_names_the_mistake_and_hides_the_values(words):
 
 
 def test_the_practice_mdp_needs_terminal_values_held_at_zero():
-    mdp = ch05.practice_mdp()
+    mdp = l5.mdp.practice_mdp()
     policy = np.array([[0.3, 0.7], [0.6, 0.4], [0.5, 0.5], [1.0, 0.0]])
     V = np.array([1.0, -2.0, 0.5, 1.5])
     held = l5.bellman_backup(mdp, policy, V, 0.7)

@@ -24,7 +24,7 @@ def good_fit(states, actions):
 
 @pytest.fixture(scope="module")
 def demos():
-    return ch06.demo_data()
+    return l5.lane.demo_data()
 
 
 @pytest.fixture(scope="module")

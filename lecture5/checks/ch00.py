@@ -5,7 +5,7 @@ Every hint names a likely mistake; none contains the expected value.
 
 from __future__ import annotations
 
-from .. import trips
+from ..returns import go_return, trip_rewards
 from . import Case, Mistake, answer_hash, as_number, check_choice, check_function, check_number
 
 __all__ = ["check_trip_score", "check_break_even", "check_quiz"]
@@ -18,34 +18,34 @@ def _score(rewards, gamma):
 
 
 def _rewards(start):
-    return list(trips.trip_rewards(start))
+    return list(trip_rewards(start))
 
 
 #: What the plausible wrong trip scores give, each with its hint.
 _MISTAKES = [
     Mistake("every value is off by a factor of γ: did your exponent start at 1? The first reward is "
             "collected now, with weight γ⁰ = 1.",
-            lambda gamma, start=0: gamma * trips.go_return(gamma, start)),
+            lambda gamma, start=0: gamma * go_return(gamma, start)),
     Mistake("your score does not change with γ: each reward r_t must be weighted by γ^t.",
             lambda gamma, start=0: sum(_rewards(start))),
     Mistake("your score is the same from every start tile: the trip from tile `start` has fewer moves "
-            "than the trip from tile 0.", lambda gamma, start=0: trips.go_return(gamma, 0)),
+            "than the trip from tile 0.", lambda gamma, start=0: go_return(gamma, 0)),
     Mistake("the move that arrives at the dock pays +1.0 and costs nothing extra: do not charge −0.1 for "
             "it as well.",
-            lambda gamma, start=0: trips.go_return(gamma, start) - 0.1 * gamma ** (len(_rewards(start)) - 1)),
+            lambda gamma, start=0: go_return(gamma, start) - 0.1 * gamma ** (len(_rewards(start)) - 1)),
     Mistake("one costly move too many: from tile s the robot needs (dock − s) moves, and the last of them "
             "is the one that pays.", lambda gamma, start=0: _score([-0.1] + _rewards(start), gamma)),
     Mistake("one costly move too few: from tile s the robot needs (dock − s) moves, all but the last one "
             "cost −0.1.", lambda gamma, start=0: _score(_rewards(start)[1:] or _rewards(start), gamma)),
     Mistake("the sign is flipped: step costs are negative rewards, the dock's reward is positive.",
-            lambda gamma, start=0: -trips.go_return(gamma, start)),
+            lambda gamma, start=0: -go_return(gamma, start)),
 ]
 
 
 def check_trip_score(trip_score) -> None:
     """Check ``trip_score(gamma, start=0)`` against the hallway trip on several γ and start tiles."""
     check_function(
-        "Exercise 0.1 (trip_score)", trip_score, name="trip_score", reference=trips.go_return,
+        "Exercise 0.1 (trip_score)", trip_score, name="trip_score", reference=go_return,
         cases=[Case(f"trip_score({g}, start={s})" if s else f"trip_score({g})", (g, s) if s else (g,))
                for g, s in _CASES],
         mistakes=_MISTAKES, convert=as_number,
@@ -65,7 +65,7 @@ _COARSE = {answer_hash(x) for x in (0.7, 0.71, 0.72, 0.75, 0.8)}
 
 def _break_even_hint(x) -> str:
     where = ("at your γ the trip still scores below staying put, so the break-even lies higher"
-             if trips.go_return(x, 0) < 0 else
+             if go_return(x, 0) < 0 else
              "at your γ the trip already scores above staying put, so the break-even lies lower")
     if answer_hash(x) in _COARSE:
         return f"your search looks too coarse for 3 decimals ({where}). Refine the grid or keep bisecting."

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mdp import LEFT, RIGHT, STAY, hallway, stay_put, toward_dock
-from ..trajectories import reach_probability, right_left_policy
+from ..mdp import LEFT, RIGHT, STAY, hallway, lean_toward_dock, stay_put, toward_dock
+from ..returns import reach_probability
 from . import (Case, Mistake, as_array, as_number, call_student, check_choice, check_function, check_value,
                fail, first_hint, passed)
 
@@ -19,7 +19,7 @@ _SWAPPED = "left and right are swapped: the action order is 0 = left, 1 = stay, 
 
 def check_policy_08(policy) -> None:
     """Check the 0.8-right / 0.2-left policy of the 6-tile hallway (stay on the dock)."""
-    ref = right_left_policy(hallway())
+    ref = lean_toward_dock(hallway())
     check_value(
         "Exercise 2.1 (policy_08)", policy, convert=as_array, answers=[(lambda: ref, "")],
         compare=lambda pi, want: pi.shape == want.shape and np.allclose(pi, want),
@@ -83,7 +83,7 @@ def _walks(mdp):
 
 def _check_sampling(label, sample_trajectory, mdp) -> None:
     """Reproducible from the rng, random across seeds, and 0.8/0.2 in its first steps."""
-    p08 = right_left_policy(mdp)
+    p08 = lean_toward_dock(mdp)
 
     def run(start, horizon, rng):
         return _states(label, call_student(label, sample_trajectory, mdp, p08, start, horizon, rng,
@@ -120,7 +120,7 @@ def check_reach_estimate(p_hat, n_robots: int = 2000, horizon: int = 4, start: i
     mdp = hallway()
 
     def reach(p_right=0.8, steps=horizon):
-        return reach_probability(mdp, right_left_policy(mdp, p_right), start, steps)
+        return reach_probability(mdp, lean_toward_dock(mdp, p_right), start, steps)
 
     def detail(x, exact):
         std_err = (exact * (1 - exact) / n_robots) ** 0.5

@@ -9,9 +9,8 @@ import math
 
 import numpy as np
 
-from ..evaluation import evaluate_exact, policy_reward
-from ..mdp import hallway, toward_dock
-from ..value_sims import lean_toward_dock, return_variance
+from ..evaluation import evaluate_exact, policy_reward, return_variance
+from ..mdp import hallway, lean_toward_dock, toward_dock
 from . import Mistake, as_number, call_student, check_choice, fail, passed, require
 
 __all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES"]

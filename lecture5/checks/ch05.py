@@ -14,12 +14,11 @@ import numpy as np
 
 from ..evaluation import bellman_backup as _lib_backup
 from ..evaluation import evaluate_exact, evaluation_sweeps
-from ..mdp import TabularMDP, hallway, toward_dock
-from ..value_sims import lean_toward_dock
+from ..mdp import hallway, lean_toward_dock, practice_mdp, toward_dock
 from . import Case, Library, Mistake, as_vector, check_choice, check_function, check_number, close
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
-           "FORBIDDEN_MODULES", "practice_mdp", "reference_backup_for"]
+           "FORBIDDEN_MODULES", "reference_backup_for"]
 
 #: Library modules the code lab must not call.
 FORBIDDEN_MODULES = ("lecture5.evaluation", "lecture5.value_sims")
@@ -72,20 +71,6 @@ def check_quiz(answer) -> None:
     """Chapter 5 question: V(A) with a step cost of −0.2."""
     check_choice(answer, label="Chapter 5 question", answer=_QUIZ, hints=_QUIZ_HINTS,
                  explanation=_QUIZ_EXPLANATION)
-
-
-def practice_mdp() -> TabularMDP:
-    """A small random-looking MDP with 2 actions, stochastic moves and a terminal state with a reward
-    row of its own (so that holding terminal values at 0 matters)."""
-    P = np.array([
-        [[0.7, 0.3, 0.0, 0.0], [0.1, 0.0, 0.5, 0.4]],
-        [[0.0, 0.2, 0.8, 0.0], [0.5, 0.0, 0.0, 0.5]],
-        [[0.3, 0.0, 0.3, 0.4], [0.0, 0.6, 0.2, 0.2]],
-        [[0.0, 0.0, 0.0, 1.0], [0.5, 0.0, 0.0, 0.5]],
-    ])
-    R = np.array([[0.5, -1.0], [2.0, 0.0], [-0.5, 1.5], [3.0, 3.0]])
-    return TabularMDP(P, R, terminal=[False, False, False, True],
-                      state_names=("s0", "s1", "s2", "end"), action_names=("a0", "a1"))
 
 
 # ---------------------------------------------------------------------------

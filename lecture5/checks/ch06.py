@@ -11,21 +11,12 @@ from functools import partial
 
 import numpy as np
 
+from ..cloning import fit_bc, lane_features
+from ..lane import EXPERT_GAINS, demo_data, expert_action, off_lane_states
 from . import Case, Library, Mistake, as_array, as_number, check_choice, check_function, check_value, close, fail
 from . import require
 
-__all__ = ["check_fit_clone", "check_clone_actions", "check_rmse_off_band", "check_quiz", "demo_data", "DEMO_SEED"]
-
-#: Seed of the demonstrations used in the chapter (and by the cliff walk of chapter 7).
-DEMO_SEED = 0
-
-
-def demo_data():
-    """The chapter's demonstrations: ``lecture5.expert_demos(rng=default_rng(DEMO_SEED))``."""
-    from ..bc import expert_demos
-
-    return expert_demos(rng=np.random.default_rng(DEMO_SEED))
-
+__all__ = ["check_fit_clone", "check_clone_actions", "check_rmse_off_band", "check_quiz"]
 
 _close = partial(close, tol=1e-6)
 #: Exercise 6.1 is about numpy: any call into lecture5 fails it.
@@ -40,8 +31,6 @@ def _phi(states):
 # Exercise 6.1: fit_clone(states, actions) -> w of shape (3,).
 
 def _reference_fit(states, actions):
-    from ..bc import fit_bc, lane_features
-
     return fit_bc(lane_features(states), actions)
 
 
@@ -142,8 +131,6 @@ def check_clone_actions(clone_actions, fit_clone=None) -> None:
     """Exercise 6.2: ``clone_actions`` is φ(s_i) · w for every demonstrated state, with the fitted w.
 
     Given the student's ``fit_clone``, a result that is right for *its* weights passes too."""
-    from ..bc import EXPERT_GAINS
-
     label = "Exercise 6.2"
     _require_or_explain(clone_actions, label, fit_clone)
     demos = demo_data()
@@ -175,15 +162,11 @@ def _rms(x):
 
 
 def _errors(states, w):
-    from ..bc import expert_action, lane_features
-
     return lane_features(states) @ w - expert_action(states)
 
 
 def _rmse_mistakes(weights):
     """The usual slips of Exercise 6.3, for each of the weights the answer may be based on."""
-    from ..bc import off_lane_states
-
     demos = demo_data()
     out = []
     for w in weights:
@@ -208,11 +191,9 @@ def _near(x, y):
 
 
 def check_rmse_off_band(value, fit_clone=None) -> None:
-    """Exercise 6.3: the RMS steering error of the clone on ``lecture5.bc.off_lane_states()``.
+    """Exercise 6.3: the RMS steering error of the clone on ``lecture5.lane.off_lane_states()``.
 
     Given the student's ``fit_clone``, the error of the clone with *its* weights passes too."""
-    from ..bc import off_lane_states
-
     label = "Exercise 6.3"
     _require_or_explain(value, label, fit_clone)
     w_ref, w_own = _weights_to_judge(fit_clone)

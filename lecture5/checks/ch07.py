@@ -11,6 +11,7 @@ from functools import partial
 
 import numpy as np
 
+from ..lane import fraction_outside, make_world, run_episode
 from . import Case, Library, Mistake, as_number, check_choice, check_function, check_value
 
 __all__ = ["check_fraction_outside", "check_mean_fraction", "check_quiz",
@@ -65,8 +66,6 @@ def check_fraction_outside(fraction_outside_band) -> None:
 # Exercise 7.2: mean_fraction_outside, a number.
 
 def _fractions(policy, start=1):
-    from ..cliffwalk import fraction_outside, make_world, run_episode
-
     world = make_world(0)
     out = []
     for seed in range(MEAN_FRACTION_SEEDS):

@@ -12,8 +12,7 @@ import math
 
 import numpy as np
 
-from ..cliff import expected_cliff_cost
-from ..cliff_sims import cliff_cost_std
+from ..compounding import cliff_cost_std, expected_cliff_cost
 from . import (CheckFailed, answer_hash, as_number, call_student, check_choice, check_number, fail, passed,
                require)
 
