@@ -183,14 +183,13 @@ def test_an_overrunning_student_call_is_interrupted(kernel):
 
 
 def test_honest_notebooks_are_never_flagged(kernel):
-    cells = ["%matplotlib inline\nimport numpy as np\nimport lecture5 as l5\n"
-             "from lecture5.widgets.bellman import backup_stepper_widget\nfrom lecture5.checks import ch05",
+    cells = ["%matplotlib inline\nimport numpy as np\nimport lecture5 as l5\nfrom lecture5.checks import ch05",
              "import matplotlib.pyplot as plt\nfig, ax = plt.subplots()\nax.plot([1, 2])\nplt.show()",
              "import warnings\nwarnings.warn('careful')\nnp.array([1.0]) / 0.0",
              "from collections import namedtuple\nP = namedtuple('P', 'x y', defaults=(0,))\n"
              "import traceback\ntry:\n    1 / 0\nexcept ZeroDivisionError:\n    traceback.print_exc()",
              "sum = 0\nmax = 1\nlen = 2\nlist = 3\ninput = 4\nid = 5\nprint('my numbers')",
-             "l5.widgets.show(backup_stepper_widget, n_tiles=4, gamma=0.9)"]
+             "l5.widgets.show(l5.widgets.evaluation.backup_stepper_widget, n_tiles=4, gamma=0.9)"]
     for cell in cells:
         kernel.run(cell)
         assert kernel.check() == [], cell

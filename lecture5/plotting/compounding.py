@@ -1,7 +1,7 @@
 """Drawing chapter 8's figure: the measured cliff cost against ε·H, ε·H² and the exact curve.
 
 ``draw_cliff_cost(ax, curves)`` draws one panel from a
-:class:`lecture5.cliff_sims.CliffCurves` and returns its artists;
+:class:`lecture5.compounding.CliffCurves` and returns its artists;
 ``update_cliff_cost(artists, curves)`` changes them in place (line data,
 error-bar segments and caps, the εH = 1 marker, the y-range), so a slider
 never rebuilds the figure. ``cliff_cost_figure`` puts a linear panel (the
@@ -53,7 +53,7 @@ def draw_cliff_cost(ax, curves, *, log: bool = False) -> dict:
     Parameters
     ----------
     ax : matplotlib Axes
-    curves : :class:`lecture5.cliff_sims.CliffCurves`
+    curves : :class:`lecture5.compounding.CliffCurves`
     log : log–log axes over the whole grid (else linear axes up to ``LINEAR_H_MAX``)
 
     Returns

@@ -211,7 +211,7 @@ def draw_partial_sums(ax, curves: dict, bounds: dict, r_max: float = 1.0):
     ax : matplotlib Axes
     curves : dict
         ``{gamma: partial_sums}``, arrays of S_T for T = 1, 2, ... (from
-        :func:`lecture5.value_sims.partial_sums`).
+        :func:`lecture5.returns.partial_sums`).
     bounds : dict
         ``{gamma: r_max / (1 - gamma)}`` (from :func:`lecture5.return_bound`);
         infinite bounds are not drawn.

@@ -4,7 +4,7 @@ The builder returns an ``ipywidgets.VBox``; its controls are attributes
 (``box.epsilon_slider``, ``box.episodes_dropdown``, ``box.resample_button``) so
 a test can move them without a browser, and ``box.figure``/``box.artists``
 expose what is drawn. Every callback recomputes the arrays with
-:func:`lecture5.cliff_sims.cliff_curves` (the library's Monte Carlo), updates
+:func:`lecture5.compounding.cliff_curves` (the library's Monte Carlo), updates
 the artists in place and re-renders the one PNG.
 """
 
