@@ -141,3 +141,17 @@ def as_float_array(value, name: str, expected: str) -> np.ndarray:
         raise ValueError(
             f"{name} must be an array of numbers with {expected}; got a {type(value).__name__} "
             f"that NumPy cannot turn into one ({err})") from None
+
+
+def lane_states(states) -> np.ndarray:
+    """``states`` as a float array of shape (N, 2), columns (offset, heading), or ``ValueError``.
+
+    Examples
+    --------
+    >>> lane_states([0.1, 0.0])
+    array([[0.1, 0. ]])
+    """
+    S = np.atleast_2d(np.asarray(states, dtype=float))
+    if S.ndim != 2 or S.shape[-1] != 2:
+        raise ValueError(f"lane states must have shape (N, 2) with columns (offset, heading); got shape {S.shape}")
+    return S

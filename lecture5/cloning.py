@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import lane
+from ._validate import lane_states
 
 __all__ = ["fit_bc", "predict", "lane_features", "LANE_FEATURES"]
 
@@ -99,5 +99,5 @@ def lane_features(states) -> np.ndarray:
     >>> lane_features([[0.1, -0.2]])
     array([[ 0.1, -0.2,  1. ]])
     """
-    S = lane.lane_states(states)
+    S = lane_states(states)
     return np.column_stack([S, np.ones(S.shape[0])])

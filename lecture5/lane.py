@@ -64,7 +64,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import cloning
-from ._validate import check_epsilon, check_horizon, check_probability
+from ._validate import check_epsilon, check_horizon, check_probability, lane_states
 
 __all__ = ["EXPERT_GAINS", "expert_action", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
            "off_lane_states", "DEMO_SEED", "demo_data",
@@ -98,20 +98,6 @@ KICK_SIZE = 1.5
 CLIFF_OFFSET = 2.0
 #: Steps in one episode of the cliff walk (one step is 1 m of road).
 HORIZON = 200
-
-
-def lane_states(states) -> np.ndarray:
-    """``states`` as a float array of shape (N, 2), columns (offset, heading), or ``ValueError``.
-
-    Examples
-    --------
-    >>> lane_states([0.1, 0.0])
-    array([[0.1, 0. ]])
-    """
-    S = np.atleast_2d(np.asarray(states, dtype=float))
-    if S.ndim != 2 or S.shape[-1] != 2:
-        raise ValueError(f"lane states must have shape (N, 2) with columns (offset, heading); got shape {S.shape}")
-    return S
 
 
 def road_yaw(offsets) -> np.ndarray:
