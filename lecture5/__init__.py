@@ -17,8 +17,7 @@ Drawing lives in :mod:`lecture5.plotting` and widget wiring in :mod:`lecture5.wi
 one module per idea with the same names; self-check feedback in :mod:`lecture5.checks`
 and TA grading in :mod:`lecture5.grading`. ``import lecture5 as l5`` is all a notebook
 needs: every submodule is imported on first use (``l5.widgets.evaluation``, ``l5.lane``).
-The old modules ``value_sims``, ``trips``, ``trajectories``, ``bc``, ``cliff``,
-``cliff_sims`` and ``cliffwalk`` only re-export from the new ones while the checks move.
+See docs/architecture.md for the layers and what may import what.
 """
 
 import importlib
@@ -48,7 +47,6 @@ __all__ = [
 _SUBMODULES = frozenset({
     "mdp", "returns", "evaluation", "lane", "cloning", "compounding", "text",
     "plotting", "widgets", "checks", "grading", "course", "notebook",
-    "value_sims", "trips", "trajectories", "bc", "cliff", "cliff_sims", "cliffwalk",
 })
 
 

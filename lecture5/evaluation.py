@@ -19,12 +19,12 @@ import numbers
 import numpy as np
 
 from ._validate import check_count, check_gamma, check_horizon
-from .mdp import TabularMDP, check_policy
+from .mdp import TabularMDP, check_policy, check_state
 from .returns import discount_weights, rollout
 
 __all__ = [
     "policy_reward", "policy_transition", "bellman_backup", "policy_evaluation",
-    "evaluation_sweeps", "evaluate_exact", "q_values",
+    "evaluation_sweeps", "evaluate_exact", "q_values", "reach_probability",
     "BackupStepper", "mc_returns", "running_estimate", "return_variance",
 ]
 
@@ -399,3 +399,23 @@ def return_variance(mdp: TabularMDP, policy, gamma) -> np.ndarray:
     A = np.eye(int(live.sum())) - gamma ** 2 * P_pi[np.ix_(live, live)]
     M[live] = np.linalg.solve(A, b[live])
     return np.maximum(M - V ** 2, 0.0)
+
+
+def reach_probability(mdp: TabularMDP, policy, start: int, horizon: int) -> float:
+    """Exact probability that the robot is on a terminal state after ``horizon`` steps.
+
+    Terminal states are absorbing, so this is also the chance of reaching one
+    *within* ``horizon`` steps: Σ over terminal s' of (P_π^H)[start, s'].
+
+    Examples
+    --------
+    >>> from lecture5.mdp import hallway, lean_toward_dock
+    >>> mdp = hallway()
+    >>> round(reach_probability(mdp, lean_toward_dock(mdp), start=3, horizon=2), 4)
+    0.64
+    """
+    policy = check_policy(mdp, policy)
+    horizon = check_horizon(horizon)
+    start = check_state(start, mdp.n_states, "start")
+    reach = np.linalg.matrix_power(policy_transition(mdp, policy), horizon)[start]
+    return float(reach[mdp.terminal].sum())

@@ -22,7 +22,7 @@ from .mdp import RIGHT, TabularMDP, check_policy, check_state, hallway
 from .text import signed
 
 __all__ = ["discounted_return", "discount_weights", "Trajectory", "rollout", "return_bound",
-           "partial_sums", "sample_rollouts", "reach_probability",
+           "partial_sums", "sample_rollouts",
            "trip_rewards", "discounted_rewards", "go_return", "stay_return", "go_return_curve",
            "TripComparison", "compare_trip"]
 
@@ -208,27 +208,6 @@ def sample_rollouts(mdp: TabularMDP, policy, start: int, horizon: int, seeds) ->
     [[0, 1, 2], [0, 1, 2]]
     """
     return [rollout(mdp, policy, start, horizon, np.random.default_rng(seed)) for seed in seeds]
-
-
-def reach_probability(mdp: TabularMDP, policy, start: int, horizon: int) -> float:
-    """Exact probability that the robot is on a terminal state after ``horizon`` steps.
-
-    Terminal states are absorbing, so this is also the chance of reaching one
-    *within* ``horizon`` steps: Σ over terminal s' of (P_π^H)[start, s'].
-
-    Examples
-    --------
-    >>> from lecture5.mdp import hallway, lean_toward_dock
-    >>> mdp = hallway()
-    >>> round(reach_probability(mdp, lean_toward_dock(mdp), start=3, horizon=2), 4)
-    0.64
-    """
-    policy = check_policy(mdp, policy)
-    horizon = check_horizon(horizon)
-    start = check_state(start, mdp.n_states, "start")
-    from .evaluation import policy_transition  # evaluation builds on this module: import at call time
-    reach = np.linalg.matrix_power(policy_transition(mdp, policy), horizon)[start]
-    return float(reach[mdp.terminal].sum())
 
 
 # -- chapter 0: the hallway trip --------------------------------------------------------

@@ -203,7 +203,7 @@ def test_sample_trajectory_names_the_mistake(wrong, hint):
 
 def test_reach_estimate_tolerance_and_hints(capsys):
     mdp = l5.hallway()
-    exact = l5.returns.reach_probability(mdp, l5.mdp.lean_toward_dock(mdp), 3, 4)
+    exact = l5.evaluation.reach_probability(mdp, l5.mdp.lean_toward_dock(mdp), 3, 4)
     ch02.check_reach_estimate(round(exact * 2000) / 2000 + 0.01)
     assert "passed" in capsys.readouterr().out
     for value, hint in [(0.64, "one step fewer"), (0.05, "swapped"), (exact, "fraction of your 2000"),
@@ -217,7 +217,7 @@ def test_exact_reach_probability_matches_the_hand_count():
     """From tile 3, within 4 steps: RR, or RLRR / LRRR — 0.8² + 2 · 0.2 · 0.8³."""
     mdp = l5.hallway()
     pi = l5.mdp.lean_toward_dock(mdp)
-    assert l5.returns.reach_probability(mdp, pi, 3, 4) == pytest.approx(0.8 ** 2 + 2 * 0.2 * 0.8 ** 3)
+    assert l5.evaluation.reach_probability(mdp, pi, 3, 4) == pytest.approx(0.8 ** 2 + 2 * 0.2 * 0.8 ** 3)
     runs = [l5.rollout(mdp, pi, 3, 4, np.random.default_rng(k)) for k in range(4000)]
     share = np.mean([r.states[-1] == 5 for r in runs])
     assert share == pytest.approx(0.8 ** 2 + 2 * 0.2 * 0.8 ** 3, abs=0.025)

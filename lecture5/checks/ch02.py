@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..mdp import LEFT, RIGHT, STAY, hallway, lean_toward_dock, stay_put, toward_dock
-from ..returns import reach_probability
+from ..evaluation import reach_probability
 from . import (Case, Mistake, as_array, as_number, call_student, check_choice, check_function, check_value,
                fail, first_hint, passed)
 

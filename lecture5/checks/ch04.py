@@ -16,7 +16,7 @@ from . import Mistake, as_number, call_student, check_choice, fail, passed, requ
 __all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES"]
 
 #: Library modules a Monte Carlo answer must not call (rollout and discounted_return are allowed).
-FORBIDDEN_MODULES = ("lecture5.evaluation", "lecture5.value_sims")
+FORBIDDEN_MODULES = ("lecture5.evaluation",)
 
 _N_EPISODES = 1000
 _N_SE = 5.0  # a correct estimate lands within 5 standard errors except with probability < 1e-6

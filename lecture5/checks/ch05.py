@@ -21,7 +21,7 @@ __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evalu
            "FORBIDDEN_MODULES", "reference_backup_for"]
 
 #: Library modules the code lab must not call.
-FORBIDDEN_MODULES = ("lecture5.evaluation", "lecture5.value_sims")
+FORBIDDEN_MODULES = ("lecture5.evaluation",)
 
 _VB = "fbb21f93cfa13c3f"
 _VB_HINTS = {

@@ -100,7 +100,7 @@ def check_mean_fraction(value) -> None:
             Mistake("That is the fraction inside the band.", lambda: 1.0 - mean),
         ],
         otherwise=f"Loop over seed = 0..{MEAN_FRACTION_SEEDS - 1}, run the clone at ε = {MEAN_FRACTION_EPSILON} "
-                  "with l5.cliffwalk.run_episode, apply your function to offsets[1:], and average.")
+                  "with l5.lane.run_episode, apply your function to offsets[1:], and average.")
 
 
 # ---------------------------------------------------------------------------
