@@ -104,6 +104,24 @@ def bench_evaluation():
           f"{np.max(np.abs(V_iter - V_exact)):.1e}")
 
 
+def bench_gamma_one_refusal():
+    """γ = 1 on a policy that never terminates: refused up front, not after max_sweeps."""
+    mdp = l5.hallway(n_tiles=6)
+    stuck = l5.stay_put(mdp)
+
+    def refuse():
+        try:
+            l5.policy_evaluation(mdp, stuck, 1.0)
+        except ValueError:
+            return
+        raise AssertionError("gamma = 1 with stay_put was not refused")
+
+    t_refuse, _ = median_time(refuse, 51)
+    t_sweeps, _ = median_time(lambda: l5.policy_evaluation(mdp, l5.toward_dock(mdp), 1.0), 51)
+    print(f"gamma = 1, policy that never terminates: refused in {t_refuse * 1e6:8.1f} us "
+          f"(a terminating policy's full evaluation: {t_sweeps * 1e6:8.1f} us)")
+
+
 def bench_widget_calls():
     mdp = l5.hallway()
     policy = l5.toward_dock(mdp)
@@ -127,6 +145,7 @@ def main():
           f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")
     bench_cliff()
     bench_evaluation()
+    bench_gamma_one_refusal()
     bench_widget_calls()
 
 

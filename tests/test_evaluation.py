@@ -1,7 +1,6 @@
 """Policy evaluation: the lecture's numbers, Sutton & Barto Example 4.1, sweeps vs. the
 exact solve, Q from V, the sweep history, and the γ = 1 termination check."""
 
-import time
 
 import numpy as np
 import pytest
@@ -283,12 +282,16 @@ def test_policy_not_a_distribution(evaluate):
 # --------------------------------------------------------------------------- γ = 1 must terminate
 
 @pytest.mark.parametrize("evaluate", [policy_evaluation, evaluate_exact])
-def test_gamma_one_with_stay_put_raises_fast(evaluate):
+def test_gamma_one_with_stay_put_raises_before_any_sweep(evaluate, monkeypatch):
+    import lecture5.evaluation as ev
+
+    sweeps = []
+    real = ev._backup
+    monkeypatch.setattr(ev, "_backup", lambda *a: sweeps.append(1) or real(*a))
     mdp = hallway(n_tiles=6)
-    start = time.perf_counter()
     with pytest.raises(ValueError) as err:
         evaluate(mdp, stay_put(mdp), 1.0)
-    assert time.perf_counter() - start < 5.0  # raised up front, never looped to max_sweeps
+    assert sweeps == []  # refused up front, never looped to max_sweeps (how fast: make bench)
     msg = str(err.value)
     assert "gamma = 1 needs a policy that reaches a terminal state with probability 1" in msg
     assert "[0, 1, 2, 3, 4]" in msg
