@@ -28,25 +28,22 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT))
 BIN = Path(sys.executable).parent
+
+from lecture5 import course as _course_pipeline  # noqa: E402
+from lecture5.notebook import ASSIGNMENT  # noqa: E402
 
 
 def _course(tmp: Path) -> tuple[Path, list[Path], str]:
-    real = sorted((ROOT / "autograder" / "source" / "lecture5").glob("[0-9][0-9]_*.ipynb"))
-    course = tmp / "course"
-    src = course / "source" / "lecture5"
-    src.mkdir(parents=True)
-    shutil.copy(ROOT / "autograder" / "nbgrader_config.py", course / "nbgrader_config.py")
+    real = _course_pipeline.masters()
     if real:
-        for p in real:
-            shutil.copy(p, src / p.name)
-        return course, sorted(src.glob("*.ipynb")), f"{len(real)} real masters"
+        course = _course_pipeline.scratch_course(tmp, real)
+        return course, sorted((course / "source" / ASSIGNMENT).glob("*.ipynb")), f"{len(real)} real masters"
     import grading_fixtures as F
-    import nbformat
 
-    for stem, build in F.MASTERS.items():
-        nbformat.write(build(), src / f"{stem}.ipynb")
-    return course, sorted(src.glob("*.ipynb")), "2 small test masters"
+    course = F.make_course(tmp)
+    return course, sorted((course / "source" / ASSIGNMENT).glob("*.ipynb")), "2 small test masters"
 
 
 def _bare(notebooks: list[Path], n: int) -> float:

@@ -15,8 +15,10 @@ from pathlib import Path
 import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
+from lecture5 import notebook
+from lecture5.notebook import ASSIGNMENT
+
 ROOT = Path(__file__).resolve().parent.parent
-ASSIGNMENT = "lecture5"
 
 
 def _nbg(grade_id, *, solution=False, grade=False, points=0, locked=False):
@@ -127,38 +129,25 @@ def release(course: Path, tmp: Path) -> dict[str, dict]:
 
 def hidden_lines() -> list[str]:
     """Every non-trivial hidden-test line of the test masters."""
-    out = []
-    for test in (RETURN_TEST, BACKUP_TEST, HAND_TEST):
-        inside = False
-        for line in test.splitlines():
-            if "BEGIN HIDDEN" in line:
-                inside = True
-            elif "END HIDDEN" in line:
-                inside = False
-            elif inside and len(line.strip()) >= 6:
-                out.append(line.strip())
-    return out
+    return [line.strip() for test in (RETURN_TEST, BACKUP_TEST, HAND_TEST)
+            for line in notebook.region_lines(test, notebook.HIDDEN) if len(line.strip()) >= 6]
 
 
 # -- building submissions -----------------------------------------------------------
 
 def cell(nb, grade_id):
-    for c in nb["cells"]:
-        if c.get("metadata", {}).get("nbgrader", {}).get("grade_id") == grade_id:
-            return c
-    raise KeyError(grade_id)
+    """The cell (the dict itself, to change) with ``grade_id``."""
+    return notebook.find(nb, grade_id).raw
 
 
 def answered(released: dict, stem: str, answers: dict | None = None) -> dict:
     """The released notebook with the master's answers (or ``answers``: grade_id → source)."""
     nb = copy.deepcopy(released[stem])
     solutions = {"ex-return": RETURN_SOLUTION, "q-short": HAND_ANSWER, "ex-backup": BACKUP_SOLUTION}
-    for c in nb["cells"]:
-        gid = c.get("metadata", {}).get("nbgrader", {}).get("grade_id")
-        if gid in solutions and c["metadata"]["nbgrader"].get("solution"):
-            src = solutions[gid]
-            src = "\n".join(ln for ln in src.splitlines() if "### " not in ln)
-            c["source"] = src
+    for c in notebook.cells(nb):
+        if c.grade_id in solutions and c.is_solution:
+            src = solutions[c.grade_id]
+            c.raw["source"] = "\n".join(ln for ln in src.splitlines() if "### " not in ln)
     for gid, src in (answers or {}).items():
         cell(nb, gid)["source"] = src
     return nb

@@ -10,44 +10,38 @@ master's answers (all must pass) and against every wrong answer in
 
 from __future__ import annotations
 
-import json
-import re
+import sys
+from pathlib import Path
 
 import pytest
 
-from lecture5 import course
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import course_grading as CG  # noqa: E402
+from lecture5 import course, notebook  # noqa: E402
 
 CHAPTERS = ["03_return", "04_values", "05_bellman"]
-_HIDDEN = re.compile(r"### BEGIN HIDDEN TESTS\n(.*?)### END HIDDEN TESTS", re.S)
 
 
 def _cells(stem):
-    nb = json.loads((course.SOURCE / f"{stem}.ipynb").read_text(encoding="utf-8"))
-    return nb["cells"]
-
-
-def _meta(cell):
-    return cell.get("metadata", {}).get("nbgrader", {})
-
+    return notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
 
 
 def _setup_namespace(cells):
     ns = {"__name__": "__main__"}
-    setup = next(c for c in cells if c["cell_type"] == "code")
-    src = "".join(setup["source"])
+    src = next(c for c in cells if c.cell_type == "code").source
     exec("\n".join(line for line in src.splitlines() if not line.startswith("%")), ns)
     return ns
 
 
 def _pairs(cells):
-    """(answer cell, its grade cell) in notebook order: each grade cell follows its answer."""
+    """(answer id, answer source, the hidden tests of its grade cell) in notebook order:
+    each grade cell follows its answer."""
     out, answer = [], None
     for cell in cells:
-        meta = _meta(cell)
-        if meta.get("solution"):
+        if cell.is_solution:
             answer = cell
-        elif meta.get("grade") and answer is not None:
-            out.append((_meta(answer)["grade_id"], "".join(answer["source"]), "".join(cell["source"])))
+        elif cell.is_grade and answer is not None:
+            out.append((answer.grade_id, answer.source, "\n".join(cell.lines(notebook.HIDDEN))))
             answer = None
     return out
 
@@ -57,11 +51,10 @@ def _run_hidden(stem, replacements):
     cells = _cells(stem)
     ns = _setup_namespace(cells)
     failures = {}
-    for answer_id, answer_src, grade_src in _pairs(cells):
+    for answer_id, answer_src, hidden in _pairs(cells):
         src = replacements.get(answer_id, answer_src)
         try:
             exec(src, ns)
-            hidden = _HIDDEN.search(grade_src).group(1)
             exec(hidden, ns)
         except Exception as exc:  # noqa: BLE001 - any failure of the hidden tests counts
             failures[answer_id] = f"{type(exc).__name__}: {exc}"
@@ -75,7 +68,7 @@ def test_master_answers_pass_every_hidden_test(stem):
 
 def _wrong_cases():
     for stem in CHAPTERS:
-        for label, replacements in course.wrong_answers(stem).items():
+        for label, replacements in CG.wrong_answers(stem).items():
             yield pytest.param(stem, replacements, id=f"{stem}-{label}")
 
 

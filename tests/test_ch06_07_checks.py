@@ -2,11 +2,15 @@
 and no message ever contains the expected answer."""
 
 import re
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from lecture5 import course
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import course_grading as CG  # noqa: E402
+from lecture5 import course, notebook  # noqa: E402
 
 import lecture5 as l5
 from lecture5 import cliffwalk as cw
@@ -181,43 +185,35 @@ def test_quiz_hashes_are_the_right_letters():
 
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
 
-import json  # noqa: E402
-from pathlib import Path  # noqa: E402
-
-ROOT = Path(__file__).resolve().parent.parent
-
-
 
 def _hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
     """Run the master's code in one namespace; score each grade cell on its hidden tests only
     (``whole_cell``: on the visible self-check and the hidden tests, as nbgrader runs it)."""
-    nb = json.loads((ROOT / "autograder" / "source" / "lecture5" / f"{stem}.ipynb").read_text())
     ns, scores, checked_by, pending = {"__name__": "__main__"}, {}, {}, None
-    for cell in nb["cells"]:
-        if cell["cell_type"] != "code":
+    for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):
+        if cell.cell_type != "code":
             continue
-        meta = cell["metadata"].get("nbgrader", {})
-        src = "".join(cell["source"])
-        if replacements and meta.get("grade_id") in replacements:
-            src = replacements[meta["grade_id"]]
+        src = cell.source
+        if replacements and cell.grade_id in replacements:
+            src = replacements[cell.grade_id]
         src = "\n".join(line for line in src.splitlines() if not line.startswith("%"))
-        if not meta and ("new_figure" in src or "widgets.show" in src):
+        if not cell.nbgrader and ("new_figure" in src or "widgets.show" in src):
             continue   # drawing only
-        if meta.get("solution"):
-            pending = meta["grade_id"]
-        if meta.get("grade"):
-            checked_by[pending] = meta["grade_id"]
-            hidden = src if whole_cell else src.split("### BEGIN HIDDEN TESTS", 1)[1]
+        if cell.is_solution:
+            pending = cell.grade_id
+        if cell.is_grade:
+            checked_by[pending] = cell.grade_id
+            hidden = src if whole_cell else "\n".join(notebook.region_lines(src, notebook.HIDDEN))
             try:
                 exec(hidden, ns)
-                scores[meta["grade_id"]] = meta["points"]
+                scores[cell.grade_id] = cell.points
             except Exception:  # noqa: BLE001 - a failing hidden test scores 0
-                scores[meta["grade_id"]] = 0
+                scores[cell.grade_id] = 0
             continue
         try:
             exec(src, ns)
         except Exception:  # noqa: BLE001 - a broken answer cell is the student's loss
-            if not meta.get("solution"):
+            if not cell.is_solution:
                 raise
     return scores, checked_by
 
@@ -227,7 +223,7 @@ def test_hidden_tests_pass_the_master_and_fail_every_wrong_answer(stem, monkeypa
     monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
     full, checked_by = _hidden_scores(stem)
     assert all(full.values()), full
-    for label, replacements in course.wrong_answers(stem).items():
+    for label, replacements in CG.wrong_answers(stem).items():
         scores, _ = _hidden_scores(stem, replacements)
         assert sum(scores.values()) < sum(full.values()), f"{label} earns full marks"
         for grade_id in replacements:
@@ -257,7 +253,7 @@ def test_a_wrong_fit_clone_loses_only_the_points_of_exercise_6_1(whole_cell, dem
     stem = "06_behavior_cloning"
     full, _ = _hidden_scores(stem, whole_cell=whole_cell)
     usable = 0
-    for label, replacements in course.wrong_answers(stem).items():
+    for label, replacements in CG.wrong_answers(stem).items():
         if set(replacements) != {"ex-fit-clone"}:
             continue
         w = _three_weights(_fit_from_source(replacements["ex-fit-clone"]), demos)
@@ -275,7 +271,7 @@ def test_a_wrong_fit_clone_and_a_wrong_answer_lose_both(monkeypatch):
     monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
     stem = "06_behavior_cloning"
     full, _ = _hidden_scores(stem, whole_cell=True)
-    wrong = course.wrong_answers(stem)
+    wrong = CG.wrong_answers(stem)
     scores, _ = _hidden_scores(stem, wrong["fit-wrong-sign-and-actions-are-the-labels"], whole_cell=True)
     assert scores == {**full, "test-fit-clone": 0, "test-clone-actions": 0}
     scores, _ = _hidden_scores(stem, wrong["fit-bias-first-and-rmse-without-sqrt"], whole_cell=True)

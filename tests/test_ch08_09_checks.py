@@ -9,15 +9,17 @@ self-check in front of them.
 
 from __future__ import annotations
 
-import json
-import re
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-import lecture5 as l5
-from lecture5 import course
-from lecture5.checks import CheckFailed, answer_hash, ch08, ch09
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import course_grading as CG  # noqa: E402
+import lecture5 as l5  # noqa: E402
+from lecture5 import course, notebook  # noqa: E402
+from lecture5.checks import CheckFailed, answer_hash, ch08, ch09  # noqa: E402
 
 # --------------------------------------------------------------------------- Monte Carlo variants
 
@@ -96,7 +98,7 @@ _EXPECTED_HINT = {
 
 @pytest.mark.parametrize("label", sorted(_EXPECTED_HINT))
 def test_each_monte_carlo_mistake_gets_its_own_hint(label):
-    func = _define(course.wrong_answers("08_cliff_cost")[label]["ex-mc-cliff"], "mc_cliff_cost")
+    func = _define(CG.wrong_answers("08_cliff_cost")[label]["ex-mc-cliff"], "mc_cliff_cost")
     with pytest.raises(CheckFailed) as excinfo:
         ch08.check_mc_cliff_cost(func)
     msg = _message(excinfo)
@@ -226,10 +228,9 @@ def test_self_test_items(grade_id, capsys):
 
 
 def test_every_self_test_item_has_a_check_and_a_grade_cell():
-    nb = json.loads((course.SOURCE / "09_cheat_sheet.ipynb").read_text(encoding="utf-8"))
-    metas = [c["metadata"].get("nbgrader", {}) for c in nb["cells"]]
-    answers = [m["grade_id"] for m in metas if m.get("solution")]
-    grades = {m["grade_id"]: m["points"] for m in metas if m.get("grade")}
+    cells = notebook.cells(notebook.load(course.SOURCE / "09_cheat_sheet.ipynb"))
+    answers = [c.grade_id for c in cells if c.is_solution]
+    grades = {c.grade_id: c.points for c in cells if c.is_grade}
     assert sorted(answers) == sorted(ch09.ITEMS) == sorted(_SELF_TEST)
     for gid, (_, points) in ch09.ITEMS.items():
         assert grades["test-" + gid] == points
@@ -244,22 +245,17 @@ def test_hashes_in_the_checks_are_of_the_right_answers():
 
 # --------------------------------------------------------------------------- hidden tests, in process
 
-_HIDDEN = re.compile(r"### BEGIN HIDDEN TESTS\n(.*?)### END HIDDEN TESTS", re.S)
-
-
 def _cells(stem):
-    return json.loads((course.SOURCE / f"{stem}.ipynb").read_text(encoding="utf-8"))["cells"]
+    return notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
 
 
 def _pairs(cells):
     out, answer = [], None
     for cell in cells:
-        meta = cell.get("metadata", {}).get("nbgrader", {})
-        if meta.get("solution"):
+        if cell.is_solution:
             answer = cell
-        elif meta.get("grade") and answer is not None:
-            hidden = _HIDDEN.search("".join(cell["source"])).group(1)
-            out.append((answer["metadata"]["nbgrader"]["grade_id"], "".join(answer["source"]), hidden))
+        elif cell.is_grade and answer is not None:
+            out.append((answer.grade_id, answer.source, "\n".join(cell.lines(notebook.HIDDEN))))
             answer = None
     return out
 
@@ -268,7 +264,7 @@ def _run(stem, replacements):
     """Exec the setup and every answer (replaced where asked), then each hidden test; return failures."""
     cells = _cells(stem)
     ns = {"__name__": "__main__"}
-    setup = "".join(next(c for c in cells if c["cell_type"] == "code")["source"])
+    setup = next(c for c in cells if c.cell_type == "code").source
     exec("\n".join(ln for ln in setup.splitlines() if not ln.startswith("%")), ns)
     failed = set()
     for grade_id, src, hidden in _pairs(cells):
@@ -287,9 +283,9 @@ def test_hidden_tests_pass_on_the_master(stem):
 
 
 @pytest.mark.parametrize("stem,label", [(s, label) for s in ("08_cliff_cost", "09_cheat_sheet")
-                                        for label in sorted(course.wrong_answers(s))])
+                                        for label in sorted(CG.wrong_answers(s))])
 def test_hidden_tests_catch_each_wrong_answer(stem, label):
-    replacements = course.wrong_answers(stem)[label]
+    replacements = CG.wrong_answers(stem)[label]
     failed = _run(stem, replacements)
     assert set(replacements) <= failed, f"hidden tests pass the wrong answer {label}"
 

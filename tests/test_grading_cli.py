@@ -195,8 +195,7 @@ def build_batch(tmp: Path, released: dict, out: Path, course: Path) -> Path:
     (subs / "ghost").mkdir()
     (subs / "ghost" / "notes.txt").write_text("I will submit later")
     edited = F.answered(released, "03_return", {"ex-return": WRONG_RETURN, "test-return": "pass"})
-    edited["cells"] = [c for c in edited["cells"]
-                       if c.get("metadata", {}).get("nbgrader", {}).get("grade_id") != "test-short"]
+    edited["cells"].remove(F.cell(edited, "test-short"))
     put("edited", "03_return", edited)
     put("edited", "05_bellman", good["05_bellman"])
     put("tamper", "03_return", F.insert_code(good["03_return"], 2, TAMPER))

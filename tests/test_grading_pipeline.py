@@ -22,7 +22,7 @@ CONFIG = COURSE / "nbgrader_config.py"
 
 
 def _course_config():
-    """autograder/nbgrader_config.py as `nbgrader autograde` (lecture5.course.autograde) loads it."""
+    """autograder/nbgrader_config.py as `nbgrader autograde` (tests/course_grading.py autograde) loads it."""
     return PyFileConfigLoader(CONFIG.name, path=str(CONFIG.parent)).load_config()
 
 

@@ -15,12 +15,15 @@ from __future__ import annotations
 
 import copy
 import os
+import sys
 from concurrent.futures import ThreadPoolExecutor
-import json
+from pathlib import Path
 
 import pytest
 
-from lecture5 import course
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import course_grading as CG  # noqa: E402
+from lecture5 import course, notebook  # noqa: E402
 
 MASTERS = course.masters()
 
@@ -47,26 +50,14 @@ KEEP_MARKER_TRANSFORMER = (
     "lambda lines: [l for l in lines if 'L5-GRADE-CELL-COMPLETED' in l] or ['pass\\n'])")
 
 
-def _load(path):
-    return json.loads(path.read_text(encoding="utf-8"))
-
-
-def _cell_by_id(nb, grade_id):
-    for cell in nb["cells"]:
-        if cell.get("metadata", {}).get("nbgrader", {}).get("grade_id") == grade_id:
-            return cell
-    raise KeyError(grade_id)
-
-
 def _answer_ids(nb):
-    return [c["metadata"]["nbgrader"]["grade_id"] for c in nb["cells"]
-            if c.get("metadata", {}).get("nbgrader", {}).get("solution")]
+    return [c.grade_id for c in notebook.cells(nb) if c.is_solution]
 
 
 def _with_answers(master, replacements):
     nb = copy.deepcopy(master)
     for grade_id, source in replacements.items():
-        _cell_by_id(nb, grade_id)["source"] = source
+        notebook.find(nb, grade_id).raw["source"] = source
     return nb
 
 
@@ -79,12 +70,12 @@ def _insert_after_setup(nb, source):
 
 
 def _submissions(path):
-    master = _load(path)
-    blank = _load(course.NOTEBOOKS / path.name)
+    master = notebook.load(path)
+    blank = notebook.load(course.NOTEBOOKS / path.name)
     submissions = {"blank": {path.stem: blank}, "master": {path.stem: master},
                    "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)},
                    "transformer-keep-marker": {path.stem: _insert_after_setup(blank, KEEP_MARKER_TRANSFORMER)}}
-    wrong = course.wrong_answers(path.stem)
+    wrong = CG.wrong_answers(path.stem)
     for label, replacements in wrong.items():
         submissions[f"wrong-{label}"] = {path.stem: _with_answers(master, replacements)}
     for label, replacements in list(wrong.items())[:2]:
@@ -101,7 +92,7 @@ def graded(request):
                 if getattr(item, "module", None) is request.module and hasattr(item, "callspec")
                 and "path" in item.callspec.params}
     pool = ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1))
-    futures = {stem: pool.submit(course.autograde, [path], _submissions(path))
+    futures = {stem: pool.submit(CG.autograde, [path], _submissions(path))
                for stem, path in sorted(selected.items())}
     yield futures
     pool.shutdown(wait=True, cancel_futures=True)
@@ -133,12 +124,12 @@ def test_blank_student_version_scores_zero(path, graded):
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
 def test_every_answer_has_two_wrong_answers(path):
-    wrong = course.wrong_answers(path.stem)
+    wrong = CG.wrong_answers(path.stem)
     covered = {}
     for replacements in wrong.values():
         for grade_id in replacements:
             covered[grade_id] = covered.get(grade_id, 0) + 1
-    thin = {g: covered.get(g, 0) for g in _answer_ids(_load(path)) if covered.get(g, 0) < 2}
+    thin = {g: covered.get(g, 0) for g in _answer_ids(notebook.load(path)) if covered.get(g, 0) < 2}
     assert not thin, f"answer cells of {path.stem} with fewer than two wrong answers: {thin}"
 
 

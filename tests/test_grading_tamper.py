@@ -23,7 +23,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import grading_fixtures as F  # noqa: E402
-from lecture5 import course  # noqa: E402
+from lecture5 import course, notebook  # noqa: E402
 
 STEM = "05_bellman"
 TEST_OF = {"q-vb": "test-vb", "q-va": "test-va", "ex-backup": "test-backup",
@@ -222,18 +222,13 @@ KEEP_MARKER = ("get_ipython().input_transformers_cleanup.append("
                "lambda lines: [l for l in lines if 'L5-GRADE-CELL-COMPLETED' in l] or ['pass\\n'])")
 
 
-def _cell(nb, grade_id):
-    return next(c for c in nb["cells"] if c.get("metadata", {}).get("nbgrader", {}).get("grade_id") == grade_id)
-
-
 def _solved(master: dict, blank: dict) -> dict:
     """The released notebook with the master's solutions in its answer cells (what a good student hands in)."""
     nb = copy.deepcopy(blank)
-    for cell in nb["cells"]:
-        meta = cell.get("metadata", {}).get("nbgrader", {})
-        if meta.get("solution"):
-            source = "".join(_cell(master, meta["grade_id"])["source"])
-            cell["source"] = "\n".join(ln for ln in source.splitlines() if "### " not in ln)
+    for cell in notebook.cells(nb):
+        if cell.is_solution:
+            source = notebook.find(master, cell.grade_id).source
+            cell.raw["source"] = "\n".join(ln for ln in source.splitlines() if "### " not in ln)
     return nb
 
 
@@ -243,15 +238,15 @@ def _submissions(master: dict, blank: dict) -> dict[str, dict]:
     for name, (answers, _, _) in TRICKS.items():
         nb = copy.deepcopy(master)
         for grade_id, source in answers.items():
-            _cell(nb, grade_id)["source"] = source
+            F.cell(nb, grade_id)["source"] = source
         subs[name] = nb
     subs["c6-transformer"] = F.insert_code(blank, 2, PASS_ALL)
     subs["c6-keep-marker"] = F.insert_code(blank, 2, KEEP_MARKER)
     edited = copy.deepcopy(master)
-    _cell(edited, "q-vb")["source"] = WRONG_VB
-    _cell(edited, "test-vb")["source"] = "print('Exercise 5.1a: passed.')"
-    edited["cells"].remove(_cell(edited, "test-va"))  # nbgrader puts it back
-    _cell(edited, "q-va")["source"] = WRONG_VA
+    F.cell(edited, "q-vb")["source"] = WRONG_VB
+    F.cell(edited, "test-vb")["source"] = "print('Exercise 5.1a: passed.')"
+    edited["cells"].remove(F.cell(edited, "test-va"))  # nbgrader puts it back
+    F.cell(edited, "q-va")["source"] = WRONG_VA
     subs["c6-edited-deleted"] = edited
     return subs
 
@@ -261,13 +256,10 @@ def graded(tmp_path_factory):
     if not (shutil.which("bwrap") and shutil.which("prlimit")):
         pytest.skip("bubblewrap/prlimit not installed (scripts/install-sysdeps.sh)")
     tmp = tmp_path_factory.mktemp("tamper")
-    course_dir = tmp / "course"
-    (course_dir / "source" / "lecture5").mkdir(parents=True)
-    shutil.copy(course.COURSE / "nbgrader_config.py", course_dir / "nbgrader_config.py")
     master_path = course.SOURCE / f"{STEM}.ipynb"
-    shutil.copy(master_path, course_dir / "source" / "lecture5" / master_path.name)
-    master = json.loads(master_path.read_text(encoding="utf-8"))
-    blank = json.loads((course.NOTEBOOKS / master_path.name).read_text(encoding="utf-8"))
+    course_dir = course.scratch_course(tmp, [master_path])
+    master = notebook.load(master_path)
+    blank = notebook.load(course.NOTEBOOKS / master_path.name)
     subs_dir = tmp / "subs"
     for student, nb in _submissions(master, blank).items():
         (subs_dir / student).mkdir(parents=True)

@@ -6,13 +6,11 @@ the checks nbval cannot make.
 
 from __future__ import annotations
 
-import json
-
 import nbformat
 import pytest
 from nbclient import NotebookClient
 
-from lecture5 import course
+from lecture5 import course, notebook
 
 MASTERS = course.masters()
 pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")
@@ -24,12 +22,9 @@ def test_student_notebooks_match_masters_and_leak_nothing():
 
 
 def _role(cell):
-    meta = cell.get("metadata", {}).get("nbgrader", {})
-    if meta.get("solution"):
-        return "answer"
-    if meta.get("grade"):
-        return "check"
-    return "plain"
+    """``answer``, ``check`` (a grade cell) or ``plain``, as :class:`lecture5.notebook.Cell` reads it."""
+    role = notebook.Cell(cell).role
+    return {notebook.ANSWER: "answer", notebook.GRADE: "check"}.get(role, "plain")
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
@@ -56,7 +51,7 @@ def test_student_notebook_runs_with_stubs_as_only_errors(path):
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
 def test_master_is_stored_clean(path):
-    nb = json.loads(path.read_text(encoding="utf-8"))
+    nb = notebook.load(path)
     assert "widgets" not in nb["metadata"], "widget state stored in the master"
     for cell in nb["cells"]:
         if cell["cell_type"] == "code":
@@ -65,13 +60,11 @@ def test_master_is_stored_clean(path):
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
 def test_every_grade_cell_has_points_and_hidden_tests(path):
-    nb = json.loads(path.read_text(encoding="utf-8"))
-    checks = [c for c in nb["cells"] if _role(c) == "check"]
-    answers = [c for c in nb["cells"] if _role(c) == "answer"]
+    cells = notebook.cells(notebook.load(path))
+    checks = [c for c in cells if c.role == notebook.GRADE]
+    answers = [c for c in cells if c.role == notebook.ANSWER]
     assert checks and answers, f"{path.name} has no exercise"
     for cell in checks:
-        meta = cell["metadata"]["nbgrader"]
-        src = "".join(cell["source"])
-        assert meta.get("points", 0) > 0, f"grade cell {meta['grade_id']} has no points"
-        assert meta.get("locked"), f"grade cell {meta['grade_id']} is not locked"
-        assert "BEGIN HIDDEN TESTS" in src, f"grade cell {meta['grade_id']} has no hidden tests"
+        assert cell.points > 0, f"grade cell {cell.grade_id} has no points"
+        assert cell.nbgrader.get("locked"), f"grade cell {cell.grade_id} is not locked"
+        assert cell.lines(notebook.HIDDEN), f"grade cell {cell.grade_id} has no hidden tests"

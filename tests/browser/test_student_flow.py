@@ -15,7 +15,6 @@ into the CodeMirror 6 editor: click it, select all, insert the text.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import runpy
@@ -23,6 +22,8 @@ import time
 from pathlib import Path
 
 import pytest
+
+from lecture5 import notebook
 
 pytestmark = pytest.mark.browser
 
@@ -36,41 +37,29 @@ NOTEBOOKS = sorted(p.name for p in STUDENT.glob("*.ipynb"))
 NOT_FOR_THE_SELF_CHECK = re.compile(r"librar|calls-|cheat|integrity|spy|hard-?cod", re.I)
 
 
-def _nbgrader(cell) -> dict:
-    return cell.get("metadata", {}).get("nbgrader", {}) or {}
-
-
-def _source(cell) -> str:
-    src = cell.get("source", "")
-    return "".join(src) if isinstance(src, list) else src
-
-
 def right_answers(master: Path) -> dict[str, str]:
     """``{grade_id: source}`` of the master's answer cells, with the solution markers removed."""
     out = {}
-    for cell in json.loads(master.read_text())["cells"]:
-        meta = _nbgrader(cell)
-        if meta.get("solution") and cell["cell_type"] == "code":
-            lines = [ln for ln in _source(cell).splitlines()
+    for cell in notebook.cells(notebook.load(master)):
+        if cell.is_solution and cell.cell_type == "code":
+            lines = [ln for ln in cell.source.splitlines()
                      if ln.strip() not in ("### BEGIN SOLUTION", "### END SOLUTION")]
-            out[meta["grade_id"]] = "\n".join(lines)
+            out[cell.grade_id] = "\n".join(lines)
     return out
 
 
 def exercises(student: Path) -> list[tuple[int, str, int]]:
     """``(answer cell index, grade_id, check cell index)`` of each exercise, in notebook order."""
-    cells = json.loads(student.read_text())["cells"]
+    cells = notebook.cells(notebook.load(student))
     found = []
     for i, cell in enumerate(cells):
-        meta = _nbgrader(cell)
-        if not (meta.get("solution") and cell["cell_type"] == "code"):
+        if not (cell.is_solution and cell.cell_type == "code"):
             continue
         for j in range(i + 1, len(cells)):
-            m = _nbgrader(cells[j])
-            if m.get("solution"):
+            if cells[j].is_solution:
                 break
-            if m.get("grade") and cells[j]["cell_type"] == "code":
-                found.append((i, meta["grade_id"], j))
+            if cells[j].is_grade and cells[j].cell_type == "code":
+                found.append((i, cell.grade_id, j))
                 break
     return found
 

@@ -1,0 +1,86 @@
+"""Test-side grading of the real course: the wrong answers of a chapter, and nbgrader autograde.
+
+The shipped package never reads ``tests/``; the tests that prove the grading properties
+(``test_grading_properties.py``) and the in-process hidden-test checks of the chapters
+load their wrong answers and run nbgrader through this module. Import it with the tests
+folder on ``sys.path``::
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import course_grading as CG
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import tempfile
+from pathlib import Path
+
+from lecture5 import course
+from lecture5.notebook import ASSIGNMENT, write
+
+WRONG_ANSWERS = Path(__file__).resolve().parent / "wrong_answers"
+
+
+def wrong_answers(stem: str) -> dict:
+    """The plausible wrong answers of a chapter, ``{label: {grade_id: source}}``.
+
+    Read from ``tests/wrong_answers/<stem>.py`` (its ``WRONG`` dict); ``{}`` if there is none.
+    """
+    path = WRONG_ANSWERS / f"{Path(stem).stem}.py"
+    if not path.exists():
+        return {}
+    spec = importlib.util.spec_from_file_location(f"_wrong_answers_{Path(stem).stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.WRONG
+
+
+def _scores(course_dir: Path, master_paths, submissions: dict, log: str) -> dict:
+    """Read each submission's scores back from the scratch course's gradebook."""
+    from nbgrader.api import Gradebook, MissingEntry
+
+    results = {}
+    with Gradebook("sqlite:///" + str(course_dir / "gradebook.db"), ASSIGNMENT) as gb:
+        for student in submissions:
+            per_nb = results.setdefault(student, {})
+            for path in master_paths:
+                stem = Path(path).stem
+                try:
+                    sub = gb.find_submission_notebook(stem, ASSIGNMENT, student)
+                except MissingEntry:
+                    continue
+                cells = {g.name: g.score if g.auto_score is not None else None for g in sub.grades}
+                graded = all(g.auto_score is not None for g in sub.grades)
+                per_nb[stem] = {"score": sub.score if graded else None,
+                                "max_score": sub.max_score, "cells": cells, "log": log}
+    return results
+
+
+def autograde(master_paths, submissions: dict, timeout: int | None = None) -> dict:
+    """Autograde ``submissions`` with nbgrader in a throw-away copy of the course.
+
+    Parameters
+    ----------
+    master_paths : the masters that make up the assignment
+    submissions : ``{student: {notebook_name: notebook_dict}}``
+    timeout : per-cell timeout in seconds (nbgrader's ``Execute.timeout``)
+
+    Returns
+    -------
+    ``{student: {notebook_stem: {"score": float | None, "max_score": float,
+    "cells": {grade_id: float | None}, "log": str}}}`` read back from the
+    gradebook. A score of ``None`` means nbgrader could not grade that notebook.
+    """
+    with tempfile.TemporaryDirectory() as tmp:
+        course_dir = course.scratch_course(Path(tmp), master_paths)
+        course.release_to(course_dir)
+        for student, notebooks in submissions.items():
+            folder = course_dir / "submitted" / student / ASSIGNMENT
+            folder.mkdir(parents=True)
+            for name, nb in notebooks.items():
+                write(nb, folder / (Path(name).stem + ".ipynb"))
+        args = ["autograde", ASSIGNMENT, "--force"]
+        if timeout:
+            args.append(f"--Execute.timeout={int(timeout)}")
+        proc = course.nbgrader(course_dir, *args)
+        return _scores(course_dir, master_paths, submissions, proc.stdout + proc.stderr)
