@@ -9,6 +9,7 @@ side by side in the same run. Targets (docs/authoring.md): median under 50 ms.
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -53,6 +54,7 @@ def bench_value_heatmap(repeats=40):
 
     print("Simulation 3 · value heat strip + Q grid, γ slider")
     full = line("  slider callback (solve + update + re-render)", times(slider, repeats))
+    line("  slider callback, CPU time", times(slider, repeats, clock=time.process_time))
     line("    of which: exact solve + Q", times(maths, repeats))
     line("    of which: solve + in-place artist update", times(artists, repeats))
     slow = line("  rebuild the whole widget instead", times(rebuild, max(5, repeats // 4)))
@@ -78,6 +80,7 @@ def bench_backup_stepper(repeats=40):
 
     print("Simulation 4 · backup stepper, 10 tiles")
     full = line("  button callback (sweep + update + re-render)", times(click, repeats))
+    line("  button callback, CPU time", times(click, repeats, clock=time.process_time))
     line("    of which: one sweep (BackupStepper.step)", times(step, repeats))
     slow = line("  rebuild the whole widget instead", times(rebuild, max(5, repeats // 4)))
     print(f"  in-place callback is {slow / full:.1f}x faster than a rebuild")

@@ -12,6 +12,7 @@ Target (docs/authoring.md): median redraw under 50 ms.
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -64,6 +65,7 @@ def bench_cliff_widget(repeats=30):
     print("Chapter 8 · cliff-cost widget (13 horizons, two panels)")
     ref = line("reference: PNG-encode a blank frame of the same size", times(reference, repeats))
     med = line("ε slider callback (maths + artists + blitted PNG)", times(slider, repeats))
+    line("ε slider callback, CPU time", times(slider, repeats, clock=time.process_time))
     line("  maths only (Monte Carlo + exact curves)", times(maths, repeats))
     line("  maths + in-place artist update", times(artists, repeats))
     line("  blitted PNG only", times(blit, repeats))

@@ -158,3 +158,53 @@ def test_fast_png_encoder_is_lossless():
     rgb = np.random.default_rng(0).integers(0, 256, size=(7, 5, 3), dtype=np.uint8)
     back = np.asarray(Image.open(io.BytesIO(encode_png(rgb))).convert("RGB"))
     assert back.shape == rgb.shape and np.array_equal(back, rgb)
+
+
+def _builders():
+    from lecture5.widgets.compounding import cliff_cost_widget
+    from lecture5.widgets.evaluation import backup_stepper_widget, value_heatmap_widget
+    from lecture5.widgets.lane import cliff_walk_widget
+
+    return [hallway_widget, mdp_loop_widget, value_heatmap_widget, backup_stepper_widget,
+            cliff_walk_widget, cliff_cost_widget]
+
+
+@pytest.mark.parametrize("builder", _builders(), ids=lambda b: b.__name__)
+def test_every_simulation_follows_the_one_protocol(builder):
+    """One figure, one image, one error output, named controls: every builder goes through Simulation."""
+    import matplotlib.pyplot as plt
+
+    from lecture5.widgets import Simulation
+
+    box = builder()
+    sim = box.simulation
+    assert isinstance(sim, Simulation)
+    assert box.image is sim.image and box.figure is sim.figure is box.image.figure
+    assert box.output is sim.output and box.children[-1] is box.output
+    assert box.image in box.children and box.image.value[:8] == b"\x89PNG\r\n\x1a\n"
+    for name, control in sim.controls.items():
+        assert getattr(box, name) is control
+        assert name.endswith(("_slider", "_button", "_menu", "_dropdown", "_box")) or name == "play", name
+    assert not box.output.outputs
+    plt.close(box.figure)
+
+
+def test_hallway_callback_errors_go_to_the_output(monkeypatch):
+    box = hallway_widget(gamma=0.5)
+    monkeypatch.setattr(l5.returns, "compare_trip", lambda *a: 1 / 0)
+    box.gamma_slider.value = 0.7
+    assert "ZeroDivisionError" in "".join(o.get("text", "") for o in box.output.outputs)
+    monkeypatch.undo()
+    box.gamma_slider.value = 0.8          # the next clean run clears the message
+    assert not box.output.outputs
+
+
+def test_start_tile_redraws_in_place_without_a_full_render(monkeypatch):
+    """The start-tile slider blits (robot, arrow, curve into the cached background): no canvas.draw."""
+    box = hallway_widget(gamma=0.5)
+    draws = []
+    canvas = box.figure.canvas
+    monkeypatch.setattr(canvas, "draw", lambda *a, **k: draws.append(1))
+    png = box.image.value
+    box.start_slider.value = 2
+    assert not draws and box.image.value != png and not box.output.outputs

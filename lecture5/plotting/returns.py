@@ -78,10 +78,10 @@ def draw_step_bars(ax, comparison, max_steps: int | None = None):
     total = ax.set_title("", fontsize=10)
     ax.set_xticks(t)
     ax.set_xlim(-0.6, max_steps - 0.4)
-    ax.set_ylim(-0.2, 1.1)
+    ax.set_ylim(-0.2, 1.4)  # room above the tallest bar (1.0) for the legend, which no bar may cover
     ax.set_xlabel("step t of the trip")
     ax.set_ylabel("reward (battery units)")
-    ax.legend(loc="center left", fontsize=8, frameon=False)
+    ax.legend(loc="upper center", ncols=2, fontsize=8, frameon=False)
     artists = {"raw": raw, "weighted": weighted, "total": total}
     update_step_bars(artists, comparison)
     return artists
@@ -110,11 +110,11 @@ def draw_score_curve(ax, gammas, curve, comparison):
                       ls="none", zorder=4, label="current γ")
     vline = ax.axvline(comparison.gamma, color=COLORS["orange"], lw=1, alpha=0.6)
     ax.set_xlim(0, 1)
-    ax.set_ylim(-0.15, 1.0)
+    ax.set_ylim(-0.15, 1.1)  # from tile 4 the curve is 1.0 for every γ
     ax.set_xlabel("discount γ (unitless)")
     ax.set_ylabel("score G (battery units)")
     ax.set_title(f"score against γ, from tile {comparison.start}", fontsize=10)
-    ax.legend(loc="upper left", fontsize=8, frameon=False)
+    ax.legend(loc="center left", fontsize=8, frameon=False)  # no start tile's curve passes there
     return {"title": ax.title, "go_line": go_line, "marker": marker, "vline": vline}
 
 

@@ -6,13 +6,18 @@ domain and plotting modules it wires: :mod:`~lecture5.widgets.mdp`,
 :mod:`~lecture5.widgets.returns`, :mod:`~lecture5.widgets.evaluation`,
 :mod:`~lecture5.widgets.lane` and :mod:`~lecture5.widgets.compounding`. Each is
 imported on first use (``l5.widgets.evaluation.backup_stepper_widget``).
+
+Every builder follows one protocol, :class:`Simulation` (in ``_common.py``): it
+makes the figure's image, the error output and the blitted refresh, names the
+controls (``box.gamma_slider``, ``box.run_button``), guards the callbacks and
+assembles the box.
 """
 
 import importlib
 
-from ._common import figure_image, grading_mode, show
+from ._common import Simulation, figure_image, grading_mode, show
 
-__all__ = ["figure_image", "grading_mode", "show"]
+__all__ = ["Simulation", "figure_image", "grading_mode", "show"]
 
 _SUBMODULES = frozenset({"mdp", "returns", "evaluation", "lane", "compounding"})
 

@@ -29,63 +29,101 @@ def encode_png(rgb: np.ndarray, level: int = 1) -> bytes:
             + chunk(b"IDAT", zlib.compress(raw.tobytes(), level)) + chunk(b"IEND", b""))
 
 
-def blit_refresh(fig, image, moving, dpi: int = 80, freeze_layout: bool = False):
-    """A faster ``image.refresh``: render the still parts once, then redraw only ``moving``.
+def _agg_canvas(fig, dpi: int, freeze_layout: bool):
+    """An Agg canvas for ``fig`` at ``dpi``, and a ``draw()`` that renders all of it.
 
-    The figure is drawn once by Agg without the ``moving`` artists (they are
-    marked animated) and that background is cached. Each refresh restores the
-    background, draws the moving artists over it and encodes the PNG. After a
-    change to a still artist call ``refresh.rebackground()`` and then
-    ``refresh()``, or ``refresh.refresh_all()`` for both. The figure's layout
-    must not change afterwards: with ``freeze_layout`` the layout engine
-    (constrained layout) is switched off after the first full draw, so the
-    positions it chose stay put while moving artists (a title) change size.
+    With ``freeze_layout`` the layout engine (constrained layout) is switched off
+    after the first full draw, so the positions it chose stay put afterwards.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     fig.set_dpi(dpi)
     canvas = FigureCanvasAgg(fig)
-    for artist in moving:
+
+    def draw():
+        canvas.draw()
+        if freeze_layout:
+            fig.set_layout_engine("none")
+
+    return canvas, draw
+
+
+def _png(canvas) -> bytes:
+    return encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
+
+
+def blit_refresh(fig, image, moving, dpi: int = 80, freeze_layout: bool = False, occasional=()):
+    """A faster ``image.refresh``: render the still parts once, then redraw only ``moving``.
+
+    The figure is drawn once by Agg without the ``moving`` and ``occasional``
+    artists (they are marked animated); the ``occasional`` ones are drawn over
+    it and the result is cached as the background. Each refresh restores the
+    background, draws the moving artists over it (lowest ``zorder`` first, as a
+    full draw would) and encodes the PNG. After a change to an occasional
+    artist (the hallway's start tile) call ``refresh.rebase()`` before
+    ``refresh()``; after a change to a still one ``refresh.refresh_all()``.
+    ``refresh.full_refresh()`` renders everything from scratch without the
+    cache (to compare against). The layout must not change afterwards: pass
+    ``freeze_layout`` for a figure with a layout engine, so that moving
+    artists (a title) can change size without moving the axes.
+    """
+    canvas, draw = _agg_canvas(fig, dpi, freeze_layout)
+    moving = sorted(moving, key=lambda artist: artist.get_zorder())
+    occasional = sorted(occasional, key=lambda artist: artist.get_zorder())
+    for artist in (*moving, *occasional):
         artist.set_animated(True)
     cache = {}
 
-    def rebackground():
-        canvas.draw()
-        if freeze_layout:
-            fig.set_layout_engine("none")  # keep the positions the layout engine chose
+    def blit(region, artists):
+        canvas.restore_region(region)
+        for artist in artists:
+            fig.draw_artist(artist)
+
+    def rebase():
+        blit(cache["still"], occasional)
         cache["background"] = canvas.copy_from_bbox(fig.bbox)
 
+    def rebackground():
+        draw()
+        cache["still"] = canvas.copy_from_bbox(fig.bbox)
+        rebase()
+
     def refresh():
-        canvas.restore_region(cache["background"])
-        for artist in moving:
-            fig.draw_artist(artist)
-        image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
+        blit(cache["background"], moving)
+        image.value = _png(canvas)
 
     def refresh_all():
         rebackground()
         refresh()
 
-    rebackground()
-    refresh()
-    refresh.rebackground = rebackground
-    refresh.refresh_all = refresh_all
+    def full_refresh():
+        for artist in (*moving, *occasional):
+            artist.set_animated(False)
+        try:
+            draw()
+            image.value = _png(canvas)
+        finally:
+            for artist in (*moving, *occasional):
+                artist.set_animated(True)
+
+    refresh_all()
+    refresh.rebase, refresh.refresh_all, refresh.full_refresh = rebase, refresh_all, full_refresh
     return refresh
 
 
-def agg_refresh(fig, image, dpi: int = 90):
+def agg_refresh(fig, image, dpi: int = 90, freeze_layout: bool = False):
     """An ``image.refresh`` that re-renders the whole figure with Agg and :func:`encode_png`.
 
     For figures whose changes are scattered (recoloured patches), where a
     cached background would not help; still skips ``savefig``'s overhead.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig.set_dpi(dpi)
-    canvas = FigureCanvasAgg(fig)
+    canvas, draw = _agg_canvas(fig, dpi, freeze_layout)
 
     def refresh():
-        canvas.draw()
-        image.value = encode_png(np.asarray(canvas.buffer_rgba())[..., :3])
+        draw()
+        image.value = _png(canvas)
 
     refresh()
+    refresh.refresh_all = refresh.full_refresh = refresh
+    refresh.rebase = lambda: None  # nothing is cached
     return refresh

@@ -5,47 +5,25 @@ The builder returns an ``ipywidgets.VBox``; its controls are attributes
 a test can move them without a browser, and ``box.figure``/``box.artists``
 expose what is drawn. Every callback recomputes the arrays with
 :func:`lecture5.compounding.cliff_curves` (the library's Monte Carlo), updates
-the artists in place and re-renders the one PNG.
+the artists in place and redraws only what moved (blitted) into the one PNG.
 """
 
 from __future__ import annotations
 
 import math
 
+import ipywidgets as widgets
 import numpy as np
 
 from ..compounding import MEASURED_HORIZONS, cliff_curves
 from ..plotting.compounding import cliff_cost_figure, dynamic_artists, update_cliff_cost_figure
-from ._blit import blit_refresh
-from ._common import figure_image
+from ._common import Simulation
 
 __all__ = ["cliff_cost_widget"]
 
 EPSILON_MIN, EPSILON_MAX = 0.002, 0.3
 EPISODE_CHOICES = (100, 1000, 10000)
 DPI = 80
-
-
-def _blit_refresh(fig, image, dynamic):
-    """Give ``image`` a fast ``refresh``: re-draw only the ``dynamic`` artists over a cached background.
-
-    The axes limits of chapter 8's figure never change, so ticks, labels,
-    legend and caption are rendered once (see :func:`._blit.blit_refresh`).
-    ``image.full_refresh`` keeps the ordinary full re-render, for comparison.
-    """
-    plain_refresh = image.refresh
-    image.refresh = blit_refresh(fig, image, dynamic, dpi=DPI, freeze_layout=True)
-
-    def full_refresh():
-        for artist in dynamic:
-            artist.set_animated(False)
-        try:
-            plain_refresh()
-        finally:
-            for artist in dynamic:
-                artist.set_animated(True)
-
-    image.full_refresh = full_refresh
 
 
 def _status(curves, n_episodes, seed) -> str:
@@ -62,7 +40,7 @@ def _check_choices(epsilon, n_episodes):
         raise ValueError(f"n_episodes must be one of {EPISODE_CHOICES}; got {n_episodes!r}")
 
 
-def _controls(widgets, epsilon, n_episodes):
+def _controls(epsilon, n_episodes):
     """The ε slider (log scale), the episodes-per-dot menu and the Resample button."""
     slider = widgets.FloatLogSlider(value=epsilon, base=10, min=math.log10(EPSILON_MIN),
                                     max=math.log10(EPSILON_MAX), step=0.05,
@@ -80,6 +58,9 @@ def cliff_cost_widget(epsilon: float = 0.02, n_episodes: int = 1000, seed: int =
                       horizons=MEASURED_HORIZONS):
     """Build the cliff-cost explorer.
 
+    Every control re-measures the curves and redraws only the artists that move
+    (curves, dots, error bars, the εH = 1 line) over the cached axes (blitted).
+
     Parameters
     ----------
     epsilon : starting per-step error rate (between 0.002 and 0.3)
@@ -89,12 +70,11 @@ def cliff_cost_widget(epsilon: float = 0.02, n_episodes: int = 1000, seed: int =
 
     Returns
     -------
-    ipywidgets.VBox with attributes ``epsilon_slider``, ``episodes_dropdown``,
-    ``resample_button``, ``status``, ``image``, ``figure``, ``artists``,
-    ``output``, ``curves`` (the arrays on screen) and ``seed``.
+    ipywidgets.VBox, a :class:`~lecture5.widgets.Simulation`'s box, with attributes
+    ``epsilon_slider``, ``episodes_dropdown``, ``resample_button``, ``status``,
+    ``image`` (``image.full_refresh()`` renders without blitting, for comparison),
+    ``figure``, ``artists``, ``output``, ``curves`` (the arrays on screen) and ``seed``.
     """
-    import ipywidgets as widgets
-
     _check_choices(epsilon, n_episodes)
     horizons = tuple(int(h) for h in horizons)
 
@@ -103,36 +83,23 @@ def cliff_cost_widget(epsilon: float = 0.02, n_episodes: int = 1000, seed: int =
 
     curves = compute(epsilon, n_episodes, seed)
     fig, _, artists = cliff_cost_figure(curves)
-    fig.set_dpi(DPI)
-    image = figure_image(fig, dpi=DPI)
-    _blit_refresh(fig, image, [a for panel in artists for a in dynamic_artists(panel)])
-
-    slider, dropdown, button = _controls(widgets, epsilon, n_episodes)
+    sim = Simulation(fig, artists, moving=[a for panel in artists for a in dynamic_artists(panel)], dpi=DPI)
+    slider, dropdown, button = _controls(epsilon, n_episodes)
+    sim.control(epsilon_slider=slider, episodes_dropdown=dropdown, resample_button=button)
     status = widgets.HTML(_status(curves, n_episodes, seed))
-    output = widgets.Output()
-    box = widgets.VBox([widgets.HBox([slider, dropdown, button]), image, status, output])
-    box.epsilon_slider, box.episodes_dropdown, box.resample_button = slider, dropdown, button
-    box.status, box.image, box.figure, box.artists, box.output = status, image, fig, artists, output
-    box.curves, box.seed = curves, seed
 
-    def redraw(*_):
-        with output:
-            output.outputs = ()
-            try:
-                box.curves = compute(slider.value, dropdown.value, box.seed)
-                update_cliff_cost_figure(artists, box.curves)
-                status.value = _status(box.curves, dropdown.value, box.seed)
-                image.refresh()
-            except Exception as exc:  # shown in the Output, not lost in the kernel log
-                print(f"could not redraw: {type(exc).__name__}: {exc}")
-                raise
+    def redraw():
+        box.curves = compute(slider.value, dropdown.value, box.seed)
+        update_cliff_cost_figure(artists, box.curves)
+        status.value = _status(box.curves, dropdown.value, box.seed)
+        sim.refresh()
 
-    def resample(_):
+    def resample():
         box.seed += 1
         redraw()
 
-    slider.observe(redraw, names="value")
-    dropdown.observe(redraw, names="value")
-    button.on_click(resample)
-    box.redraw = redraw
+    sim.on(redraw, slider, dropdown)
+    sim.on(resample, button)
+    box = sim.box([widgets.HBox([slider, dropdown, button])], [status], status=status, curves=curves,
+                  seed=seed, redraw=redraw)
     return box

@@ -11,8 +11,7 @@ from ..mdp import hallway, lean_toward_dock, toward_dock
 from ..plotting import style
 from ..plotting.evaluation import (draw_backup_bars, draw_q_grid, draw_value_tiles, update_backup_bars,
                                    update_q_grid, update_value_tiles)
-from ._blit import blit_refresh
-from ._common import figure_image
+from ._common import Simulation
 
 __all__ = ["value_heatmap_widget", "backup_stepper_widget"]
 
@@ -29,26 +28,8 @@ def _policy_menu(policies: dict, width: str):
                             style={"description_width": "initial"}, layout=widgets.Layout(width=width))
 
 
-def value_heatmap_widget(n_tiles: int = 6, gamma: float = 0.9, policy=None):
-    """A γ slider and a policy menu over a heat strip of V^π(s) and a grid of Q^π(s, a) for the hallway.
-
-    The figure is drawn once; each change re-solves V^π exactly
-    (:func:`lecture5.evaluate_exact`), derives Q^π (:func:`lecture5.q_values`)
-    and updates the image data and the printed numbers in place. The menu
-    offers "always toward the dock" (the default) and the stochastic
-    "right 80% / left 20%"; pass ``policy`` to show only that one.
-
-    Returns
-    -------
-    ipywidgets.VBox
-        With attributes ``gamma_slider``, ``policy_menu``, ``image``
-        (``image.refresh()`` re-renders), ``figure``, ``artists``
-        (``{"V": ..., "Q": ...}``), ``mdp``, ``policy`` (the one shown) and
-        ``output`` (errors raised in the callbacks).
-    """
-    mdp = hallway(n_tiles=n_tiles)
-    policies = _policies(mdp, policy)
-    policy = next(iter(policies.values()))
+def _heatmap_figure(mdp, policy, gamma):
+    """The V strip over the Q grid with one colour bar, drawn once; returns ``(fig, artists, moving)``."""
     fig, (ax_v, ax_q) = style.new_figure(7.5, 4.4, nrows=2, height_ratios=(1, 2.2))
     V = evaluate_exact(mdp, policy, gamma)
     artists = {"V": draw_value_tiles(ax_v, V, mdp.state_names),
@@ -56,48 +37,60 @@ def value_heatmap_widget(n_tiles: int = 6, gamma: float = 0.9, policy=None):
     fig.colorbar(artists["V"]["image"], ax=(ax_v, ax_q), label="value (reward units)", shrink=0.9)
     style.caption(fig, "Far tiles are worth little when γ is small; a patient robot (γ near 1) "
                        "values every tile.")
-    image = figure_image(fig)
-    # Freeze the layout after the first render; later refreshes redraw only the images and numbers.
-    fig.set_layout_engine("none")
     moving = [artists[k]["image"] for k in ("V", "Q")] + [
         t for k in ("V", "Q") for t in artists[k]["texts"].ravel()]
-    image.refresh = blit_refresh(fig, image, moving, dpi=90)
+    return fig, artists, moving
+
+
+def value_heatmap_widget(n_tiles: int = 6, gamma: float = 0.9, policy=None):
+    """A γ slider and a policy menu over a heat strip of V^π(s) and a grid of Q^π(s, a) for the hallway.
+
+    The figure is drawn once; each change re-solves V^π exactly
+    (:func:`lecture5.evaluate_exact`), derives Q^π (:func:`lecture5.q_values`)
+    and updates the image data and the printed numbers in place (blitted).
+    The menu offers "always toward the dock" (the default) and the stochastic
+    "right 80% / left 20%"; pass ``policy`` to show only that one.
+
+    Returns
+    -------
+    ipywidgets.VBox
+        A :class:`~lecture5.widgets.Simulation`'s box, with attributes
+        ``gamma_slider``, ``policy_menu``, ``image`` (``image.refresh()``
+        re-renders), ``figure``, ``artists`` (``{"V": ..., "Q": ...}``), ``mdp``,
+        ``policy`` (the one shown) and ``output`` (errors raised in the callbacks).
+    """
+    mdp = hallway(n_tiles=n_tiles)
+    policies = _policies(mdp, policy)
+    policy = next(iter(policies.values()))
+    fig, artists, moving = _heatmap_figure(mdp, policy, gamma)
+    sim = Simulation(fig, artists, moving=moving)
     slider = widgets.FloatSlider(value=gamma, min=0.0, max=1.0, step=0.01, description="discount γ",
                                  readout=True, readout_format=".2f", continuous_update=True,
-                                 style={"description_width": "initial"},
-                                 layout=widgets.Layout(width="420px"))
+                                 style={"description_width": "initial"}, layout=widgets.Layout(width="420px"))
     menu = _policy_menu(policies, "300px")
-    output = widgets.Output()
+    sim.control(gamma_slider=slider, policy_menu=menu)
 
     def redraw():
-        with output:
-            g = float(slider.value)
-            box.policy = policies[menu.value]
-            V_new = evaluate_exact(mdp, box.policy, g)
-            update_value_tiles(artists["V"], V_new)
-            update_q_grid(artists["Q"], q_values(mdp, V_new, g))
-            image.refresh()
+        g = float(slider.value)
+        box.policy = policies[menu.value]
+        V_new = evaluate_exact(mdp, box.policy, g)
+        update_value_tiles(artists["V"], V_new)
+        update_q_grid(artists["Q"], q_values(mdp, V_new, g))
+        sim.refresh()
 
-    slider.observe(lambda change: redraw(), names="value")
-    menu.observe(lambda change: redraw(), names="value")
-    box = widgets.VBox([widgets.HBox([slider, menu]), image, output])
-    box.gamma_slider, box.policy_menu, box.image, box.figure, box.artists = slider, menu, image, fig, artists
-    box.mdp, box.policy, box.output = mdp, policy, output
+    sim.on(redraw, slider, menu)
+    box = sim.box([widgets.HBox([slider, menu])], mdp=mdp, policy=policy)
     return box
 
 
 def _stepper_figure(stepper, names):
-    """The stepper's bars, drawn once, and an image whose refresh redraws only what moves."""
+    """The stepper's bars, drawn once; returns ``(fig, artists, moving)`` (what each sweep redraws)."""
     fig, ax = style.new_figure(7.5, 3.4)
     artists = draw_backup_bars(ax, stepper.V, names, stepper.exact)
     style.caption(fig, "Each sweep the dock's +1 reaches one more tile to the left; "
                        "the bars then rest on their fixed point.")
-    image = figure_image(fig)
-    # Freeze the layout after the first render; later refreshes redraw only bars, labels and counter.
-    fig.set_layout_engine("none")
     moving = list(artists["bars"]) + [artists["targets"]] + list(artists["labels"]) + [artists["counter"]]
-    image.refresh = blit_refresh(fig, image, moving, dpi=90)
-    return fig, artists, image
+    return fig, artists, moving
 
 
 def _stepper_buttons():
@@ -110,61 +103,59 @@ def _stepper_buttons():
     return backup, reset
 
 
+def _status(stepper) -> str:
+    return f"sweep {stepper.sweeps} · largest distance to the fixed point {stepper.max_error:.3g}"
+
+
 def backup_stepper_widget(n_tiles: int = 10, gamma: float = 0.9, policy=None):
     """Backup and Reset buttons over bars of V_k(s) for a hallway, starting from V_0 = 0.
 
     Each click on Backup applies one synchronous sweep V ← r_π + γ P_π V
     (:class:`lecture5.evaluation.BackupStepper`) and updates the bar heights,
-    labels, colours and the sweep counter in place. Under "always toward the
-    dock" the dock's reward reaches one more tile per sweep. A policy menu
-    switches to the stochastic "right 80% / left 20%" (and starts over from
-    zeros); pass ``policy`` to offer only that one.
+    labels, colours and the sweep counter in place (blitted). Under "always
+    toward the dock" the dock's reward reaches one more tile per sweep. A
+    policy menu switches to the stochastic "right 80% / left 20%" (and starts
+    over from zeros); pass ``policy`` to offer only that one.
 
     Returns
     -------
     ipywidgets.VBox
-        With attributes ``backup_button``, ``reset_button``, ``policy_menu``,
-        ``status`` (a Label repeating the sweep counter), ``image``,
-        ``figure``, ``artists``, ``stepper`` (the current
-        :class:`~lecture5.evaluation.BackupStepper`) and ``output``.
+        A :class:`~lecture5.widgets.Simulation`'s box, with attributes
+        ``backup_button``, ``reset_button``, ``policy_menu``, ``status`` (a Label
+        repeating the sweep counter), ``image``, ``figure``, ``artists``,
+        ``stepper`` (the current :class:`~lecture5.evaluation.BackupStepper`) and ``output``.
     """
     mdp = hallway(n_tiles=n_tiles)
     policies = _policies(mdp, policy)
     stepper = BackupStepper(mdp, next(iter(policies.values())), gamma)
-    fig, artists, image = _stepper_figure(stepper, mdp.state_names)
+    fig, artists, moving = _stepper_figure(stepper, mdp.state_names)
+    sim = Simulation(fig, artists, moving=moving)
     backup, reset = _stepper_buttons()
     menu = _policy_menu(policies, "280px")
-    status = widgets.Label()
-    output = widgets.Output()
+    sim.control(backup_button=backup, reset_button=reset, policy_menu=menu)
+    status = widgets.Label(_status(stepper))
 
     def redraw():
-        st = box.stepper
-        update_backup_bars(artists, st.V, st.sweeps, st.change)
-        status.value = f"sweep {st.sweeps} · largest distance to the fixed point {st.max_error:.3g}"
-        image.refresh()
+        update_backup_bars(artists, box.stepper.V, box.stepper.sweeps, box.stepper.change)
+        status.value = _status(box.stepper)
+        sim.refresh()
 
-    def on_backup(_):
-        with output:
-            box.stepper.step()
-            redraw()
+    def new_policy():
+        box.stepper = BackupStepper(mdp, policies[menu.value], gamma)
+        artists["exact"] = box.stepper.exact
+        artists["targets"].set_ydata(box.stepper.exact)
+        redraw()
 
-    def on_reset(_):
-        with output:
-            box.stepper.reset()
-            redraw()
+    def sweep():
+        box.stepper.step()
+        redraw()
 
-    def on_policy(change):
-        with output:
-            box.stepper = BackupStepper(mdp, policies[change["new"]], gamma)
-            artists["exact"] = box.stepper.exact
-            artists["targets"].set_ydata(box.stepper.exact)
-            redraw()
+    def start_over():
+        box.stepper.reset()
+        redraw()
 
-    backup.on_click(on_backup)
-    reset.on_click(on_reset)
-    menu.observe(on_policy, names="value")
-    status.value = f"sweep 0 · largest distance to the fixed point {stepper.max_error:.3g}"
-    box = widgets.VBox([widgets.HBox([backup, reset, menu, status]), image, output])
-    box.backup_button, box.reset_button, box.policy_menu, box.status = backup, reset, menu, status
-    box.image, box.figure, box.artists, box.stepper, box.output = image, fig, artists, stepper, output
+    sim.on(sweep, backup)
+    sim.on(start_over, reset)
+    sim.on(new_policy, menu)
+    box = sim.box([widgets.HBox([backup, reset, menu, status])], status=status, stepper=stepper)
     return box

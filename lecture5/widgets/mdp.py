@@ -6,8 +6,7 @@ import ipywidgets as widgets
 
 from ..plotting import mdp as loop_plot
 from ..plotting.style import caption, new_figure
-from ._blit import agg_refresh
-from ._common import figure_image
+from ._common import Simulation
 
 __all__ = ["EXPLANATIONS", "mdp_loop_widget"]
 
@@ -34,37 +33,34 @@ EXPLANATIONS = {
 def mdp_loop_widget(selected: str | None = None, dpi: int = 90):
     """Build the MDP-loop simulation: five buttons, the ring, and an explanation panel.
 
-    Returns an ``ipywidgets.VBox`` with ``buttons`` (a dict name → ``Button``),
-    ``explanation`` (an ``HTML``), ``image``, ``figure``, ``artists``, ``output``
-    and ``selected`` (the name of the highlighted piece, or ``None``).
+    A click recolours its piece in place and re-renders the whole figure (the
+    changes are scattered over the ring, so there is nothing to blit).
+
+    Returns an ``ipywidgets.VBox`` (a :class:`~lecture5.widgets.Simulation`'s box)
+    with ``buttons`` (a dict name → ``Button``), ``explanation`` (an ``HTML``),
+    ``image``, ``figure``, ``artists``, ``output`` and ``selected`` (the name of
+    the highlighted piece, or ``None``).
     """
     fig, ax = new_figure(6.5, 4.4)
     artists = loop_plot.draw_mdp_loop(ax)
     caption(fig, "Follow the ring: the transition's output is the next state; the reward only keeps score.")
-    image = figure_image(fig, dpi=dpi)
-    fig.set_layout_engine("none")  # laid out by the first render; clicks only recolour
-    image.refresh = agg_refresh(fig, image, dpi=dpi)
+    sim = Simulation(fig, artists, dpi=dpi)
     explanation = widgets.HTML("Click a piece above.")
-    output = widgets.Output()
-    buttons = {}
-    for name in loop_plot.LOOP_PIECES:
-        buttons[name] = widgets.Button(description=name, tooltip=f"highlight the {name.lower()} in the loop")
-    box = widgets.VBox([widgets.HBox(list(buttons.values())), image, explanation, output])
-    box.buttons, box.explanation, box.image, box.figure = buttons, explanation, image, fig
-    box.artists, box.output, box.selected = artists, output, None
+    buttons = {name: widgets.Button(description=name, tooltip=f"highlight the {name.lower()} in the loop")
+               for name in loop_plot.LOOP_PIECES}
 
     def select(name):
-        with output:
-            loop_plot.highlight_piece(artists, name)
-            for piece, button in buttons.items():
-                button.button_style = "warning" if piece == name else ""
-            explanation.value = EXPLANATIONS[name] if name else "Click a piece above."
-            box.selected = name
-            image.refresh()
+        loop_plot.highlight_piece(artists, name)
+        for piece, button in buttons.items():
+            button.button_style = "warning" if piece == name else ""
+        explanation.value = EXPLANATIONS[name] if name else "Click a piece above."
+        box.selected = name
+        sim.refresh()
 
     for name, button in buttons.items():
-        button.on_click(lambda _button, name=name: select(name))
-    box.select = select
+        sim.on(lambda name=name: select(name), button)
+    box = sim.box([widgets.HBox(list(buttons.values()))], [explanation], buttons=buttons,
+                  explanation=explanation, selected=None, select=select)
     if selected is not None:
         select(selected)
     return box
