@@ -6,13 +6,14 @@
 import os
 
 from lecture5.grading.pipeline import configure
+from lecture5.notebook import ASSIGNMENT
 
 c = get_config()  # noqa: F821  (provided by nbgrader's config loader)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 c.CourseDirectory.root = HERE
-c.CourseDirectory.course_id = "lecture5"
+c.CourseDirectory.course_id = ASSIGNMENT
 c.CourseDirectory.db_url = "sqlite:///" + os.path.join(HERE, "gradebook.db")
 
 configure(c, HERE)
