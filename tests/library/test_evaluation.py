@@ -11,6 +11,7 @@ from hypothesis.extra import numpy as hnp
 from lecture5.evaluation import (bellman_backup, evaluate_exact, evaluation_sweeps, policy_evaluation,
                                  policy_reward, policy_transition, q_values)
 from lecture5.mdp import LEFT, RIGHT, STAY, TabularMDP, hallway, stay_put, toward_dock
+import lecture5 as l5
 
 HALLWAY_V = [0.3122, 0.458, 0.62, 0.8, 1.0, 0.0]
 BAD_GAMMAS = [-0.1, 1.5, np.nan, "0.9", True, None]
@@ -318,3 +319,76 @@ def test_gamma_one_with_a_terminating_random_policy():
     V_exact = evaluate_exact(mdp, policy, 1.0)
     np.testing.assert_allclose(policy_evaluation(mdp, policy, 1.0, max_sweeps=100_000), V_exact, atol=1e-7)
     assert np.all(np.isfinite(V_exact))
+
+
+@pytest.mark.parametrize("p_right, start, gamma", [(0.8, 0, 0.9), (0.6, 3, 0.5), (0.9, 2, 0.99)])
+def test_monte_carlo_mean_agrees_with_the_exact_value(p_right, start, gamma):
+    mdp = l5.hallway(6)
+    policy = l5.mdp.lean_toward_dock(mdp, p_right)
+    returns = l5.evaluation.mc_returns(mdp, policy, start, gamma, 3000, np.random.default_rng(1))
+    exact = l5.evaluate_exact(mdp, policy, gamma)[start]
+    se = np.sqrt(l5.evaluation.return_variance(mdp, policy, gamma)[start] / returns.size)
+    assert abs(returns.mean() - exact) < 5 * se
+
+
+def test_return_variance_matches_the_spread_of_sampled_returns():
+    mdp = l5.hallway(6)
+    policy = l5.mdp.lean_toward_dock(mdp, 0.8)
+    returns = l5.evaluation.mc_returns(mdp, policy, 1, 0.9, 6000, np.random.default_rng(2))
+    sd = np.sqrt(l5.evaluation.return_variance(mdp, policy, 0.9)[1])
+    assert returns.std(ddof=1) == pytest.approx(sd, rel=0.05)
+
+
+def test_return_variance_of_a_coin_flip_chain():
+    # from state 0: reward 1 and stop (p = 0.5) or reward 0 and stop; G is Bernoulli(0.5)
+    mdp = l5.TabularMDP(P=[[[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [[0, 1, 0], [0, 1, 0]], [[0, 0, 1], [0, 0, 1]]],
+                        R=[[1.0, 0.0], [0.0, 0.0], [0.0, 0.0]], terminal=[False, True, True])
+    policy = [[0.5, 0.5], [1.0, 0.0], [1.0, 0.0]]
+    np.testing.assert_allclose(l5.evaluation.return_variance(mdp, policy, 0.9), [0.25, 0.0, 0.0])
+
+
+def test_deterministic_policy_has_zero_variance_and_constant_samples():
+    mdp = l5.hallway(6)
+    policy = l5.toward_dock(mdp)
+    np.testing.assert_allclose(l5.evaluation.return_variance(mdp, policy, 0.9), 0.0, atol=1e-12)
+    returns = l5.evaluation.mc_returns(mdp, policy, 0, 0.9, 5, np.random.default_rng(0))
+    np.testing.assert_allclose(returns, l5.discounted_return([-0.1] * 4 + [1.0], 0.9))
+
+
+def test_mc_returns_is_reproducible_with_a_seed():
+    mdp = l5.hallway(6)
+    policy = l5.mdp.lean_toward_dock(mdp)
+    a = l5.evaluation.mc_returns(mdp, policy, 0, 0.9, 50, np.random.default_rng(5))
+    b = l5.evaluation.mc_returns(mdp, policy, 0, 0.9, 50, np.random.default_rng(5))
+    c = l5.evaluation.mc_returns(mdp, policy, 0, 0.9, 50, np.random.default_rng(6))
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+def test_running_estimate_matches_numpy_on_every_prefix():
+    x = np.random.default_rng(3).normal(size=40)
+    mean, se = l5.evaluation.running_estimate(x)
+    for k in (2, 10, 40):
+        assert mean[k - 1] == pytest.approx(x[:k].mean())
+        assert se[k - 1] == pytest.approx(x[:k].std(ddof=1) / np.sqrt(k))
+    assert np.isnan(se[0])
+    with pytest.raises(ValueError):
+        l5.evaluation.running_estimate([])
+
+
+def test_backup_stepper_follows_evaluation_sweeps_and_resets():
+    mdp = l5.hallway(10)
+    policy = l5.mdp.lean_toward_dock(mdp, 0.8)
+    stepper = l5.evaluation.BackupStepper(mdp, policy, 0.9)
+    history = l5.evaluation_sweeps(mdp, policy, 0.9, n_sweeps=12)
+    for k in range(1, 13):
+        stepper.step()
+        np.testing.assert_allclose(stepper.V, history[k])
+        np.testing.assert_allclose(stepper.change, np.abs(history[k] - history[k - 1]))
+        assert stepper.sweeps == k
+    stepper.reset()
+    assert stepper.sweeps == 0 and not stepper.V.any() and stepper.max_change == 0.0
+    for _ in range(300):
+        stepper.step()
+    assert stepper.max_error < 1e-10
+    np.testing.assert_allclose(stepper.exact, l5.evaluate_exact(mdp, policy, 0.9))

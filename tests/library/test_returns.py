@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from lecture5.evaluation import evaluate_exact
 from lecture5.mdp import LEFT, RIGHT, STAY, hallway, stay_put, toward_dock
 from lecture5.returns import Trajectory, discount_weights, discounted_return, return_bound, rollout
+import lecture5 as l5
 
 BAD_GAMMAS = [-0.1, 1.0000001, 2, np.nan, np.inf, "0.9", True, None, [0.9]]
 BAD_HORIZONS = [0, -3, 2.5, "10", True, None, np.nan]
@@ -186,3 +187,19 @@ def test_rollout_rejects_bad_policy():
     mdp = hallway(n_tiles=3)
     with pytest.raises(ValueError, match="distribution over actions"):
         rollout(mdp, np.full((3, 3), 0.5), start=0, horizon=3)
+
+
+@given(gamma=st.floats(0.0, 0.999), r_max=st.floats(0.01, 10.0), n=st.integers(1, 300))
+@settings(max_examples=60, deadline=None)
+def test_partial_sums_climb_but_stay_under_the_bound(gamma, r_max, n):
+    sums = l5.returns.partial_sums(r_max, gamma, n)
+    assert sums.shape == (n,)
+    assert np.all(np.diff(sums) >= 0)
+    assert sums[-1] <= l5.return_bound(r_max, gamma) * (1 + 1e-12)
+
+
+def test_partial_sums_reach_the_bound_for_gamma_below_one_and_grow_for_gamma_one():
+    assert l5.returns.partial_sums(1.0, 0.9, 400)[-1] == pytest.approx(10.0, abs=1e-12)
+    np.testing.assert_allclose(l5.returns.partial_sums(2.0, 1.0, 5), [2, 4, 6, 8, 10])
+    with pytest.raises(ValueError):
+        l5.returns.partial_sums(1.0, 1.5, 3)

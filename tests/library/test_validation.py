@@ -13,7 +13,7 @@ import pytest
 from lecture5._validate import (as_float_array, check_count, check_epsilon, check_gamma, check_horizon,
                                 check_probability)
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PURE_MODULES = ["lecture5._validate", "lecture5.mdp", "lecture5.returns", "lecture5.evaluation",
                 "lecture5.compounding", "lecture5.lane", "lecture5.cloning"]
 

@@ -7,6 +7,8 @@ import pytest
 
 import lecture5 as l5
 from lecture5.mdp import LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway, stay_put, toward_dock
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 
 def two_state(**kw):
@@ -304,3 +306,14 @@ def test_from_gymnasium_bad_tables(table, fragments):
 def test_from_gymnasium_rejects_objects_without_a_table():
     with pytest.raises(ValueError, match="environment with a .P table; got object"):
         TabularMDP.from_gymnasium(object())
+
+
+def test_lean_toward_dock_is_a_policy_and_its_ends_are_the_simple_policies():
+    mdp = l5.hallway(6)
+    policy = l5.mdp.lean_toward_dock(mdp, 0.7)
+    np.testing.assert_allclose(l5.check_policy(mdp, policy).sum(axis=1), 1.0)
+    np.testing.assert_array_equal(l5.mdp.lean_toward_dock(mdp, 1.0)[:5], l5.toward_dock(mdp)[:5])
+    assert l5.mdp.lean_toward_dock(mdp, 0.0)[:5, l5.LEFT].tolist() == [1.0] * 5
+    assert l5.mdp.lean_toward_dock(mdp, 0.7)[5].tolist() == [0.0, 1.0, 0.0]   # the dock: stay
+    with pytest.raises(ValueError):
+        l5.mdp.lean_toward_dock(mdp, 1.2)
