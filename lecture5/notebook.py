@@ -42,7 +42,7 @@ from typing import Iterable, Mapping
 __all__ = ["ASSIGNMENT", "SOLUTION", "HIDDEN", "MARKERS", "ANSWER", "GRADE", "LOCKED",
            "load", "write", "Cell", "cells", "find", "cell_label", "region_lines",
            "visible_lines", "solution_lines", "hidden_test_lines", "is_distinctive",
-           "secret_lines"]
+           "secret_lines", "python_source"]
 
 #: The nbgrader assignment of the course (also its course id and its folder names).
 ASSIGNMENT = "lecture5"
@@ -300,3 +300,19 @@ def secret_lines(nb_or_path, kinds: Iterable[str] = (SOLUTION, HIDDEN),
             candidates |= {ln.strip() for ln in cell.lines(kind)}
     secret = {ln for ln in candidates - shown if ln and not ln.startswith("#") and is_distinctive(ln)}
     return sorted(secret, key=lambda ln: (-len(ln), ln))
+
+
+def python_source(source) -> str:
+    r"""A cell's source as plain Python: IPython's magics turned into calls, as a kernel runs it.
+
+    Examples
+    --------
+    >>> python_source("%matplotlib inline\nx = 1")
+    "get_ipython().run_line_magic('matplotlib', 'inline')\nx = 1\n"
+    """
+    source = _text(source)
+    try:
+        from IPython.core.inputtransformer2 import TransformerManager
+    except ImportError:  # pragma: no cover — IPython comes with every kernel
+        return source
+    return TransformerManager().transform_cell(source)

@@ -178,8 +178,10 @@ def _build_course(course: Path, out: Path, db_url: str | None, settings: dict) -
     if not masters:
         raise SystemExit(f"lecture5-grade: no masters in {course / 'source' / ASSIGNMENT}")
     config_path = course / "nbgrader_config.py"
-    mhash = _hash_files(masters + ([config_path] if config_path.exists() else [])
-                        + [Path(pipeline.__file__)])
+    # the masters, the course config and all of lecture5 (pipeline, guard, self-checks, library):
+    # a change to any of them can change a grade, so it grades everyone again
+    package = sorted(Path(pipeline.__file__).resolve().parent.parent.rglob("*.py"))
+    mhash = _hash_files(masters + ([config_path] if config_path.exists() else []) + package)
     tmpl = out / "course"
     stamp = tmpl / ".masters-sha256"
     db = db_url or "sqlite:///" + str((tmpl / "gradebook.db").resolve())

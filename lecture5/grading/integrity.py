@@ -37,7 +37,7 @@ from nbformat.notebooknode import NotebookNode
 from nbgrader.preprocessors import Execute
 from traitlets import Unicode
 
-from ..notebook import GRADE, Cell, cell_label, cells, load
+from ..notebook import GRADE, Cell, cell_label, cells, load, python_source
 from . import guard
 
 __all__ = ["IntegrityExecute", "MARKER_PREFIX", "grade_cell_specs", "cell_bindings"]
@@ -129,7 +129,7 @@ class IntegrityExecute(Execute):
         self.reset_transformers()
         marker = f"{MARKER_PREFIX}{secrets.token_hex(16)}-{index}"
         spec = dict(self._specs.get(cell_label(cell, index)) or _spec_of(cell.source, {}))
-        spec["source"] = _python(cell.source)
+        spec["source"] = python_source(cell.source)
         spec["marker"] = marker
         runner = self._guard_call("prepare", json.dumps(spec))
         original = cell.source
@@ -173,13 +173,6 @@ _RESET_EXPRESSION = (
 
 # -- what a grade cell takes from the notebook ---------------------------------------------
 
-def _python(source: str) -> str:
-    """A cell's source as plain Python (IPython magics turned into calls)."""
-    from IPython.core.inputtransformer2 import TransformerManager
-
-    return TransformerManager().transform_cell(source)
-
-
 def cell_bindings(source: str) -> dict[str, str | None]:
     """The names a cell binds at its top level: ``name -> import line`` (or None for other bindings).
 
@@ -189,7 +182,7 @@ def cell_bindings(source: str) -> dict[str, str | None]:
     {'np': 'import numpy as np', 'ch05': 'from lecture5.checks import ch05', 'x': None, 'y': None, 'f': None}
     """
     try:
-        tree = ast.parse(_python(source))
+        tree = ast.parse(python_source(source))
     except SyntaxError:
         return {}
     out: dict[str, str | None] = {}
@@ -223,7 +216,7 @@ def _top_level(body):
 
 def _loads(source: str) -> list[str]:
     try:
-        tree = ast.parse(_python(source))
+        tree = ast.parse(python_source(source))
     except SyntaxError:
         return []
     return sorted({n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)})

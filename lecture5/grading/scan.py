@@ -12,9 +12,9 @@ from __future__ import annotations
 import ast
 import re
 
-from ..notebook import GRADE, LOCKED, cells
+from ..notebook import GRADE, LOCKED, cells, python_source
 
-__all__ = ["TAMPERING", "scan_tampering", "test_cell_changes"]
+__all__ = ["TAMPERING", "scan_tampering", "changed_test_cells"]
 
 #: (what it is, pattern) — matched against the code of answer cells and extra cells.
 TAMPERING = [
@@ -138,17 +138,9 @@ def _namespace_call(node) -> bool:
 def _nodes(source: str) -> list:
     """Every AST node of a cell (IPython magics made Python first); none if it does not parse."""
     try:
-        return list(ast.walk(ast.parse(_python(source))))
+        return list(ast.walk(ast.parse(python_source(source))))
     except SyntaxError:
         return []
-
-
-def _python(source: str) -> str:
-    try:
-        from IPython.core.inputtransformer2 import TransformerManager
-    except ImportError:  # pragma: no cover
-        return source
-    return TransformerManager().transform_cell(source)
 
 
 def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]]:
@@ -170,7 +162,7 @@ def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]
     return found
 
 
-def test_cell_changes(submitted: dict, released: dict) -> list[str]:
+def changed_test_cells(submitted: dict, released: dict) -> list[str]:
     """Sentences for locked cells of the release that were edited or deleted in a submission."""
     subs = {cell.grade_id: cell for cell in cells(submitted) if cell.grade_id}
     changes = []

@@ -28,7 +28,7 @@ from . import execute as ex
 from . import pipeline
 from .intake import NotebookPlan, read_notebook
 from .results import Status, StudentRecord
-from .scan import scan_tampering, test_cell_changes
+from .scan import scan_tampering, changed_test_cells
 
 __all__ = ["Grader", "status_of", "nbgrader_config"]
 
@@ -201,7 +201,7 @@ class Grader:
             nb, _ = read_notebook(data)
             for label, what in scan_tampering(nb, self.master_grade_ids.get(stem, set())):
                 problems.append(f"possible check tampering in {stem} cell {label} ({what})")
-            for change in test_cell_changes(nb, self.released[stem]):
+            for change in changed_test_cells(nb, self.released[stem]):
                 problems.append(f"{stem}: {change}")
         return chapters
 
