@@ -99,7 +99,9 @@ def test_quiz_explains_once_right_and_hints_without_naming_the_answer(check, rig
 
 
 def test_quiz_answers_are_stored_only_as_hashes():
-    assert ch03._QUIZ == answer_hash("c") and ch04._QUIZ == answer_hash("b") and ch05._QUIZ == answer_hash("d")
+    assert ch03._QUIZ == answer_hash("c", salt="Chapter 3 question")
+    assert ch04._QUIZ == answer_hash("b", salt="Chapter 4 question")
+    assert ch05._QUIZ == answer_hash("d", salt="Chapter 5 question")
 
 
 # --------------------------------------------------------------------------- exercise 3.2

@@ -13,7 +13,6 @@ import course_grading as CG  # noqa: E402
 from lecture5 import course, notebook  # noqa: E402
 
 import lecture5 as l5
-from lecture5 import cliffwalk as cw
 from lecture5.checks import CheckFailed, ch06, ch07
 
 
@@ -34,10 +33,10 @@ def demos():
 @pytest.fixture(scope="module")
 def reference(demos):
     w = l5.fit_bc(l5.lane_features(demos.states), demos.actions)
-    T = l5.bc.off_lane_states()
+    T = l5.lane.off_lane_states()
     err = l5.lane_features(T) @ w - l5.expert_action(T)
-    world = cw.make_world(0)
-    fracs = [cw.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
+    world = l5.lane.make_world(0)
+    fracs = [l5.lane.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
     return {"w": w, "clone_actions": _phi(demos.states) @ w, "rmse": float(np.sqrt(np.mean(err ** 2))),
             "mean_fraction": float(np.mean(fracs))}
 
@@ -65,8 +64,8 @@ def test_right_answers_pass(reference, capsys):
     ch06.check_fit_clone(good_fit)
     ch06.check_clone_actions(reference["clone_actions"])
     ch06.check_rmse_off_band(reference["rmse"])
-    ch06.check_quiz("c")
-    ch06.check_quiz(" (C) ")
+    ch06.check_quiz("a")
+    ch06.check_quiz(" (A) ")
     assert capsys.readouterr().out.count("passed") == 5
 
 
@@ -98,7 +97,7 @@ def test_fit_clone_mistakes_get_their_hint(fit, hint, reference):
 
 @pytest.mark.parametrize("make, hint", [
     (lambda d, ref: d.actions.copy(), "recorded actions"),
-    (lambda d, ref: _phi(d.states) @ l5.bc.EXPERT_GAINS, "true gains"),
+    (lambda d, ref: _phi(d.states) @ l5.lane.EXPERT_GAINS, "true gains"),
     (lambda d, ref: -ref, "Wrong sign"),
     (lambda d, ref: d.states @ np.linalg.lstsq(d.states, d.actions, rcond=None)[0], "no bias"),
     (lambda d, ref: ref[:10], "1200 demonstrated"),
@@ -116,7 +115,7 @@ def test_clone_actions_mistakes_get_their_hint(make, hint, demos, reference):
 ])
 def test_rmse_mistakes_get_their_hint(which, hint, demos, reference):
     w = reference["w"]
-    T = l5.bc.off_lane_states()
+    T = l5.lane.off_lane_states()
     err = _phi(T) @ w - l5.expert_action(T)
     value = {"on-demos": float(np.sqrt(np.mean((_phi(demos.states) @ w - demos.actions) ** 2))),
              "mse": float(np.mean(err ** 2)), "mae": float(np.mean(np.abs(err))),
@@ -124,10 +123,10 @@ def test_rmse_mistakes_get_their_hint(which, hint, demos, reference):
     _fails_with(ch06.check_rmse_off_band, value, hint=hint, secrets=[reference["rmse"]])
 
 
-@pytest.mark.parametrize("letter", ["a", "b", "d"])
+@pytest.mark.parametrize("letter", ["b", "c", "d"])
 def test_quiz6_wrong_letters_hint_without_naming_the_answer(letter):
-    msg = _fails_with(ch06.check_quiz, letter, hint=re.escape(ch06._QUIZ_HINTS[letter]))
-    assert "(c)" not in msg.lower() and " c)" not in msg.lower()
+    msg = _fails_with(ch06.check_quiz, letter, hint=re.escape(ch06._QUIZ_FEEDBACK[letter]))
+    assert "(a)" not in msg.lower() and " a)" not in msg.lower()
 
 
 # --- chapter 7 --------------------------------------------------------------------------------
@@ -151,19 +150,19 @@ def test_chapter7_right_answers_pass(reference, capsys):
     (lambda y, lo, hi: float(np.mean(np.abs(np.asarray(y)) > hi)), "symmetric"),
     (lambda y, lo, hi: float(np.mean((np.asarray(y) <= lo) | (np.asarray(y) >= hi))), "edge"),
     (lambda y, lo, hi: (np.asarray(y) < lo) | (np.asarray(y) > hi), "one number"),
-    (lambda y, lo, hi: cw.fraction_outside(y, (lo, hi)), "lecture5's own code"),
+    (lambda y, lo, hi: l5.lane.fraction_outside(y, (lo, hi)), "lecture5's own code"),
 ])
 def test_fraction_mistakes_get_their_hint(fn, hint):
     _fails_with(ch07.check_fraction_outside, fn, hint=hint)
 
 
 def test_mean_fraction_mistakes_get_their_hint(reference):
-    world = cw.make_world(0)
-    rec = np.mean([cw.fraction_outside(cw.run_episode(world, 0.1, seed=s, policy="recovery").offsets[1:],
+    world = l5.lane.make_world(0)
+    rec = np.mean([l5.lane.fraction_outside(l5.lane.run_episode(world, 0.1, seed=s, policy="recovery").offsets[1:],
                                        world.band) for s in range(50)])
-    with_s0 = np.mean([cw.fraction_outside(cw.run_episode(world, 0.1, seed=s).offsets, world.band)
+    with_s0 = np.mean([l5.lane.fraction_outside(l5.lane.run_episode(world, 0.1, seed=s).offsets, world.band)
                        for s in range(50)])
-    one = cw.run_episode(world, 0.1, seed=0).fraction_outside
+    one = l5.lane.run_episode(world, 0.1, seed=0).fraction_outside
     secret = [reference["mean_fraction"]]
     _fails_with(ch07.check_mean_fraction, rec, hint="recoveries", secrets=secret)
     _fails_with(ch07.check_mean_fraction, with_s0, hint="s_0", secrets=secret)
@@ -174,13 +173,14 @@ def test_mean_fraction_mistakes_get_their_hint(reference):
 
 @pytest.mark.parametrize("letter", ["a", "b", "c"])
 def test_quiz7_wrong_letters_hint_without_naming_the_answer(letter):
-    msg = _fails_with(ch07.check_quiz, letter, hint=re.escape(ch07._QUIZ_HINTS[letter]))
+    msg = _fails_with(ch07.check_quiz, letter, hint=re.escape(ch07._QUIZ_FEEDBACK[letter]))
     assert "(d)" not in msg.lower()
 
 
 def test_quiz_hashes_are_the_right_letters():
     from lecture5.checks import answer_hash
-    assert ch06._QUIZ == answer_hash("c") and ch07._QUIZ == answer_hash("d")
+    assert ch06._QUIZ == answer_hash("a", salt="Chapter 6 question")
+    assert ch07._QUIZ == answer_hash("d", salt="Chapter 7 question")
 
 
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
@@ -284,7 +284,7 @@ def _wrong_sign_fit(S, a):
 
 def test_checks_6_2_and_6_3_accept_the_students_own_weights(demos, reference, capsys):
     w = _wrong_sign_fit(demos.states, demos.actions)
-    T = l5.bc.off_lane_states()
+    T = l5.lane.off_lane_states()
     own_actions = _phi(demos.states) @ w
     own_rmse = float(np.sqrt(np.mean((_phi(T) @ w - l5.expert_action(T)) ** 2)))
     assert abs(own_rmse - reference["rmse"]) > 0.1   # the wrong fit really changes the answer

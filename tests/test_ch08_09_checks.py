@@ -206,7 +206,7 @@ _SELF_TEST = {  # grade_id: (check, right answer, wrong answers)
     "st-bound": (ch09.check_bound_ratio, 9, [3, 27, 6, 1 / 9, 12]),
     "st-return-bound": (ch09.check_return_bound, 20, [19, 0.05, 1, 10, 21]),
     "st-bc-rl": (ch09.check_bc_vs_rl, "d", ["a", "b", "c"]),
-    "st-dagger": (ch09.check_dagger, "c", ["a", "b", "d"]),
+    "st-dagger": (ch09.check_dagger, "a", ["b", "c", "d"]),
 }
 
 
@@ -237,10 +237,10 @@ def test_every_self_test_item_has_a_check_and_a_grade_cell():
 
 
 def test_hashes_in_the_checks_are_of_the_right_answers():
-    assert answer_hash(0.46, 2) == "d4546aed52e0ea4a"
-    assert answer_hash(round(l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50), 1), 1) \
-        in ch08._RATIO_OK
-    assert answer_hash("c") == ch08._QUESTION
+    assert answer_hash(0.46, 2, salt="Self-test 1") == "e629ba3c6f4c5ea4"
+    assert answer_hash(round(l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50), 1), 1,
+                       salt="Exercise 8.3") in ch08._RATIO_OK
+    assert answer_hash("c", salt="Chapter 8 question") == ch08._QUESTION
 
 
 # --------------------------------------------------------------------------- hidden tests, in process

@@ -54,27 +54,28 @@ def check_trip_score(trip_score) -> None:
         success="Your score matches the hallway on every γ and start tile tried.")
 
 
-_BREAK_EVEN = "a7d59a502df10e44"           # answer_hash of the right value, 3 decimals
+_BREAK_EVEN = "ed765bb3b3e68db3"           # answer_hash of the right value, 3 decimals
 _KNOWN = {
-    "a20aac0545bb60ec": "that is the break-even of a trip with one more costly move: from tile 0 the "
+    "4237ed017922e188": "that is the break-even of a trip with one more costly move: from tile 0 the "
                         "robot makes 5 moves, and only the first 4 cost.",
-    "e128e0c95d139c93": "that is the break-even of the shorter trip from tile 1: this exercise starts on tile 0.",
+    "34b45ab9bf98ba3a": "that is the break-even of the shorter trip from tile 1: this exercise starts on tile 0.",
 }
-_COARSE = {answer_hash(x) for x in (0.7, 0.71, 0.72, 0.75, 0.8)}
+_BREAK_EVEN_LABEL = "Exercise 0.2 (break-even γ)"
+_COARSE = {answer_hash(x, salt=_BREAK_EVEN_LABEL) for x in (0.7, 0.71, 0.72, 0.75, 0.8)}
 
 
 def _break_even_hint(x) -> str:
     where = ("at your γ the trip still scores below staying put, so the break-even lies higher"
              if go_return(x, 0) < 0 else
              "at your γ the trip already scores above staying put, so the break-even lies lower")
-    if answer_hash(x) in _COARSE:
+    if answer_hash(x, salt=_BREAK_EVEN_LABEL) in _COARSE:
         return f"your search looks too coarse for 3 decimals ({where}). Refine the grid or keep bisecting."
     return f"{where}. Search for the γ where your trip_score changes sign, to 3 decimals."
 
 
 def check_break_even(gamma_break_even) -> None:
     """Check the break-even discount of the trip from tile 0 (to 3 decimals)."""
-    check_number(gamma_break_even, label="Exercise 0.2 (break-even γ)", answer=_BREAK_EVEN, hints=_KNOWN,
+    check_number(gamma_break_even, label=_BREAK_EVEN_LABEL, answer=_BREAK_EVEN, hints=_KNOWN,
                  rules=[Mistake("a discount lies between 0 and 1.", test=lambda x: not 0.0 <= x <= 1.0)],
                  otherwise=_break_even_hint,
                  explanation="Below this discount the robot should stay put; above it, the trip pays.")
@@ -83,10 +84,13 @@ def check_break_even(gamma_break_even) -> None:
 def check_quiz(choice) -> None:
     """The chapter question: why does γ decide whether the trip is worth it?"""
     check_choice(
-        choice, label="Chapter 0 question", answer="fe57c7b645c0969b",
-        hints={"a": "γ never touches the rewards themselves: each move still costs −0.1.",
-               "c": "the discount has no effect on how the robot moves; it only weighs rewards by when they come.",
-               "d": "the transition rules are the same for every γ: γ belongs to the objective, not to the world."},
-        explanation="The costs arrive first, with weights close to 1; the dock's reward arrives last, "
-                    "with the smallest weight γ^T. A small γ shrinks that last reward below the costs, "
-                    "a large γ keeps it big enough to outweigh them.")
+        choice, label="Chapter 0 question", answer="e92e332fff38fb7f",
+        feedback={
+            "a": "γ never changes the size of a reward: every move still costs −0.1. γ only weighs each "
+                 "reward by how late it arrives.",
+            "b": "The costs arrive first, with weights close to 1; the dock's reward arrives last, "
+                 "with the smallest weight, one factor γ per earlier move. A small γ shrinks that last "
+                 "reward below the costs, a large γ keeps it big enough to outweigh them.",
+            "c": "the trip being scored is fixed (walk right to the dock): γ does not change which moves "
+                 "the robot makes, only how much each later reward counts.",
+            "d": "the transition rules are the same for every γ: γ belongs to the objective, not to the world."})

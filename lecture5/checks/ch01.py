@@ -94,13 +94,14 @@ def check_hallway_arrays(hallway_arrays) -> None:
 def check_quiz(choice) -> None:
     """The chapter question: what is the assumption behind p(s'|s, a)?"""
     check_choice(
-        choice, label="Chapter 1 question", answer="fdeae43939c049bb",
-        hints={"a": "stationarity is about rules not changing over time; the question is about which "
-                    "past states the next state may depend on.",
-               "b": "full observability is a different assumption (it is what a POMDP drops); "
-                    "p(s'|s,a) would read the same in a POMDP.",
-               "c": "p(s'|s,a) is a distribution: it allows several next states, so it does not "
-                    "assume determinism."},
-        explanation="That is the Markov property: the present state already carries everything the "
-                    "past could tell about the future. It lets the policy, the values and the "
-                    "planning work with s and a alone instead of whole histories.")
+        choice, label="Chapter 1 question", answer="e276aa60701eaf59",
+        feedback={
+            "a": "stationarity is about rules not changing over time; the question is about which "
+                 "past states the next state may depend on.",
+            "b": "full observability is a different assumption (it is what a POMDP drops); "
+                 "p(s'|s,a) would read the same in a POMDP.",
+            "c": "p(s'|s,a) is a distribution: it allows several next states, so it does not "
+                 "assume determinism.",
+            "d": "That is the Markov property: the present state already carries everything the "
+                 "past could tell about the future. It lets the policy, the values and the "
+                 "planning work with s and a alone instead of whole histories."})

@@ -143,10 +143,11 @@ def check_reach_estimate(p_hat, n_robots: int = 2000, horizon: int = 4, start: i
 def check_quiz(choice) -> None:
     """The chapter question: two robots, one stochastic policy, same start."""
     check_choice(
-        choice, label="Chapter 2 question", answer="80e24f9eebe3cd90",
-        hints={"a": "the policy is stochastic: the same state gives the same probabilities, not the same action.",
-               "b": "once on the dock nothing changes any more; the differences, if any, come earlier.",
-               "d": "a step left only delays the robot: from tile 2 it can still come back and reach the dock."},
-        explanation="Each step draws a fresh random action, so the two lives can split from the very "
-                    "first step. What they share is the distribution: over many robots, the same "
-                    "fraction steps right on tile 3, and the same fraction reaches the dock in time.")
+        choice, label="Chapter 2 question", answer="904a0e23dc94ec57",
+        feedback={
+            "a": "the policy is stochastic: the same state gives the same probabilities, not the same action.",
+            "b": "once on the dock nothing changes any more; the differences, if any, come earlier.",
+            "c": "Each step draws a fresh random action, so the two lives can split from the very "
+                 "first step. What they share is the distribution: over many robots, the same "
+                 "fraction steps right on tile 3, and the same fraction reaches the dock in time.",
+            "d": "a step left only delays the robot: from tile 2 it can still come back and reach the dock."})

@@ -15,29 +15,29 @@ from . import Case, Library, Mistake, as_number, check_choice, check_function, c
 __all__ = ["check_hand_return", "check_return_function", "check_quiz"]
 
 # answer_hash values (3 decimals) of the hand computation and of its typical mistakes.
-_HAND_RETURN = "854ab34e313a4bd8"
+_HAND_RETURN = "431e8380d7299429"
 _HAND_HINTS = {
-    "f59fbf81009f491e": "That is the plain sum of the rewards: each reward r_t must first be multiplied by γ^t.",
-    "1f673e297a60297d": "Off by a factor of γ: did your exponent start at 1? The first reward is not discounted (γ^0 = 1).",
-    "3836a4fb20f9f03f": "You discounted the dock's reward but not the step costs: every reward r_t gets its own γ^t.",
-    "b7c2f293b3c19ee5": "The dock's reward is r_3, so its weight is γ^3, not γ^4: count t from 0.",
-    "3866eb8a3e6283d6": "You kept only the dock's reward; the three step costs count too.",
-    "17661061dc37bd31": "You gave the largest weight to the last reward. r_0 (the first) is weighted by γ^0 = 1.",
-    "fbb21f93cfa13c3f": "Check the signs: the step costs are negative rewards (−0.1).",
-    "429b9a33f8cdadd5": "You left out the dock's +1.0, which arrives as the fourth reward.",
+    "8c9615d85878dafd": "That is the plain sum of the rewards: each reward r_t must first be multiplied by γ^t.",
+    "0fbe8b4b07afaa11": "Off by a factor of γ: did your exponent start at 1? The first reward is not discounted (γ^0 = 1).",
+    "3aa93c8e90e3b6b9": "You discounted the dock's reward but not the step costs: every reward r_t gets its own γ^t.",
+    "ea3c43da7fac4342": "The dock's reward is r_3, so its weight is γ^3, not γ^4: count t from 0.",
+    "959550be11f229c7": "You kept only the dock's reward; the three step costs count too.",
+    "2c83536e7fb72e69": "You gave the largest weight to the last reward. r_0 (the first) is weighted by γ^0 = 1.",
+    "7c102ae3df67a40c": "Check the signs: the step costs are negative rewards (−0.1).",
+    "ba3aef44f6f25051": "You left out the dock's +1.0, which arrives as the fourth reward.",
 }
 
-_QUIZ = "80e24f9eebe3cd90"
-_QUIZ_HINTS = {
+_QUIZ = "92026fa23494898c"
+_QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
     "a": "Preferring sooner over later is what γ < 1 *means* as a modelling choice; the question asks what "
          "goes wrong in the mathematics when γ = 1.",
     "b": "γ^t gets small but never reaches exactly zero, so the infinite sum keeps all its terms.",
+    "c": "With |r_t| ≤ r_max the terms |γ^t r_t| are at most γ^t r_max, a geometric series that sums to "
+         "r_max / (1 − γ) when γ < 1. So every policy's return is a finite number and returns can be "
+         "compared. With γ = 1 an endless stream of, say, −0.1 per step sums to −∞, and two such policies "
+         "cannot be told apart.",
     "d": "r_max / (1 − γ) is only an upper bound: a reward sequence that is not always r_max sums to less.",
 }
-_QUIZ_EXPLANATION = (
-    "With |r_t| ≤ r_max the terms |γ^t r_t| are at most γ^t r_max, a geometric series that sums to "
-    "r_max / (1 − γ) when γ < 1. So every policy's return is a finite number and returns can be compared. "
-    "With γ = 1 an endless stream of, say, −0.1 per step sums to −∞, and two such policies cannot be told apart.")
 
 
 def check_hand_return(G_by_hand) -> None:
@@ -50,8 +50,7 @@ def check_hand_return(G_by_hand) -> None:
 
 def check_quiz(answer) -> None:
     """Chapter 3 question: why γ < 1 is needed for an infinite horizon."""
-    check_choice(answer, label="Chapter 3 question", answer=_QUIZ, hints=_QUIZ_HINTS,
-                 explanation=_QUIZ_EXPLANATION)
+    check_choice(answer, label="Chapter 3 question", answer=_QUIZ, feedback=_QUIZ_FEEDBACK)
 
 
 # ---------------------------------------------------------------------------

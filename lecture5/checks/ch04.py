@@ -21,22 +21,21 @@ FORBIDDEN_MODULES = ("lecture5.evaluation",)
 _N_EPISODES = 1000
 _N_SE = 5.0  # a correct estimate lands within 5 standard errors except with probability < 1e-6
 
-_QUIZ = "fe57c7b645c0969b"
-_QUIZ_HINTS = {
+_QUIZ = "24f2fdcc34785f57"
+_QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
     "a": "V^π(s) is about one starting state s, not an average over the states the robot visits.",
-    "c": "The value of the best policy has its own name, V*; V^π is the value of whatever policy π you give it.",
+    "b": "A value is the expected return *if the robot keeps acting by π*. Change π and the future rewards "
+         "change, and so does every value: under 'stay put' every hallway tile is worth 0, under 'toward "
+         "the dock' the same tiles are worth a lot. A state on its own has no value.",
+    "c": "The value of the best policy has its own name, V*; V^π is the value of whatever policy π you give"
+         " it.",
     "d": "The policy chooses the first action and every later one, so it shapes the whole future return.",
 }
-_QUIZ_EXPLANATION = (
-    "A value is the expected return *if the robot keeps acting by π*. Change π and the future rewards "
-    "change, and so does every value: under 'stay put' every hallway tile is worth 0, under 'toward the "
-    "dock' the same tiles are worth a lot. A state on its own has no value.")
 
 
 def check_quiz(answer) -> None:
     """Chapter 4 question: why the value function carries a superscript π."""
-    check_choice(answer, label="Chapter 4 question", answer=_QUIZ, hints=_QUIZ_HINTS,
-                 explanation=_QUIZ_EXPLANATION)
+    check_choice(answer, label="Chapter 4 question", answer=_QUIZ, feedback=_QUIZ_FEEDBACK)
 
 
 def _estimate(label, mc_value, mdp, policy, start, gamma, n, seed):

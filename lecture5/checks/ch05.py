@@ -23,34 +23,34 @@ __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evalu
 #: Library modules the code lab must not call.
 FORBIDDEN_MODULES = ("lecture5.evaluation",)
 
-_VB = "fbb21f93cfa13c3f"
+_VB = "72f867f9b054f9e5"
 _VB_HINTS = {
-    "d34132ddef03765a": "The +1.0 is the reward of the move from B into the dock: it is collected now, "
+    "2153c96d071cbfab": "The +1.0 is the reward of the move from B into the dock: it is collected now, "
                         "so it is not discounted. Only the *next state's value* gets the factor γ.",
-    "4774edbc0a86b095": "The dock's value is 0, but V(B) also counts the reward of the step that gets there.",
-    "a2c170b2e0c0496a": "The move that arrives at the dock pays +1.0 instead of the step cost.",
-    "5db98d413d233d09": "The dock is terminal: its value is 0, not +1.0. The +1.0 is the reward of the move.",
+    "ae90e1f33ee43932": "The dock's value is 0, but V(B) also counts the reward of the step that gets there.",
+    "8167c51b12cdef2d": "The move that arrives at the dock pays +1.0 instead of the step cost.",
+    "e519a398ef4bdfca": "The dock is terminal: its value is 0, not +1.0. The +1.0 is the reward of the move.",
 }
-_VA = "edf0a09c17d1b136"
+_VA = "4cea99965cb3ee34"
 _VA_HINTS = {
-    "d34132ddef03765a": "You forgot γ: the value of the next state B is discounted by γ = 0.9.",
-    "58e619c24db567db": "You discounted the step cost as well. The reward of this step is collected now; "
+    "e27676079d6e3ac7": "You forgot γ: the value of the next state B is discounted by γ = 0.9.",
+    "c26b0e237aba7114": "You discounted the step cost as well. The reward of this step is collected now; "
                         "only V(B) gets the factor γ.",
-    "e6a0c3522c49e081": "You multiplied by γ twice: V(A) = r + γ·V(B), with V(B) as you found it.",
-    "a2c170b2e0c0496a": "That is one backup from the initial guess V(B) = 0. Use V(B) from the first part.",
-    "eacc36efe77e4918": "The move from B into the dock pays +1.0; V(B) already includes it, so use V(B).",
-    "fbb21f93cfa13c3f": "That is V(B). A pays its own step cost before it gets to B.",
+    "49b037524aef70fa": "You multiplied by γ twice: V(A) = r + γ·V(B), with V(B) as you found it.",
+    "f858fd92ce01fb4c": "That is one backup from the initial guess V(B) = 0. Use V(B) from the first part.",
+    "6151414728b43170": "The move from B into the dock pays +1.0; V(B) already includes it, so use V(B).",
+    "f882c8143cd1af84": "That is V(B). A pays its own step cost before it gets to B.",
 }
 
-_QUIZ = "fdeae43939c049bb"
-_QUIZ_HINTS = {
+_QUIZ = "6f661f5a5856c10c"
+_QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
     "a": "The step cost is paid on the move from A to B, so a higher cost must lower V(A).",
     "b": "V(A) = r + γ·V(B): the reward of this step is not discounted, only V(B) is.",
-    "c": "The move from B into the dock pays +1.0 instead of a cost, so V(B) is unchanged; "
-         "A pays the step cost only once.",
+    "c": "The move from B into the dock pays +1.0 instead of a cost, so V(B) is unchanged; A pays the step "
+         "cost only once.",
+    "d": "V(B) does not change, because B's move into the dock pays +1.0 and no cost. Then one backup gives"
+         " V(A) = −0.2 + 0.9 · V(B).",
 }
-_QUIZ_EXPLANATION = ("V(B) does not change, because B's move into the dock pays +1.0 and no cost. "
-                     "Then one backup gives V(A) = −0.2 + 0.9 · V(B).")
 
 
 def check_hand_VB(V_B) -> None:
@@ -69,8 +69,7 @@ def check_hand_VA(V_A) -> None:
 
 def check_quiz(answer) -> None:
     """Chapter 5 question: V(A) with a step cost of −0.2."""
-    check_choice(answer, label="Chapter 5 question", answer=_QUIZ, hints=_QUIZ_HINTS,
-                 explanation=_QUIZ_EXPLANATION)
+    check_choice(answer, label="Chapter 5 question", answer=_QUIZ, feedback=_QUIZ_FEEDBACK)
 
 
 # ---------------------------------------------------------------------------

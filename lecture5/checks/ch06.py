@@ -210,23 +210,21 @@ def check_rmse_off_band(value, fit_clone=None) -> None:
 # ---------------------------------------------------------------------------
 # Chapter question.
 
-_QUIZ = "80e24f9eebe3cd90"  # answer_hash of the right letter
-_QUIZ_HINTS = {
-    "a": "Using a neural network or a linear model is a choice of function class; RL methods use both. "
-         "The difference lies in what signal the learner gets.",
-    "b": "BC never looks at a reward, not even a learned one: its loss compares the clone's action with the "
-         "expert's, state by state.",
-    "d": "Neither needs the transition model p(s'|s, a); and BC does use data, the expert's. Think about what "
-         "each learner is told about how good its behaviour is.",
+_QUIZ = "9395d2cf01401250"  # answer_hash of the right letter
+_QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
+    "a": "BC is supervised regression: inputs are the states the expert visited, labels are the expert's "
+         "actions, and the loss is the mismatch between them. The reward r never enters, so BC cannot tell "
+         "a harmless mismatch from a fatal one, and it learns only on the expert's state distribution. RL "
+         "optimises the expected return from rewards collected by running its own policy.",
+    "b": "BC never looks at a reward, not even a learned one: its loss compares the clone's action with the"
+         " expert's, state by state.",
+    "c": "Using a neural network or a linear model is a choice of function class; RL methods use both. The "
+         "difference lies in what signal the learner gets.",
+    "d": "Neither needs the transition model p of the world; and BC does use data, the expert's. Think about "
+         "what each learner is told about how good its behaviour is.",
 }
-_QUIZ_EXPLANATION = (
-    "BC is supervised regression: inputs are the states the expert visited, labels are the expert's actions, "
-    "and the loss is the mismatch between them. The reward r never enters, so BC cannot tell a harmless "
-    "mismatch from a fatal one, and it learns only on the expert's state distribution. RL optimises the "
-    "expected return from rewards collected by running its own policy.")
 
 
 def check_quiz(answer) -> None:
     """Chapter 6 question: the precise difference between BC and RL."""
-    check_choice(answer, label="Chapter 6 question", answer=_QUIZ, hints=_QUIZ_HINTS,
-                 explanation=_QUIZ_EXPLANATION)
+    check_choice(answer, label="Chapter 6 question", answer=_QUIZ, feedback=_QUIZ_FEEDBACK)

@@ -106,23 +106,22 @@ def check_mean_fraction(value) -> None:
 # ---------------------------------------------------------------------------
 # Chapter question.
 
-_QUIZ = "fdeae43939c049bb"  # answer_hash of the right letter
-_QUIZ_HINTS = {
-    "a": "A perfect expert makes it worse, not better: its demonstrations never leave the band, so the clone "
-         "sees no recoveries. The broken assumption is about where the data come from.",
+_QUIZ = "30d09b59f1cdba0c"  # answer_hash of the right letter
+_QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
+    "a": "A perfect expert makes it worse, not better: its demonstrations never leave the band, so the "
+         "clone sees no recoveries. The broken assumption is about where the data come from.",
     "b": "A richer model would fit the expert better where there are data, but off the band there are no "
          "data to fit; the same failure happens with any function class.",
     "c": "The lane world is Markov: the next state depends only on the current state and action. The "
          "assumption that breaks belongs to supervised learning, not to the MDP.",
+    "d": "Supervised learning promises good test error when test inputs are drawn independently from the "
+         "same distribution as the training inputs. In BC the training states come from the expert, but at "
+         "test time the clone's own actions choose the next state: states are neither independent (each "
+         "depends on the last action) nor drawn from the expert's distribution, and every mistake shifts "
+         "them further away.",
 }
-_QUIZ_EXPLANATION = (
-    "Supervised learning promises good test error when test inputs are drawn independently from the same "
-    "distribution as the training inputs. In BC the training states come from the expert, but at test time "
-    "the clone's own actions choose the next state: states are neither independent (each depends on the "
-    "last action) nor drawn from the expert's distribution, and every mistake shifts them further away.")
 
 
 def check_quiz(answer) -> None:
     """Chapter 7 question: which assumption of supervised learning breaks, and why."""
-    check_choice(answer, label="Chapter 7 question", answer=_QUIZ, hints=_QUIZ_HINTS,
-                 explanation=_QUIZ_EXPLANATION)
+    check_choice(answer, label="Chapter 7 question", answer=_QUIZ, feedback=_QUIZ_FEEDBACK)

@@ -160,15 +160,15 @@ def check_lab(horizons, means, sems, epsilon, n_episodes) -> None:
     passed(label, "every measured point sits within its error bar budget of the exact curve.")
 
 
-_RATIO_OK = {"f16b8a34129b3fe2", "efcc9c6cde45f542"}  # answer_hash at 1 decimal of the accepted values
+_RATIO_OK = {"188a6856b12c0983", "a2336d7a91528b48"}  # answer_hash at 1 decimal of the accepted values
 _RATIO_HINTS = {
-    "3106224b76c41781": "That is the ratio of the bound ε·H², a worst-case prediction, not the cost the model "
+    "386c16e4434b9a49": "That is the ratio of the bound ε·H², a worst-case prediction, not the cost the model "
                         "measures. Compute J(0.02, 200) / J(0.02, 50).",
-    "9e1fb3f582ce811f": "That is the ratio of the naive ε·H: it counts only the mistakes, not the steps spent "
+    "3e76d8b9f3e785e6": "That is the ratio of the naive ε·H: it counts only the mistakes, not the steps spent "
                         "lost after them.",
-    "1c259b647f94167b": "Upside down: divide the cost at H = 200 by the cost at H = 50.",
-    "0d53dd79469b856e": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
-    "74d87f405d5cd6ca": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
+    "24bdf31a55fae15a": "Upside down: divide the cost at H = 200 by the cost at H = 50.",
+    "3c3960009d532d61": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
+    "e14a47e78c50d889": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
 }
 
 
@@ -188,7 +188,7 @@ def reveal_model_ratio(ratio) -> None:
     never shown to a student who has not found it. Never raises.
     """
     try:
-        ok = ratio is not None and answer_hash(as_number("ratio", ratio), 1) in _RATIO_OK
+        ok = ratio is not None and answer_hash(as_number("ratio", ratio), 1, salt="Exercise 8.3") in _RATIO_OK
     except CheckFailed:
         ok = False
     if not ok:
@@ -198,23 +198,21 @@ def reveal_model_ratio(ratio) -> None:
     print(f"  the model's cost grows {model:.2f}x (closed form; your Exercise 8.3 gave {float(ratio):.2f})")
 
 
-_QUESTION = "80e24f9eebe3cd90"
-_QUESTION_HINTS = {
+_QUESTION = "2c86bfb198c1e2a0"
+_QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
     "a": "4× is what you get by counting mistakes only (ε·H). In this model a slip leaves the policy lost, "
          "and every later step costs too, so the cost grows faster than H.",
     "b": "16× is the ratio of the bound ε·H². The bound describes the growth while εH ≪ 1; at ε = 0.02 the "
          "horizon 200 has εH = 4, and the model measures far less than 16× there.",
-    "d": "Lost steps are not free: each step spent off the expert's states costs 1, and a longer episode has "
-         "more of them.",
+    "c": "Both numbers matter. The ε·H² bound (Ross & Bagnell 2010) predicts 16×, and it is the right "
+         "picture while εH ≪ 1: a slip then leaves most of the episode to be lost. The model measures much "
+         "less (your Exercise 8.3), because the cost can never exceed H: at εH = 4 almost every episode is "
+         "lost early, and each extra step adds about 1 — the curve has bent back to linear growth.",
+    "d": "Lost steps are not free: each step spent off the expert's states costs 1, and a longer episode "
+         "has more of them.",
 }
-_QUESTION_EXPLANATION = (
-    "Both numbers matter. The ε·H² bound (Ross & Bagnell 2010) predicts 16×, and it is the right picture "
-    "while εH ≪ 1: a slip then leaves most of the episode to be lost. The model measures much less (your "
-    "Exercise 8.3), because the cost can never exceed H: at εH = 4 almost every episode is lost "
-    "early, and each extra step adds about 1 — the curve has bent back to linear growth.")
 
 
 def check_question(answer) -> None:
     """Chapter 8 question: the cost from H = 50 to H = 200 at ε = 2 %."""
-    check_choice(answer, label="Chapter 8 question", answer=_QUESTION, hints=_QUESTION_HINTS,
-                 explanation=_QUESTION_EXPLANATION)
+    check_choice(answer, label="Chapter 8 question", answer=_QUESTION, feedback=_QUESTION_FEEDBACK)

@@ -22,7 +22,7 @@ import hashlib
 import math
 import numbers
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -56,21 +56,26 @@ def _render_number(value, decimals: int) -> str:
     return f"{x:.{decimals}f}"
 
 
-def answer_hash(value, decimals: int | None = 3) -> str:
-    """Salted SHA-256 of an answer: a number rounded to ``decimals``, or a normalized choice.
+def answer_hash(value, decimals: int | None = 3, *, salt: str) -> str:
+    """SHA-256 of an answer, salted with its exercise: a number rounded to ``decimals``, or a choice.
+
+    ``salt`` is the exercise's own id (its check's ``label``), so the same answer hashes
+    differently in every exercise: a hash says nothing about any other exercise.
 
     Examples
     --------
-    >>> answer_hash(0.4580001) == answer_hash(0.458)
+    >>> answer_hash(0.4580001, salt="Exercise 3.1") == answer_hash(0.458, salt="Exercise 3.1")
     True
-    >>> answer_hash("B") == answer_hash(" b ")
+    >>> answer_hash("B", salt="quiz") == answer_hash(" b ", salt="quiz")
     True
+    >>> answer_hash("b", salt="quiz") == answer_hash("b", salt="another quiz")
+    False
     """
     if isinstance(value, str):
         text = normalize_choice(value)
     else:
         text = _render_number(value, decimals)
-    return hashlib.sha256((_SALT + text).encode()).hexdigest()[:16]
+    return hashlib.sha256(f"{_SALT}{salt}:{text}".encode()).hexdigest()[:16]
 
 
 def normalize_choice(value) -> str:
@@ -403,18 +408,19 @@ def check_number(value, *, label: str, answer: str | Sequence[str], decimals: in
     ----------
     value : the student's number (``None`` means not answered yet)
     label : name of the exercise, shown in the feedback
-    answer : :func:`answer_hash` of the correct value at ``decimals`` (or a collection of them)
-    hints : maps the hash of a known wrong value to the hint for that mistake
+    answer : :func:`answer_hash` of the correct value at ``decimals``, salted with ``label``
+        (or a collection of them)
+    hints : maps the hash (same salt) of a known wrong value to the hint for that mistake
     rules : mistakes tested first (``Mistake(hint, test=lambda x: ...)``)
     otherwise : the hint for any other wrong value (or ``otherwise(x)``)
     explanation : printed after a pass
 
     Examples
     --------
-    >>> check_number(0.5, label="demo", answer=answer_hash(0.5))
+    >>> check_number(0.5, label="demo", answer=answer_hash(0.5, salt="demo"))
     ✔ demo: passed.
-    >>> check_number(0.25, label="demo", answer=answer_hash(0.5),
-    ...              hints={answer_hash(0.25): "you halved it twice."})
+    >>> check_number(0.25, label="demo", answer=answer_hash(0.5, salt="demo"),
+    ...              hints={answer_hash(0.25, salt="demo"): "you halved it twice."})
     Traceback (most recent call last):
     ...
     lecture5.checks.CheckFailed: demo: not yet. you halved it twice.
@@ -424,7 +430,7 @@ def check_number(value, *, label: str, answer: str | Sequence[str], decimals: in
     hint = first_hint(x, rules)
     if hint is not None:
         fail(label, hint)
-    h = answer_hash(x, decimals)
+    h = answer_hash(x, decimals, salt=label)
     if h == answer or (not isinstance(answer, str) and h in answer):
         passed(label, explanation)
         return
@@ -432,28 +438,34 @@ def check_number(value, *, label: str, answer: str | Sequence[str], decimals: in
     fail(label, hints[h] if h in hints else otherwise(x) if callable(otherwise) else otherwise)
 
 
-def check_choice(choice, *, label: str, answer: str, choices: str = "abcd",
-                 hints: dict[str, str] | None = None, explanation: str = "") -> None:
-    """Check a multiple-choice answer; explain after a right answer, hint after a wrong one.
+def check_choice(choice, *, label: str, answer: str, feedback: Mapping[str, str]) -> None:
+    """Check a multiple-choice answer: every option has its own feedback, right or wrong.
 
-    ``answer`` is :func:`answer_hash` of the right letter; ``hints`` maps each
-    wrong letter to why it is wrong (without naming the right one).
+    ``feedback`` maps *every* option letter to its text: for a wrong letter, why it does
+    not fit (without naming the right one); for the right letter, the explanation printed
+    after the pass. So the data shows no gap where the answer is. ``answer`` is the
+    :func:`answer_hash` of the right letter, salted with ``label``.
 
     Examples
     --------
-    >>> check_choice("b", label="quiz", answer=answer_hash("b"), explanation="Because.")
+    >>> fb = {"a": "No.", "b": "Because.", "c": "Nope.", "d": "Not that."}
+    >>> check_choice("b", label="quiz", answer=answer_hash("b", salt="quiz"), feedback=fb)
     ✔ quiz: passed. Because.
-    >>> check_choice("e", label="quiz", answer=answer_hash("b"))
+    >>> check_choice("a", label="quiz", answer=answer_hash("b", salt="quiz"), feedback=fb)
+    Traceback (most recent call last):
+    ...
+    lecture5.checks.CheckFailed: quiz: not yet. No.
+    >>> check_choice("e", label="quiz", answer=answer_hash("b", salt="quiz"), feedback=fb)
     Traceback (most recent call last):
     ...
     lecture5.checks.CheckFailed: quiz: not yet. Answer with one letter out of a, b, c, d; got 'e'.
     """
     require(choice, label)
+    letters = sorted(feedback)
     letter = normalize_choice(choice)
-    if len(letter) != 1 or letter not in choices:
-        fail(label, f"Answer with one letter out of {', '.join(choices)}; got {choice!r}.")
-    if answer_hash(letter) == answer:
-        passed(label, explanation)
+    if len(letter) != 1 or letter not in letters:
+        fail(label, f"Answer with one letter out of {', '.join(letters)}; got {choice!r}.")
+    if answer_hash(letter, salt=label) == answer:
+        passed(label, feedback[letter])
         return
-    hints = hints or {}
-    fail(label, hints.get(letter, "That choice does not fit; reread the section and try another."))
+    fail(label, feedback[letter])

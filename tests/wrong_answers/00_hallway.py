@@ -33,6 +33,6 @@ WRONG = {
         "        gamma_break_even = g\n"
         "        break\n")},
     "read-off-the-slider": {"ex-break-even": "gamma_break_even = 0.71\n"},
-    "quiz-a": {"q-chapter0": 'q0 = "a"\n'},
-    "quiz-d": {"q-chapter0": 'q0 = "d"\n'},
+    "quiz-a": {"q-chapter0": 'answer = "a"\n'},
+    "quiz-d": {"q-chapter0": 'answer = "d"\n'},
 }

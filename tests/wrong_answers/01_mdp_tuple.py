@@ -35,6 +35,6 @@ WRONG = {
     "calls-the-library": {"ex-hallway-arrays": _HEAD + (
         "    mdp = l5.hallway(n_tiles=n_tiles)\n"
         "    return mdp.P.copy(), mdp.R.copy()\n")},
-    "quiz-a": {"q-chapter1": 'q1 = "a"\n'},
-    "quiz-b": {"q-chapter1": 'q1 = "b"\n'},
+    "quiz-a": {"q-chapter1": 'answer = "a"\n'},
+    "quiz-b": {"q-chapter1": 'answer = "b"\n'},
 }

@@ -40,6 +40,6 @@ WRONG = {
     "p-hat-horizon-3": {"ex-p-hat": _P_HAT.format(policy="pi", horizon=3)},
     "p-hat-swapped-policy": {"ex-p-hat": _P_HAT.format(policy="pi[:, ::-1]", horizon=4)},
     "p-hat-typed-exact": {"ex-p-hat": "p_hat = 0.8448\n"},
-    "quiz-a": {"q-chapter2": 'q2 = "a"\n'},
-    "quiz-d": {"q-chapter2": 'q2 = "d"\n'},
+    "quiz-a": {"q-chapter2": 'answer = "a"\n'},
+    "quiz-d": {"q-chapter2": 'answer = "d"\n'},
 }

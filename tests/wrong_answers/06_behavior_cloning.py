@@ -58,7 +58,7 @@ WRONG = {
                                "    w, *_ = np.linalg.lstsq(Phi, actions, rcond=None)\n    return w\n",
         "q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean((Phi_test @ w - expert_on_test) ** 2))\n"},
     # Chapter question
-    "quiz-a": {"q-ch6": 'answer = "a"'},
+    "quiz-c": {"q-ch6": 'answer = "c"'},
     "quiz-b": {"q-ch6": 'answer = "b"'},
     "quiz-d-uppercase": {"q-ch6": 'answer = "D"'},
 }

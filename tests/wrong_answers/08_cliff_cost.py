@@ -85,7 +85,7 @@ WRONG = {
     "ratio-upside-down": {"ex-ratio": "ratio_50_to_200 = l5.expected_cliff_cost(0.02, 50) / l5.expected_cliff_cost(0.02, 200)"},
     "ratio-off-by-one": {"ex-ratio": "ratio_50_to_200 = l5.expected_cliff_cost(0.02, 199) / l5.expected_cliff_cost(0.02, 49)"},
     # The chapter question
-    "question-bound-everywhere": {"q-cliff": 'answer_q8 = "b"'},
-    "question-naive": {"q-cliff": 'answer_q8 = "a"'},
-    "question-lost-is-free": {"q-cliff": 'answer_q8 = "d"'},
+    "question-bound-everywhere": {"q-cliff": 'answer = "b"'},
+    "question-naive": {"q-cliff": 'answer = "a"'},
+    "question-lost-is-free": {"q-cliff": 'answer = "d"'},
 }

@@ -27,7 +27,7 @@ WRONG = {
     "bc-uses-no-loss": {"st-bc-rl": 'answer_bc = "c"'},
     "bc-no-actions": {"st-bc-rl": 'answer_bc = "a"'},
     # Self-test 8: DAgger
-    "dagger-bigger-network": {"st-dagger": 'answer_dagger = "a"'},
+    "dagger-bigger-network": {"st-dagger": 'answer_dagger = "b"'},
     "dagger-shorter-episodes": {"st-dagger": 'answer_dagger = "d"'},
-    "dagger-answer-as-list": {"st-dagger": 'answer_dagger = ["c"]'},
+    "dagger-answer-as-list": {"st-dagger": 'answer_dagger = ["a"]'},
 }
