@@ -11,7 +11,7 @@ nbgrader, no sandbox. Measured side by side in one run, on the same submissions:
 
 Uses the real masters in autograder/source/lecture5/ when there are any (each
 "submission" is the master itself, which is a complete answer), else the two small
-test masters of tests/grading_fixtures.py. ``--students N`` sets the batch size.
+test masters of tests/grading/grading_fixtures.py. ``--students N`` sets the batch size.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "tests" / "grading"))
 sys.path.insert(0, str(ROOT))
 BIN = Path(sys.executable).parent
 

@@ -18,7 +18,7 @@ from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 from lecture5 import notebook
 from lecture5.notebook import ASSIGNMENT
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _nbg(grade_id, *, solution=False, grade=False, points=0, locked=False):
