@@ -14,7 +14,7 @@ import numpy as np
 
 from ..evaluation import bellman_backup as _lib_backup
 from ..evaluation import evaluate_exact, evaluation_sweeps
-from ..mdp import hallway, lean_toward_dock, practice_mdp, toward_dock
+from ..mdp import TabularMDP, hallway, lean_toward_dock, practice_mdp, toward_dock
 from . import Case, Library, Mistake, as_vector, check_choice, check_function, check_number, close
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
@@ -110,6 +110,9 @@ _BACKUP_MISTAKES = [
             lambda m, p, V, g: _sweep_in_place(m, p, V, g, range(m.n_states - 1, -1, -1))),
     Mistake("Terminal states must stay at 0: set V_new[mdp.terminal] = 0 after the sweep.",
             lambda m, p, V, g: _r_pi(m, p) + g * _P_pi(m, p) @ V),
+    Mistake("You took the last state for the terminal one. Which states are terminal is mdp.terminal: "
+            "sweep over every state and hold those at 0.",
+            lambda m, p, V, g: np.append((_r_pi(m, p) + g * _P_pi(m, p) @ V)[:-1], 0.0)),
     Mistake("γ is missing: the next state's value is discounted, V ← r_π + γ P_π V.",
             lambda m, p, V, g: _held(_r_pi(m, p) + _P_pi(m, p) @ V, m)),
     Mistake("Your rewards are those of one fixed action. Weight r(s, a) by π(a|s) and sum over the actions: "
@@ -140,7 +143,16 @@ def _backup_cases():
          np.array([0.4, -0.3, 0.2, 0.6, 0.1, 0.0]), 0.9),
         ("a 4-state MDP with random moves, V(end) = 1.5 given", pm, pm_policy,
          np.array([1.0, -2.0, 0.5, 1.5]), 0.7),
+        ("a 3-state MDP whose terminal state is the first one", _terminal_first(), np.array(
+            [[0.5, 0.5], [0.7, 0.3], [0.2, 0.8]]), np.array([2.0, 1.0, -1.0]), 0.8),
     ]
+
+
+def _terminal_first() -> TabularMDP:
+    """An MDP whose terminal state is state 0: a sweep that takes the last state for the terminal one fails."""
+    return TabularMDP([[[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]], [[0.3, 0.5, 0.2], [0.0, 0.4, 0.6]],
+                       [[0.5, 0.0, 0.5], [0.1, 0.9, 0.0]]], [[4.0, 4.0], [1.0, -2.0], [0.5, 3.0]],
+                      terminal=[True, False, False])
 
 
 def _case(call, mdp, args, context):

@@ -24,6 +24,14 @@ WRONG = {
         "    r_pi = (policy * mdp.R).sum(axis=1)\n"
         "    P_pi = np.einsum('sa,sat->st', policy, mdp.P)\n"
         "    return r_pi + gamma * P_pi @ np.asarray(V, dtype=float)\n")},
+    # assumes the terminal state is the last one (every hallway ends in its dock, the practice MDP too)
+    "last-state-is-terminal": {"ex-backup": _BB + (
+        "    V = np.asarray(V, dtype=float)\n"
+        "    V_new = np.zeros(mdp.n_states)\n"
+        "    for s in range(mdp.n_states - 1):\n"
+        "        for a in range(mdp.n_actions):\n"
+        "            V_new[s] += policy[s][a] * (mdp.R[s, a] + gamma * (mdp.P[s, a] @ V))\n"
+        "    return V_new\n")},
     "forgot-gamma": {"ex-backup": _BB + (
         "    r_pi = (policy * mdp.R).sum(axis=1)\n"
         "    P_pi = np.einsum('sa,sat->st', policy, mdp.P)\n"
