@@ -93,12 +93,10 @@ class GradingExecute(IntegrityExecute):
         super().note_tampering(label, what)
         EVENTS.append({"kind": "tamper", "cell": label or _CURRENT.get("label"), "what": what})
 
-    def reset_transformers(self) -> bool:
-        """The integrity reset (see IntegrityExecute); a failed reset is a named problem."""
-        ok = super().reset_transformers()
-        if not ok:
-            EVENTS.append({"kind": "reset-failed", "cell": _CURRENT.get("label")})
-        return ok
+    def reset_failed(self) -> None:
+        """The integrity reset failed (see IntegrityExecute): a named problem."""
+        super().reset_failed()
+        EVENTS.append({"kind": "reset-failed", "cell": _CURRENT.get("label")})
 
     def _over_budget(self) -> bool:
         if time.monotonic() - self._started <= self.notebook_budget:

@@ -73,19 +73,50 @@ class IntegrityExecute(Execute):
             self._install_guard()
         if Cell(cell).role == GRADE:
             return self._grade_cell(cell, resources, index)
-        cell, resources = super().preprocess_cell(cell, resources, index)
-        self._after(cell, index)
+        self._piggyback = guard.entry_expression(self._token, "check")
+        self._piggybacked = None
+        try:
+            cell, resources = super().preprocess_cell(cell, resources, index)
+        finally:
+            self._piggyback = None
+        self._after(cell, index, self._piggybacked)
         return cell, resources
+
+    def _execute_with_check(self, execute):
+        """``kc.execute`` that, for a plain cell, asks the guard's check in the same request.
+
+        IPython evaluates ``user_expressions`` after the cell's code, without any input
+        transformer: the same as a request of its own, one round trip fewer. The reply
+        reaches :meth:`_cell_executed`; a cell that failed gets no user_expressions and is
+        checked on its own.
+        """
+        def run(code, *args, **kwargs):
+            if self._piggyback and not kwargs.get("user_expressions"):
+                kwargs["user_expressions"] = {"l5": self._piggyback}
+            return execute(code, *args, **kwargs)
+
+        return run
+
+    def _cell_executed(self, cell=None, cell_index=None, execute_reply=None, **kwargs):
+        content = (execute_reply or {}).get("content", {})
+        result = (content.get("user_expressions") or {}).get("l5")
+        self._piggybacked = self._value(result) if result else None
 
     # -- out of band ---------------------------------------------------------------------
     def out_of_band(self, expression: str):
         """Evaluate ``expression`` in the kernel without running any cell; its value, or None."""
+        return self.out_of_band_many({"l5": expression}).get("l5")
+
+    def out_of_band_many(self, expressions: dict) -> dict:
+        """Evaluate several expressions in one request, in order; ``{key: value or None}``."""
         if self.kc is None:
-            return None
-        msg_id = self.kc.execute("", silent=True, store_history=False,
-                                 user_expressions={"l5": expression})
+            return {}
+        msg_id = self.kc.execute("", silent=True, store_history=False, user_expressions=expressions)
         reply = self.wait_for_reply(msg_id)
-        result = ((reply or {}).get("content", {}).get("user_expressions", {}) or {}).get("l5", {})
+        results = (reply or {}).get("content", {}).get("user_expressions", {}) or {}
+        return {key: self._value(results.get(key, {})) for key in expressions}
+
+    def _value(self, result: dict):
         if result.get("status") != "ok":
             self.log.warning("the grader's out-of-band request failed: %s: %s",
                              result.get("ename"), str(result.get("evalue"))[:200])
@@ -97,6 +128,9 @@ class IntegrityExecute(Execute):
 
     def _install_guard(self) -> None:
         self._token = secrets.token_hex(12)
+        self._piggyback = None
+        self.kc.execute = self._execute_with_check(self.kc.execute)
+        self.on_cell_executed = self._cell_executed
         answer = self.out_of_band(guard.install_expression(self._token))
         try:
             ok = json.loads(answer).get("ok") if isinstance(answer, str) else False
@@ -108,9 +142,10 @@ class IntegrityExecute(Execute):
     def _guard_call(self, what: str, arg: str = ""):
         return self.out_of_band(guard.entry_expression(self._token, what, arg))
 
-    def _after(self, cell, index) -> None:
+    def _after(self, cell, index, answer=None) -> None:
         """Ask the guard what the cell changed (it puts it back); note it for the TA."""
-        answer = self._guard_call("check")
+        if not isinstance(answer, str):
+            answer = self._guard_call("check")
         try:
             found = json.loads(answer) if isinstance(answer, str) else None
         except ValueError:
@@ -126,12 +161,17 @@ class IntegrityExecute(Execute):
 
     # -- grade cells ---------------------------------------------------------------------
     def _grade_cell(self, cell, resources, index):
-        self.reset_transformers()
         marker = f"{MARKER_PREFIX}{secrets.token_hex(16)}-{index}"
         spec = dict(self._specs.get(cell_label(cell, index)) or _spec_of(cell.source, {}))
         spec["source"] = python_source(cell.source)
         spec["marker"] = marker
-        runner = self._guard_call("prepare", json.dumps(spec))
+        # one request: transformers back to their defaults, then the grade cell's runner
+        answers = self.out_of_band_many({
+            "reset": _RESET_EXPRESSION,
+            "prepare": guard.entry_expression(self._token, "prepare", json.dumps(spec))})
+        if answers.get("reset") != "ok":
+            self.reset_failed()
+        runner = answers.get("prepare")
         original = cell.source
         if not (isinstance(runner, str) and runner.startswith("_l5_grade_cell_") and runner.isidentifier()):
             self.note_tampering(cell_label(cell, index), "the grader's guard did not answer as it should")
@@ -139,10 +179,13 @@ class IntegrityExecute(Execute):
         else:
             runner = f"{runner}()"
         cell.source = runner
+        self._piggyback = guard.entry_expression(self._token, "check")
+        self._piggybacked = None
         try:
             cell, resources = super().preprocess_cell(cell, resources, index)
         finally:
             cell.source = original
+            self._piggyback = None
         if not _strip_marker(cell, marker) and not _has_error(cell):
             cell.outputs.append(NotebookNode(
                 output_type="error",
@@ -151,8 +194,12 @@ class IntegrityExecute(Execute):
                        "(its code was changed or skipped at run time), so it earns no points",
                 traceback=["IntegrityError: this grade cell did not run to its end as written"],
             ))
-        self._after(cell, index)
+        self._after(cell, index, self._piggybacked)
         return cell, resources
+
+    def reset_failed(self) -> None:
+        """The kernel did not confirm the transformer reset (the TA grader names it)."""
+        self.log.warning("the grader could not reset IPython's transformers")
 
     def reset_transformers(self) -> bool:
         """Put IPython's input and AST transformers back to their defaults, out of band.
@@ -161,7 +208,10 @@ class IntegrityExecute(Execute):
         evaluates with plain ``eval``: no transformer a student installed can rewrite
         it. Returns whether the kernel confirmed the reset.
         """
-        return self.out_of_band(_RESET_EXPRESSION) == "ok"
+        ok = self.out_of_band(_RESET_EXPRESSION) == "ok"
+        if not ok:
+            self.reset_failed()
+        return ok
 
 
 _RESET_EXPRESSION = (
