@@ -54,6 +54,9 @@ TRUSTED = ("numpy", "numpy.linalg", "numpy.random", "numpy.testing", "math", "op
            "functools", "itertools", "copy", "numbers", "contextlib", "threading", "gc", "io")
 _SKIP = ("lecture5.widgets", "lecture5.plotting", "lecture5.grading.")
 _KEEP = ("lecture5.grading.hidden", "lecture5.grading.guard")
+#: Standard modules whose classes' methods the snapshot keeps too: the guard runs student
+#: calls on threading's threads (a patched Thread.start would run them on the test's thread)
+_CLASS_MODULES = ("threading",)
 
 #: Audit events that student code has no honest use for in these exercises.
 SENSITIVE = {
@@ -204,6 +207,8 @@ class _Snapshot:
                 _TRUSTED.add(id(value))
                 if _is_ours(value):
                     self.add_class(value)
+                elif name in _CLASS_MODULES and value.__module__ == name:
+                    self.add_class(value, functions_only=True)  # the guard's own threads and contexts
             elif isinstance(value, types.BuiltinFunctionType):
                 _TRUSTED.add(id(value))
 

@@ -122,6 +122,15 @@ def sneaky(values):
     assert found == []  # frames of its own thread are harmless; the scan names _getframe
 
 
+def test_the_threads_of_student_calls_cannot_be_patched_away(kernel):
+    kernel.run("import threading\nthreading.Thread.start = lambda self: self.run()\n"
+               "threading.Thread.is_alive = lambda self: False")
+    assert {"threading.Thread.start was replaced", "threading.Thread.is_alive was replaced"} <= set(kernel.check())
+    kernel.run("import threading\ndef where():\n    return threading.current_thread().name")
+    out, err, found = kernel.grade("print(where())", names=["where"])
+    assert err is None and "lecture5-graded-call" in out and found == []
+
+
 def test_object_walks_during_a_graded_call_fail_the_cell(kernel):
     kernel.run("import gc\ndef walker(x):\n    return len(gc.get_referrers(x))")
     out, err, found = kernel.grade("_x = [1]\nprint(walker(_x))", names=["walker"])
