@@ -512,9 +512,6 @@ def _plain_trusted(value, kind, depth, memo):
         return _MISSING
     if isinstance(value, (np.generic, np.random.Generator, np.random.BitGenerator)):
         return value
-    if isinstance(value, types.BuiltinFunctionType) and isinstance(getattr(value, "__self__", None),
-                                                                  (types.ModuleType, type(None))):
-        return value
     if _is_ours(kind) and not isinstance(value, BaseException):
         new = copy.copy(value)
         for key, field in list(getattr(new, "__dict__", {}).items()):

@@ -73,14 +73,18 @@ class IntegrityExecute(Execute):
             self._install_guard()
         if Cell(cell).role == GRADE:
             return self._grade_cell(cell, resources, index)
+        cell, resources = self._execute_checked(cell, resources, index)
+        self._after(cell, index, self._piggybacked)
+        return cell, resources
+
+    def _execute_checked(self, cell, resources, index):
+        """Run the cell (nbgrader's Execute) with the guard's check in the same request."""
         self._piggyback = guard.entry_expression(self._token, "check")
         self._piggybacked = None
         try:
-            cell, resources = super().preprocess_cell(cell, resources, index)
+            return super().preprocess_cell(cell, resources, index)
         finally:
             self._piggyback = None
-        self._after(cell, index, self._piggybacked)
-        return cell, resources
 
     def _execute_with_check(self, execute):
         """``kc.execute`` that, for a plain cell, asks the guard's check in the same request.
@@ -179,13 +183,10 @@ class IntegrityExecute(Execute):
         else:
             runner = f"{runner}()"
         cell.source = runner
-        self._piggyback = guard.entry_expression(self._token, "check")
-        self._piggybacked = None
         try:
-            cell, resources = super().preprocess_cell(cell, resources, index)
+            cell, resources = self._execute_checked(cell, resources, index)
         finally:
             cell.source = original
-            self._piggyback = None
         if not _strip_marker(cell, marker) and not _has_error(cell):
             cell.outputs.append(NotebookNode(
                 output_type="error",
