@@ -65,6 +65,9 @@ def configure(c, root) -> None:
     # A per-cell timeout whose interrupt reaches the kernel; the rest of the notebook still runs.
     c.Execute.timeout = 30
     c.Execute.interrupt_on_timeout = True
+    # A kernel that is slow to start on a loaded machine is not the student's fault (nbclient's
+    # default of 60 s failed a whole notebook once under a parallel test run).
+    c.Execute.startup_timeout = 180
     # Restore deleted test cells from the gradebook, not only edited ones.
     c.OverwriteCells.add_missing_cells = True
     point_at(c, root)
