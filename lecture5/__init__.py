@@ -26,7 +26,7 @@ from .cloning import fit_bc, lane_features, predict
 from .compounding import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
 from .evaluation import (bellman_backup, evaluate_exact, evaluation_sweeps, policy_evaluation,
                          policy_reward, policy_transition, q_values)
-from .lane import Demos, expert_action, expert_demos, lane_step
+from .lane import Demos, dagger, expert_action, expert_demos, lane_step
 from .mdp import (HALLWAY_ACTIONS, LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway,
                   lean_toward_dock, stay_put, toward_dock)
 from .returns import Trajectory, discount_weights, discounted_return, return_bound, rollout
@@ -39,7 +39,7 @@ __all__ = [
     "discounted_return", "discount_weights", "return_bound", "Trajectory", "rollout",
     "bellman_backup", "policy_evaluation", "evaluation_sweeps", "evaluate_exact", "q_values",
     "policy_reward", "policy_transition",
-    "fit_bc", "predict", "lane_features", "expert_action", "lane_step", "Demos", "expert_demos",
+    "fit_bc", "predict", "lane_features", "expert_action", "lane_step", "Demos", "expert_demos", "dagger",
     "expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound",
 ]
 

@@ -64,14 +64,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import cloning
-from ._validate import check_epsilon, check_horizon, check_probability, lane_states
+from ._validate import check_count, check_epsilon, check_horizon, check_probability, lane_states
 
 __all__ = ["EXPERT_GAINS", "expert_action", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
            "off_lane_states", "DEMO_SEED", "demo_data",
            "DT", "SPEED", "LANE_HALF_WIDTH", "CROSSWIND", "SHOULDER_PUSH", "K_OFFSET", "K_HEADING",
            "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
            "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
-           "steps_in_band", "RecoveryComparison", "compare_recovery"]
+           "steps_in_band", "RecoveryComparison", "compare_recovery",
+           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger"]
 
 #: Time step of the lane-keeping dynamics, in seconds.
 DT = 0.1
@@ -398,6 +399,22 @@ def _policy_fn(policy):
     return (lambda S: cloning.lane_features(S) @ w), w, False
 
 
+def _steering_fn(policy):
+    """The policy as a function of (offsets, headings) arrays, for the batched loop.
+
+    A linear clone and the expert are evaluated with the same arithmetic as the
+    single-episode loop (no stacking of states at every step); any other callable
+    gets the states stacked as rows of (offset, heading).
+    """
+    pi, w, is_expert = _policy_fn(policy)
+    if is_expert:
+        return _expert
+    if w is not None:
+        w0, w1, w2 = (float(v) for v in w)
+        return lambda y, th: w0 * y + w1 * th + w2
+    return lambda y, th: pi(np.column_stack([y, th]))
+
+
 def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
     """Run ``policy`` in closed loop under ``kicks``; return offsets and headings.
 
@@ -424,7 +441,7 @@ def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
     >>> y.shape, bool(np.all(np.abs(y) < 1e-12))
     ((6,), True)
     """
-    pi, w, is_expert = _policy_fn(policy)
+    _, w, is_expert = _policy_fn(policy)
     k = np.asarray(kicks, dtype=float)
     single = k.ndim == 1
     k = np.atleast_2d(k)
@@ -438,18 +455,21 @@ def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
     if n == 1 and (w is not None or is_expert):
         ys[0], ths[0] = _rollout_scalar(w, k[0].tolist(), y0, th0)
     else:
-        _rollout_batch(pi, k, ys, ths)
+        _rollout_batch(_steering_fn(policy), k, ys, ths)
     if single:
         return ys[0], ths[0]
     return ys, ths
 
 
-def _rollout_batch(pi, kicks, ys, ths):
-    """Fill ys[:, 1:], ths[:, 1:] by stepping all episodes at once; a crashed car stays frozen."""
+def _rollout_batch(steer, kicks, ys, ths):
+    """Fill ys[:, 1:], ths[:, 1:] by stepping all episodes at once; a crashed car stays frozen.
+
+    ``steer(offsets, headings)`` gives the policy's steering for every episode.
+    """
     y, th = ys[:, 0].copy(), ths[:, 0].copy()
     on_road = np.abs(y) <= CLIFF_OFFSET
     for t in range(kicks.shape[1]):
-        y_next, th_next = _advance(y, th, pi(np.column_stack([y, th])) + kicks[:, t])
+        y_next, th_next = _advance(y, th, steer(y, th) + kicks[:, t])
         y, th = np.where(on_road, y_next, y), np.where(on_road, th_next, th)
         on_road &= np.abs(y) <= CLIFF_OFFSET
         ys[:, t + 1], ths[:, t + 1] = y, th
@@ -629,3 +649,189 @@ def compare_recovery(world: CliffWalkWorld, epsilons=(0.02, 0.05, 0.1, 0.2), n_e
             sem[name][i] = counts.std(ddof=1) / np.sqrt(n_episodes) if n_episodes > 1 else 0.0
             left[name][i] = np.mean(counts < horizon)
     return RecoveryComparison(eps, horizon, n_episodes, mean, sem, left)
+
+
+# -- DAgger on the same closed loop (chapter 10) -----------------------------------------
+
+#: Episodes DAgger rolls out per round: as many as the demonstrations of :func:`make_world`.
+DAGGER_EPISODES = 20
+#: Rounds after which chapter 10 measures DAgger (it reports rounds 1..DAGGER_ROUNDS).
+DAGGER_ROUNDS = 5
+#: Horizons (steps) at which chapter 10 measures every learner's cost; HORIZON is among them.
+DAGGER_HORIZONS = (25, 50, 100, 200, 400, 800)
+
+
+def _visited(offsets, headings) -> np.ndarray:
+    """The states at which the policy chose an action: s_0..s_{H−1} while still on the road, as rows."""
+    y, th = np.asarray(offsets)[:, :-1], np.asarray(headings)[:, :-1]
+    on_road = np.abs(y) <= CLIFF_OFFSET
+    return np.column_stack([y[on_road], th[on_road]])
+
+
+def dagger_round(w, states, actions, kicks, expert=expert_action) -> tuple:
+    """One round of DAgger: roll out the clone, label what it visited, aggregate, refit.
+
+    1. roll out the linear clone ``w`` under ``kicks`` (:func:`rollout_offsets`);
+    2. label every state s_t (t = 0..H−1) at which it steered while still on
+       the road with ``expert(states)``;
+    3. append those pairs to the data set (aggregate, never replace);
+    4. refit by least squares: w' = argmin_w ‖Φ w − a‖² on the whole data set
+       (:func:`lecture5.cloning.fit_bc`), Ross, Gordon & Bagnell (2011), Algorithm 3.1.
+
+    Parameters
+    ----------
+    w : array_like, shape (3,)
+        The current clone's weights on φ(s) = (offset, heading, 1).
+    states : array_like, shape (N, 2)
+    actions : array_like, shape (N,)
+        The data set so far (N may be 0).
+    kicks : array_like, shape (n, H)
+        The steering kicks of this round's n episodes, as from :func:`kick_schedule`.
+    expert : callable
+        Maps states (M, 2) to the expert's actions (M,); :func:`expert_action` by default.
+
+    Returns
+    -------
+    w_new : ndarray, shape (3,)
+    states_new : ndarray, shape (N + M, 2)
+        The old states first, then the M visited ones, episode by episode.
+    actions_new : ndarray, shape (N + M,)
+
+    Examples
+    --------
+    >>> world = make_world(0)
+    >>> kicks = kick_schedule(0.05, 200, 20, rng=np.random.default_rng(1))
+    >>> w, S, A = dagger_round(world.w_clone, world.demos.states, world.demos.actions, kicks)
+    >>> len(S) > len(world.demos), bool(np.array_equal(S[:len(world.demos)], world.demos.states))
+    (True, True)
+    """
+    S0 = lane_states(states) if len(states) else np.zeros((0, 2))
+    A0 = np.asarray(actions, dtype=float).reshape(-1)
+    if A0.shape[0] != S0.shape[0]:
+        raise ValueError(f"need one action per state: {S0.shape[0]} states but {A0.shape[0]} actions")
+    k = np.asarray(kicks, dtype=float)
+    if k.ndim != 2:
+        raise ValueError(f"kicks must have shape (n_episodes, H), one row per episode; got shape {k.shape}")
+    offsets, headings = rollout_offsets(w, k)
+    visited = _visited(offsets, headings)
+    labels = np.asarray(expert(visited), dtype=float).reshape(-1)
+    S = np.concatenate([S0, visited])
+    A = np.concatenate([A0, labels])
+    if S.shape[0] == 0:
+        raise ValueError("the data set is empty: give at least one (state, action) pair or one visited state")
+    return cloning.fit_bc(cloning.lane_features(S), A), S, A
+
+
+@dataclass(frozen=True)
+class DaggerRun:
+    """What :func:`dagger` did, round by round (round 0 is behaviour cloning on the demonstrations).
+
+    Attributes
+    ----------
+    epsilon : float
+        Per-step kick probability of the rollouts.
+    horizon, n_episodes : int
+        Steps per rollout, rollouts per round.
+    weights : tuple of ndarray, shape (3,) each
+        ``weights[i]`` is the clone after round i; ``weights[0]`` is BC's own fit.
+    n_samples : tuple of int
+        Size of the data set after each round; ``n_samples[0]`` is the number of demonstrations.
+    states, actions : ndarray
+        The final aggregated data set. Aggregation only appends, so the data set
+        after round i is its first ``n_samples[i]`` rows.
+    fit_rmse : tuple of float
+        Root-mean-square residual of each round's least-squares fit on its own data set.
+    """
+
+    epsilon: float
+    horizon: int
+    n_episodes: int
+    weights: tuple
+    n_samples: tuple
+    states: np.ndarray
+    actions: np.ndarray
+    fit_rmse: tuple
+
+    @property
+    def n_rounds(self) -> int:
+        return len(self.weights) - 1
+
+    def data(self, round_: int) -> tuple:
+        """(states, actions) of the data set after round ``round_``."""
+        n = self.n_samples[round_]
+        return self.states[:n], self.actions[:n]
+
+
+def _rmse(w, S, A) -> float:
+    return float(np.sqrt(np.mean((cloning.lane_features(S) @ w - A) ** 2)))
+
+
+def dagger(epsilon, n_rounds: int, n_episodes: int = DAGGER_EPISODES, rng=None, *,
+           horizon: int = HORIZON, demos: Demos | None = None) -> DaggerRun:
+    """DAgger (Ross, Gordon & Bagnell 2011) on the cliff walk's closed loop.
+
+    Start from behaviour cloning on the clean demonstrations (round 0). Each
+    round i = 1..n_rounds then runs :func:`dagger_round`: ``n_episodes``
+    rollouts of the current clone from s_0 = (0, 0) under fresh kicks of
+    probability ε per step (the kicks of Simulation 5, :func:`kick_schedule`),
+    the expert's label on every state the clone steered from, aggregation,
+    and a least-squares refit:
+
+        D_i = D_{i−1} ∪ {(s, a*(s)) : s visited by π_{i−1}},   π_i = argmin_w Σ_{D_i} (φ(s)·w − a*(s))².
+
+    The clone stays linear in φ(s) = (offset, heading, 1), so DAgger can move
+    its training data to the states it visits, but not give it the expert's
+    kink at the lane edge.
+
+    Parameters
+    ----------
+    epsilon : float in [0, 1]
+        Per-step probability of a steering kick during the rollouts.
+    n_rounds : int >= 0
+    n_episodes : int >= 1
+        Rollouts per round, all rolled out at once (vectorized over episodes).
+    rng : numpy.random.Generator, optional
+        Source of every kick; a fresh unseeded generator if omitted.
+    horizon : int >= 1
+        Steps per rollout (the cliff walk's HORIZON).
+    demos : Demos, optional
+        The starting data set; by default the clean in-lane demonstrations of
+        ``make_world(0)``, so ``weights[0]`` is the cliff walk's clone.
+
+    Returns
+    -------
+    DaggerRun
+
+    Raises
+    ------
+    ValueError
+        If ε is outside [0, 1], ``n_rounds`` is negative, ``n_episodes`` or
+        ``horizon`` is not a positive integer, or ``demos`` holds no pairs.
+
+    Examples
+    --------
+    >>> run = dagger(0.05, 2, rng=np.random.default_rng(0))
+    >>> len(run.weights), run.n_samples[0], bool(np.allclose(run.weights[0], make_world(0).w_clone))
+    (3, 1200, True)
+    >>> all(a < b for a, b in zip(run.n_samples, run.n_samples[1:]))
+    True
+    """
+    epsilon = check_epsilon(epsilon)
+    n_rounds = check_count(n_rounds, "n_rounds")
+    n_episodes = check_horizon(n_episodes, "n_episodes")
+    horizon = check_horizon(horizon)
+    demos = make_world(0).demos if demos is None else demos
+    if len(demos) == 0:
+        raise ValueError("demos must hold at least one (state, action) pair to fit round 0; got an empty data set")
+    rng = np.random.default_rng() if rng is None else rng
+    S, A = lane_states(demos.states), np.asarray(demos.actions, dtype=float)
+    w = cloning.fit_bc(cloning.lane_features(S), A)
+    weights, sizes, rmse = [w], [len(A)], [_rmse(w, S, A)]
+    for _ in range(n_rounds):
+        kicks = kick_schedule(epsilon, horizon, n_episodes, rng=rng)
+        w, S, A = dagger_round(w, S, A, kicks)
+        weights.append(w)
+        sizes.append(len(A))
+        rmse.append(_rmse(w, S, A))
+    return DaggerRun(epsilon=epsilon, horizon=horizon, n_episodes=n_episodes, weights=tuple(weights),
+                     n_samples=tuple(sizes), states=S, actions=A, fit_rmse=tuple(rmse))
