@@ -72,7 +72,8 @@ __all__ = ["EXPERT_GAINS", "expert_action", "road_yaw", "lane_step", "lane_state
            "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
            "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
            "steps_in_band", "RecoveryComparison", "compare_recovery",
-           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger"]
+           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger",
+           "rollout_many", "LEARNER_LABELS", "learner_label", "LearnerCosts", "learner_costs", "compare_learners"]
 
 #: Time step of the lane-keeping dynamics, in seconds.
 DT = 0.1
@@ -835,3 +836,222 @@ def dagger(epsilon, n_rounds: int, n_episodes: int = DAGGER_EPISODES, rng=None, 
         rmse.append(_rmse(w, S, A))
     return DaggerRun(epsilon=epsilon, horizon=horizon, n_episodes=n_episodes, weights=tuple(weights),
                      n_samples=tuple(sizes), states=S, actions=A, fit_rmse=tuple(rmse))
+
+
+# -- chapter 10's measurement: every learner's cost against the horizon ------------------
+
+def _steer_many(policies, n):
+    """One steering function for len(policies) policies of n episodes each, stacked as rows.
+
+    Linear clones and the expert are evaluated on all rows at once (with their
+    own arithmetic); any other callable on its own block of rows.
+    """
+    kinds = [_policy_fn(p) for p in policies]
+    if any(not is_expert and w is None for _, w, is_expert in kinds):
+        fns = [_steering_fn(p) for p in policies]
+        blocks = [slice(i * n, (i + 1) * n) for i in range(len(policies))]
+
+        def steer(y, th):
+            out = np.empty_like(y)
+            for fn, rows in zip(fns, blocks):
+                out[rows] = fn(y[rows], th[rows])
+            return out
+        return steer
+    W = np.repeat(np.array([w if w is not None else np.zeros(3) for _, w, _ in kinds]), n, axis=0)
+    w0, w1, w2 = W[:, 0].copy(), W[:, 1].copy(), W[:, 2].copy()
+    expert_rows = np.repeat([is_expert for _, _, is_expert in kinds], n)
+    if not expert_rows.any():
+        return lambda y, th: w0 * y + w1 * th + w2
+    return lambda y, th: np.where(expert_rows, _expert(y, th), w0 * y + w1 * th + w2)
+
+
+def rollout_many(policies, kicks, start=(0.0, 0.0)) -> tuple:
+    """:func:`rollout_offsets` of several policies under the same kicks, stepped as one batch.
+
+    Parameters
+    ----------
+    policies : sequence of weight vectors (3,), ``"expert"`` or callables
+    kicks : array_like, shape (n, H)
+
+    Returns
+    -------
+    offsets, headings : ndarray, shape (len(policies), n, H + 1)
+
+    Examples
+    --------
+    >>> k = kick_schedule(0.1, 50, 4, rng=np.random.default_rng(0))
+    >>> y, _ = rollout_many(["expert", EXPERT_GAINS], k)
+    >>> y.shape, bool(np.allclose(y[0], rollout_offsets("expert", k)[0]))
+    ((2, 4, 51), True)
+    """
+    policies = list(policies)
+    if not policies:
+        raise ValueError("policies must name at least one policy; got none")
+    k = np.asarray(kicks, dtype=float)
+    if k.ndim != 2:
+        raise ValueError(f"kicks must have shape (n_episodes, H); got shape {k.shape}")
+    n, horizon = k.shape
+    rows = len(policies) * n
+    ys, ths = np.empty((rows, horizon + 1)), np.empty((rows, horizon + 1))
+    ys[:, 0], ths[:, 0] = (float(v) for v in np.asarray(start, dtype=float).reshape(2))
+    _rollout_batch(_steer_many(policies, n), np.tile(k, (len(policies), 1)), ys, ths)
+    shape = (len(policies), n, horizon + 1)
+    return ys.reshape(shape), ths.reshape(shape)
+
+
+#: How :class:`LearnerCosts` tables and figures name each learner.
+LEARNER_LABELS = {"clone": "BC, clean demos", "recovery": "BC, demos with recoveries", "expert": "expert"}
+
+
+def learner_label(name: str) -> str:
+    """``"dagger 3"`` → ``"DAgger, 3 rounds"``; the others from :data:`LEARNER_LABELS`."""
+    if name.startswith("dagger "):
+        k = int(name.split()[1])
+        return f"DAgger, {k} round{'s' if k != 1 else ''}"
+    return LEARNER_LABELS.get(name, name)
+
+
+@dataclass(frozen=True)
+class LearnerCosts:
+    """Each learner's cost at each horizon H: mean ± standard error over the same seeded episodes.
+
+    Two costs, both over the steps t = 1..H of an H-step episode:
+
+    * ``"off_road"``: whether the episode left the road (|offset| > CLIFF_OFFSET),
+      so its mean is the chance of leaving the road;
+    * ``"outside"``: the number of steps spent outside the demonstrated band
+      (chapter 8's cost: steps spent off the expert's states).
+
+    ``per_episode[cost][name]`` holds one row per episode and one column per
+    horizon; :meth:`mean` and :meth:`sem` (std/√n) summarise it. ``names`` lists the
+    learners in display order; ``run`` is the :class:`DaggerRun` of the DAgger
+    learners (or None).
+    """
+
+    epsilon: float
+    horizons: np.ndarray
+    n_episodes: int
+    band: tuple
+    names: tuple
+    per_episode: dict
+    run: DaggerRun | None = None
+
+    def mean(self, name: str, cost: str = "outside") -> np.ndarray:
+        """Mean cost of learner ``name`` at each horizon."""
+        return self.per_episode[cost][name].mean(axis=0)
+
+    def sem(self, name: str, cost: str = "outside") -> np.ndarray:
+        """Standard error of that mean at each horizon (0 for a single episode)."""
+        return _sem(self.per_episode[cost][name])
+
+    def index(self, horizon: int) -> int:
+        """Position of ``horizon`` in ``horizons`` (ValueError if it was not measured)."""
+        hits = np.flatnonzero(self.horizons == int(horizon))
+        if not hits.size:
+            raise ValueError(f"horizon {horizon} was not measured; measured: {self.horizons.tolist()}")
+        return int(hits[0])
+
+    def gain(self, better: str, worse: str = "clone", horizon: int = HORIZON, cost: str = "outside") -> tuple:
+        """(how much lower ``better``'s cost is than ``worse``'s, its standard error) at one horizon.
+
+        Both learners drive the same episodes under the same kicks, so the
+        standard error is that of the per-episode differences (paired).
+        """
+        i = self.index(horizon)
+        diff = self.per_episode[cost][worse][:, i] - self.per_episode[cost][better][:, i]
+        return float(diff.mean()), float(_sem(diff))
+
+    def growth(self, name: str, h_from: int, h_to: int, cost: str = "outside") -> float:
+        """Log–log slope of a learner's cost between two horizons: 1 is linear in H, 2 quadratic.
+
+        ``log(C(h_to) / C(h_from)) / log(h_to / h_from)``; NaN where a cost is 0.
+        """
+        m = self.mean(name, cost)
+        a, b = m[self.index(h_from)], m[self.index(h_to)]
+        if a <= 0 or b <= 0:
+            return float("nan")
+        return float(np.log(b / a) / np.log(h_to / h_from))
+
+    def table(self, horizon: int = HORIZON) -> str:
+        """A plain-text table of both costs at one horizon, one row per learner."""
+        i = self.index(horizon)
+        lines = [f"eps = {self.epsilon:g}, H = {int(horizon)} steps, {self.n_episodes} episodes "
+                 "(the same kicks for every learner); mean ± standard error",
+                 f"{'learner':<26} | {'P(leave the road)':>18} | {'steps outside the band':>22}"]
+        for name in self.names:
+            p = f"{self.mean(name, 'off_road')[i]:.3f} ± {self.sem(name, 'off_road')[i]:.3f}"
+            o = f"{self.mean(name)[i]:.1f} ± {self.sem(name)[i]:.1f}"
+            lines.append(f"{learner_label(name):<26} | {p:>18} | {o:>22}")
+        return "\n".join(lines)
+
+
+def _sem(x) -> np.ndarray:
+    """std/√n along the first axis (0 for a single row)."""
+    x = np.asarray(x, dtype=float)
+    if x.shape[0] < 2:
+        return np.zeros(x.shape[1:])
+    return x.std(axis=0, ddof=1) / np.sqrt(x.shape[0])
+
+
+def learner_costs(policies: dict, epsilon, horizons=DAGGER_HORIZONS, band=None, n_episodes: int = 1000,
+                  seed: int = 0, run: DaggerRun | None = None) -> LearnerCosts:
+    """Measure every policy's cost at each horizon under the same seeded kicks.
+
+    All policies drive the same ``n_episodes`` episodes of max(horizons) steps
+    (kicks from ``kick_schedule(ε, max(horizons), n_episodes, default_rng(seed))``);
+    the cost at a shorter horizon H is read off the first H steps of each episode.
+
+    Parameters
+    ----------
+    policies : dict
+        Name → weight vector (3,) or ``"expert"`` (see :func:`rollout_offsets`).
+    band : (low, high), optional
+        The demonstrated band; ``make_world(0).band`` by default.
+
+    Examples
+    --------
+    >>> world = make_world(0)
+    >>> c = learner_costs({"clone": world.w_clone, "expert": "expert"}, 0.05, (50, 200), n_episodes=200)
+    >>> c.mean("expert", "off_road").tolist(), bool(c.mean("clone", "off_road")[1] > c.mean("clone", "off_road")[0])
+    ([0.0, 0.0], True)
+    """
+    epsilon = check_epsilon(epsilon)
+    H = np.array(sorted({check_horizon(h) for h in np.atleast_1d(horizons).tolist()}), dtype=int)
+    n_episodes = check_horizon(n_episodes, "n_episodes")
+    if not policies:
+        raise ValueError("policies must map at least one name to a policy; got none")
+    band = make_world(0).band if band is None else _check_band(band)
+    names = tuple(policies)
+    kicks = kick_schedule(epsilon, int(H.max()), n_episodes, rng=np.random.default_rng(seed))
+    ys, _ = rollout_many([policies[k] for k in names], kicks)
+    y = ys[:, :, 1:]                                            # s_1..s_Hmax
+    fell = np.logical_or.accumulate(np.abs(y) > CLIFF_OFFSET, axis=2)[:, :, H - 1].astype(float)
+    outside = np.cumsum((y < band[0]) | (y > band[1]), axis=2, dtype=np.int32)[:, :, H - 1].astype(float)
+    per_episode = {"off_road": dict(zip(names, fell)), "outside": dict(zip(names, outside))}
+    return LearnerCosts(epsilon=epsilon, horizons=H, n_episodes=n_episodes, band=tuple(band), names=names,
+                        per_episode=per_episode, run=run)
+
+
+def compare_learners(epsilon=0.05, n_rounds: int = DAGGER_ROUNDS, horizons=DAGGER_HORIZONS,
+                     n_episodes: int = 1000, seed: int = 0, train_seed: int = 100,
+                     world: CliffWalkWorld | None = None) -> LearnerCosts:
+    """Chapter 10's measurement: BC (clean), BC (with recoveries), DAgger after 1..k rounds, the expert.
+
+    DAgger is trained by :func:`dagger` at this ε on rollouts of the cliff walk's
+    HORIZON, with kicks from ``default_rng(train_seed)``; every learner is then
+    measured by :func:`learner_costs` on other kicks (from ``seed``), the same
+    for all of them.
+
+    Examples
+    --------
+    >>> c = compare_learners(0.05, n_rounds=1, horizons=(200,), n_episodes=300)
+    >>> c.names
+    ('clone', 'recovery', 'dagger 1', 'expert')
+    >>> bool(c.mean("dagger 1", "off_road")[0] < c.mean("clone", "off_road")[0])
+    True
+    """
+    world = make_world(0) if world is None else world
+    run = dagger(epsilon, n_rounds, rng=np.random.default_rng(train_seed), demos=world.demos)
+    policies = {"clone": world.w_clone, "recovery": world.w_recovery,
+                **{f"dagger {i}": run.weights[i] for i in range(1, run.n_rounds + 1)}, "expert": "expert"}
+    return learner_costs(policies, epsilon, horizons, world.band, n_episodes, seed, run=run)
