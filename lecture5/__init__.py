@@ -26,6 +26,7 @@ from .cloning import fit_bc, lane_features, predict
 from .compounding import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
 from .evaluation import (bellman_backup, evaluate_exact, evaluation_sweeps, policy_evaluation,
                          policy_reward, policy_transition, q_values)
+from .handin import handin  # l5.handin(), the function; it imports only the standard library
 from .lane import Demos, dagger, expert_action, expert_demos, lane_step
 from .mdp import (HALLWAY_ACTIONS, LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway,
                   lean_toward_dock, stay_put, toward_dock)
@@ -41,6 +42,7 @@ __all__ = [
     "policy_reward", "policy_transition",
     "fit_bc", "predict", "lane_features", "expert_action", "lane_step", "Demos", "expert_demos", "dagger",
     "expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound",
+    "handin",
 ]
 
 #: Submodules that ``lecture5.<name>`` imports on first use (PEP 562).

@@ -28,7 +28,7 @@ from pathlib import Path
 from .notebook import ASSIGNMENT, MARKERS, cells, load, secret_lines, write
 
 __all__ = ["ROOT", "COURSE", "SOURCE", "NOTEBOOKS", "masters", "scratch_course", "nbgrader",
-           "release_to", "release", "check"]
+           "release_to", "release", "check", "MANIFEST", "chapters"]
 
 ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "autograder"
@@ -165,6 +165,39 @@ def check() -> list[str]:
     problems = [p for path in paths for p in _stored_state(path)]
     problems += _stale(paths)
     return problems + [p for path in paths for p in _leaks(path)]
+
+
+# --------------------------------------------------------------------------- the chapter list
+
+#: The chapter list a student copy carries instead of the masters (written by :func:`publish`).
+MANIFEST = Path(__file__).resolve().parent / "release.json"
+
+
+def chapters() -> list[dict]:
+    """The course's chapters, in order: ``[{"file": "00_hallway.ipynb", "grade_ids": [...]}]``.
+
+    From the masters where they are (the course's own repository), else from the
+    manifest ``lecture5/release.json`` that the student copy carries. The grade ids (of the
+    answer and check cells, the same in master and release) let a hand-in recognise a
+    chapter saved under another name; they are no secret, every released cell carries one.
+
+    Examples
+    --------
+    >>> [c["file"] for c in chapters()][:2]
+    ['00_hallway.ipynb', '01_mdp_tuple.ipynb']
+    >>> "test-return" in chapters()[3]["grade_ids"]
+    True
+    """
+    paths = masters()
+    if paths:
+        return [{"file": p.name, "grade_ids": [c.grade_id for c in cells(load(p)) if c.grade_id]}
+                for p in paths]
+    if MANIFEST.exists():
+        import json
+
+        return json.loads(MANIFEST.read_text(encoding="utf-8"))["chapters"]
+    return [{"file": p.name, "grade_ids": [c.grade_id for c in cells(load(p)) if c.grade_id]}
+            for p in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))]
 
 
 def main(argv=None) -> int:
