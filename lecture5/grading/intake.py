@@ -8,7 +8,12 @@ SUBMISSIONS may be
   ``alice_03_return.ipynb`` (the default pattern :data:`DEFAULT_REGEXP`; an LMS that names
   files differently needs ``--regexp``);
 * a ``.zip`` of either (an LMS download). Zip names are matched with nbgrader's
-  ``FileNameCollectorPlugin``, the collector behind ``nbgrader zip_collect``.
+  ``FileNameCollectorPlugin``, the collector behind ``nbgrader zip_collect``;
+* hand-in zips, ``lecture5-handin-<name>.zip`` as ``l5.handin()`` writes them, one per
+  student: loose in the folder, in a student's subfolder, inside an LMS zip (which may
+  prefix them, ``<student>_…_lecture5-handin-<name>.zip``), or given as SUBMISSIONS itself.
+  A zip in a student's subfolder belongs to that student; a loose one to the student its
+  name matches with the regexp (the LMS's prefix), else to its hand-in ``<name>``.
 
 Each student's files are then matched to the released notebooks: by exact name first,
 then by content (the nbgrader cell ids a released notebook carries), then by name
@@ -25,6 +30,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..handin import handin_student
 from ..notebook import cells
 
 __all__ = ["DEFAULT_REGEXP", "Submission", "NotebookPlan", "gather", "plan_student",
@@ -86,11 +92,57 @@ def _add(batch: dict, raw_student: str, name: str, data: bytes) -> None:
     sub.files[key] = data
 
 
-def _collector(regexp: str):
+def _collector(regexp: str, valid_ext=(".ipynb",)):
     from nbgrader.plugins.zipcollect import FileNameCollectorPlugin
 
-    plugin = FileNameCollectorPlugin(named_regexp=regexp, valid_ext=[".ipynb"])
+    plugin = FileNameCollectorPlugin(named_regexp=regexp, valid_ext=list(valid_ext))
     return plugin
+
+
+def _zip_student(name: str, collector) -> str:
+    """Whose a loose zip is: a hand-in zip's own ``<name>``, else the LMS's prefix (the
+    regexp's ``student_id``), else the zip's stem."""
+    own = handin_student(name)
+    info = None if own else collector.collect(name)
+    if own:
+        return own
+    if info and info.get("student_id"):
+        return info["student_id"]
+    return Path(name).stem
+
+
+def _expand_zips(entries, collector, warnings) -> list[tuple[str, bytes]]:
+    """Every ``.zip`` entry replaced by its files, as ``<student>/<file>``: a zip in a
+    student's folder is that student's; a loose one is :func:`_zip_student`'s."""
+    out = []
+    for name, data in entries:
+        if not name.lower().endswith(".zip"):
+            out.append((name, data))
+            continue
+        inner = _unzip(data)
+        if inner is None:
+            warnings.append(f"ignored {name!r}: it is named .zip but is not a zip file")
+            continue
+        student = name.split("/", 1)[0] if "/" in name else _zip_student(name, collector)
+        if not inner:
+            warnings.append(f"{name!r} holds no files")
+        out += [(f"{student}/{inner_name}", inner_data) for inner_name, inner_data in inner]
+    return out
+
+
+def _unzip(data: bytes) -> list[tuple[str, bytes]] | None:
+    """The files of a zip (``bytes``) by their base names, or None if it is no zip. Folders,
+    ``..`` entries and checkpoint or macOS folders are skipped."""
+    if not zipfile.is_zipfile(_BytesFile(data)):
+        return None
+    out = []
+    with zipfile.ZipFile(_BytesFile(data)) as zf:
+        for info in zf.infolist():
+            name = info.filename.replace("\\", "/")
+            if info.is_dir() or ".." in name.split("/") or _SKIP.search(name):
+                continue
+            out.append((Path(name).name, zf.read(info)))
+    return out
 
 
 def gather(path: Path, regexp: str = DEFAULT_REGEXP, notebooks=()) -> tuple[dict[str, Submission], list[str]]:
@@ -104,7 +156,10 @@ def gather(path: Path, regexp: str = DEFAULT_REGEXP, notebooks=()) -> tuple[dict
     warnings: list[str] = []
     batch: dict[str, Submission] = {}
     collector = _collector(regexp)
-    if path.is_file() and zipfile.is_zipfile(path):
+    zips = _collector(regexp, valid_ext=(".zip",))
+    if path.is_file() and zipfile.is_zipfile(path) and handin_student(path.name):
+        entries = [(path.name, path.read_bytes())]  # one student's hand-in zip
+    elif path.is_file() and zipfile.is_zipfile(path):
         entries = _zip_entries(path)
     elif path.is_dir():
         entries = [(p.relative_to(path).as_posix(), p.read_bytes())
@@ -117,11 +172,11 @@ def gather(path: Path, regexp: str = DEFAULT_REGEXP, notebooks=()) -> tuple[dict
     if len(tops) == 1 and entries and all("/" in n for n, _ in entries):
         top = tops.pop() + "/"
         inner = [(n[len(top):], d) for n, d in entries]
-        loose = [collector._match(n) if "/" not in n else None for n, _ in inner]
+        loose = [_loose_student(n, collector, zips) if "/" not in n else None for n, _ in inner]
         if any("/" in n for n, _ in inner) or (
-                all(loose) and len({m["student_id"] for m in loose}) >= 2
-                and not any(n in notebooks for n, _ in inner)):
+                all(loose) and len(set(loose)) >= 2 and not any(n in notebooks for n, _ in inner)):
             entries = inner
+    entries = _expand_zips(entries, zips, warnings)
     for name, data in entries:
         if "/" in name:
             student, rest = name.split("/", 1)
@@ -138,6 +193,13 @@ def gather(path: Path, regexp: str = DEFAULT_REGEXP, notebooks=()) -> tuple[dict
     return batch, warnings
 
 
+def _loose_student(name: str, collector, zips) -> str | None:
+    """The student a loose file names (a notebook by the regexp, a zip as :func:`_zip_student`)."""
+    if name.lower().endswith(".zip"):
+        return handin_student(name) or (zips.collect(name) or {}).get("student_id")
+    return (collector._match(name) or {}).get("student_id")
+
+
 def _zip_entries(path: Path) -> list[tuple[str, bytes]]:
     out = []
     with zipfile.ZipFile(path) as zf:
@@ -148,18 +210,9 @@ def _zip_entries(path: Path) -> list[tuple[str, bytes]]:
             parts = [p for p in name.split("/") if p not in ("", ".")]
             if any(p == ".." for p in parts) or name.startswith("/"):
                 continue  # never trust paths in an archive
-            inner = zf.read(info)
-            if name.lower().endswith(".zip") and zipfile.is_zipfile(_BytesFile(inner)):
-                # An LMS sometimes zips each student's upload again.
-                stem = Path(name).stem
-                with zipfile.ZipFile(_BytesFile(inner)) as sub:
-                    for si in sub.infolist():
-                        sname = si.filename.replace("\\", "/")
-                        if si.is_dir() or ".." in sname.split("/"):
-                            continue
-                        out.append((f"{stem}/{Path(sname).name}", sub.read(si)))
-                continue
-            out.append(("/".join(parts), inner))
+            # a student's upload that is itself a zip (an LMS zips each upload again, or a
+            # hand-in zip) stays one entry here: _expand_zips opens it
+            out.append(("/".join(parts), zf.read(info)))
     return out
 
 
