@@ -11,7 +11,9 @@ See docs/ta-guide.md for the TA's walk-through and the trust model. In short:
 4. grade students in parallel, one student per worker at a time, one sandboxed kernel per
    notebook; each finished student is recorded at once in ``OUT/state/`` (so an
    interrupted run resumes), feedback goes to ``OUT/feedback/<student>/``;
-5. write ``OUT/grades.csv`` (one row per student, always) and print a summary.
+5. write ``OUT/grades.csv`` (one row per student, always) and print a summary;
+6. with ``--lms canvas|moodle --roster EXPORT.csv``, also ``OUT/lms-<lms>.csv``: the LMS's own
+   roster export with this assignment's scores filled in (:mod:`lecture5.grading.lms`).
 """
 
 from __future__ import annotations
@@ -31,9 +33,11 @@ from ..notebook import ASSIGNMENT, load
 from . import intake
 from .results import DbStore, StateStore, Status, StudentRecord, pending_record, summary, write_csv
 
-__all__ = ["main", "parse_args", "shard_of", "missing_modules", "EXIT_REFUSED", "EXIT_MISSING_MODULES"]
+__all__ = ["main", "parse_args", "shard_of", "shard_from_env", "missing_modules", "EXIT_REFUSED",
+           "EXIT_MISSING_MODULES"]
 
 GRADER_VERSION = "1"
+_LMS_NAMES = ("canvas", "moodle")  # lecture5.grading.lms.LMS, without importing it for --help
 
 #: Exit codes besides 0 (done), 1 (SUBMISSIONS unreadable), 2 (bad options) and 130 (interrupted).
 EXIT_REFUSED = 3          # no sandbox: student code would run unprotected
@@ -58,14 +62,75 @@ def _size(text: str) -> int:
     return int(text)
 
 
-def _shard(text: str) -> tuple[int, int]:
+def _shard(text: str):
+    """``K/N``, or ``auto`` / ``auto/N`` (resolved from the scheduler by :func:`shard_from_env`)."""
+    if text == "auto" or text.startswith("auto/"):
+        n = text[5:]
+        if n and not (n.isdigit() and int(n) >= 1):
+            raise argparse.ArgumentTypeError(f"--shard {text}: N must be a whole number of shards, 1 or more")
+        return ("auto", int(n) if n else None)
     try:
         k, n = (int(x) for x in text.split("/"))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"--shard wants K/N, for example 1/3, not {text!r}")
+        raise argparse.ArgumentTypeError(f"--shard wants K/N (for example 1/3), auto or auto/N, not {text!r}")
     if not 1 <= k <= n:
         raise argparse.ArgumentTypeError(f"--shard {text}: K must be between 1 and N")
     return k, n
+
+
+def shard_from_env(n: int | None, env=None) -> tuple[int, int]:
+    """``(K, N)`` of ``--shard auto`` from the scheduler's environment; ``ValueError`` if it says none.
+
+    * a Slurm job array: ``SLURM_ARRAY_TASK_ID`` and ``SLURM_ARRAY_TASK_COUNT`` (with
+      ``SLURM_ARRAY_TASK_MIN`` and ``_STEP``, so ``--array=0-3`` and ``--array=1-4`` both give
+      shards 1..4); an N given as ``auto/N`` must agree;
+    * a Kubernetes Indexed Job: ``JOB_COMPLETION_INDEX`` (0-based) with N from ``auto/N``
+      (the Job's ``completions``).
+
+    Examples
+    --------
+    >>> shard_from_env(None, {"SLURM_ARRAY_TASK_ID": "0", "SLURM_ARRAY_TASK_COUNT": "4",
+    ...                       "SLURM_ARRAY_TASK_MIN": "0"})
+    (1, 4)
+    >>> shard_from_env(3, {"JOB_COMPLETION_INDEX": "2"})
+    (3, 3)
+    """
+    env = os.environ if env is None else env
+
+    def number(name, default=None):
+        value = env.get(name, default)
+        try:
+            return int(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"--shard auto: {name}={value!r} is not a whole number") from None
+
+    if env.get("SLURM_ARRAY_TASK_ID") not in (None, ""):
+        if env.get("SLURM_ARRAY_TASK_COUNT") in (None, ""):
+            raise ValueError("--shard auto: SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is "
+                             "not; run inside an sbatch --array job, or give --shard K/N")
+        task, count = number("SLURM_ARRAY_TASK_ID"), number("SLURM_ARRAY_TASK_COUNT")
+        first, step = number("SLURM_ARRAY_TASK_MIN", task if count == 1 else 0), \
+            number("SLURM_ARRAY_TASK_STEP", 1)
+        offset, rest = divmod(task - first, step or 1)
+        k = offset + 1
+        if rest or not 1 <= k <= count:
+            raise ValueError(f"--shard auto: Slurm task {task} is not one of {count} tasks from "
+                             f"{first} in steps of {step}; give --shard K/N")
+        if n is not None and n != count:
+            raise ValueError(f"--shard auto/{n}: the Slurm array has {count} tasks, not {n}")
+        return k, count
+    if env.get("JOB_COMPLETION_INDEX") not in (None, ""):
+        index = number("JOB_COMPLETION_INDEX")
+        if n is None:
+            raise ValueError("--shard auto: JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job) but "
+                             "it does not say how many shards there are: give --shard auto/N with the "
+                             "Job's completions as N")
+        if not 0 <= index < n:
+            raise ValueError(f"--shard auto/{n}: JOB_COMPLETION_INDEX={index} must be between 0 and {n - 1}")
+        return index + 1, n
+    raise ValueError("--shard auto: neither SLURM_ARRAY_TASK_ID with SLURM_ARRAY_TASK_COUNT (a Slurm "
+                     "job array) nor JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) is set; "
+                     "give --shard K/N")
 
 
 def shard_of(student: str, n: int) -> int:
@@ -93,7 +158,8 @@ def parse_args(argv=None) -> argparse.Namespace:
                    help="students graded at once (default: the number of cores, at most 8)")
     p.add_argument("--db", metavar="URL", help="gradebook SQLAlchemy URL, e.g. "
                    "postgresql://user@host/lecture5 (default: one SQLite gradebook per worker in OUT)")
-    p.add_argument("--shard", type=_shard, metavar="K/N", help="grade only share K of N (several machines)")
+    p.add_argument("--shard", type=_shard, metavar="K/N", help="grade only share K of N (several machines); "
+                   "auto: K and N from a Slurm job array, auto/N: K from a Kubernetes Indexed Job")
     p.add_argument("--course", type=Path, help="nbgrader course folder with nbgrader_config.py and "
                    "source/lecture5/ (default: the repository's autograder/)")
     p.add_argument("--timeout", type=int, help="seconds per cell (default: the course's Execute.timeout)")
@@ -112,11 +178,28 @@ def parse_args(argv=None) -> argparse.Namespace:
     p.add_argument("--export-only", action="store_true",
                    help="grade nothing; write OUT/grades.csv from the records (all shards with --db)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--lms", choices=sorted(_LMS_NAMES),
+                   help="also write OUT/lms-<lms>.csv, an import file for that LMS (needs --roster)")
+    p.add_argument("--roster", type=Path, metavar="EXPORT.csv",
+                   help="the LMS's own gradebook export: the template of OUT/lms-<lms>.csv")
+    p.add_argument("--lms-column", metavar="NAME", help="the roster column for the score (default: the first "
+                   "column starting with 'Lecture 5', else a new column 'Lecture 5')")
+    p.add_argument("--roster-key", metavar="COLUMN", help="match student ids with this roster column only "
+                   "(default: Canvas SIS Login ID, SIS User ID; Moodle Username, Email address, ID number)")
     args = p.parse_args(argv)
     if not args.export_only and args.submissions is None:
         p.error("SUBMISSIONS is required (unless --export-only)")
     if args.shard and not args.db:
         p.error("--shard needs --db: the shards must share one gradebook (PostgreSQL)")
+    if args.shard and args.shard[0] == "auto":
+        try:
+            args.shard = shard_from_env(args.shard[1])
+        except ValueError as exc:
+            p.error(str(exc))
+    if args.lms and not args.roster:
+        p.error(f"--lms {args.lms} needs --roster: the gradebook CSV exported from {args.lms}")
+    if (args.roster or args.lms_column or args.roster_key) and not args.lms:
+        p.error("--roster, --lms-column and --roster-key need --lms canvas or --lms moodle")
     if args.workers < 1:
         p.error("--workers must be at least 1")
     return args
@@ -345,6 +428,7 @@ class _Run:
     chapters: list[str]
     tmpl: Path | None = None  # OUT/course, once built
     mhash: str = ""           # of the masters and the course config
+    roster: object = None     # lms.Roster with --lms
 
     @property
     def notebooks(self) -> list[str]:
@@ -360,6 +444,15 @@ def _main(args, out: Path, bin_dir: str) -> int:
                 "nproc": args.nproc, "kernel_data_dir": str(out / "kernels")}
     chapters = [p.stem for p in sorted((course / "source" / ASSIGNMENT).glob("[0-9][0-9]_*.ipynb"))]
     run = _Run(args, out, course, settings, chapters)
+    if args.lms:  # read the roster before grading anything: a wrong file stops the run at once
+        from . import lms
+
+        try:
+            run.roster = lms.Roster.read(args.roster, args.lms)
+            run.roster.key_columns(args.roster_key)
+        except lms.RosterError as exc:
+            print(f"lecture5-grade: {exc}", file=sys.stderr)
+            return 2
     if args.export_only:
         return _export_only(run)
     batch = _gather(run)
@@ -390,7 +483,24 @@ def _export_only(run: _Run) -> int:
     write_csv(out / "grades.csv", list(records.values()), run.chapters)
     print(summary(list(records.values())))
     print(f"grades: {out / 'grades.csv'}")
+    _write_lms(run, list(records.values()))
     return 0
+
+
+def _write_lms(run: _Run, rows: list[StudentRecord]) -> None:
+    """With ``--lms``: ``OUT/lms-<lms>.csv`` from the roster, and its lists (printed, and in
+    ``OUT/lms-<lms>.txt``)."""
+    if not run.args.lms:
+        return
+    from . import lms
+
+    result = lms.fill(run.roster, rows, run.args.lms_column, run.args.roster_key)
+    dest = run.out / lms.LMS[run.args.lms]["file"]
+    lms.write(result, dest, run.roster)
+    text = lms.report(result, dest)
+    dest.with_suffix(".txt").write_text(text + "\n", encoding="utf-8")
+    print(text)
+    print(f"{run.args.lms} import file: {dest}")
 
 
 def _gather(run: _Run) -> dict[str, intake.Submission]:
@@ -475,6 +585,7 @@ def _report(run: _Run, batch: dict, records: dict[str, StudentRecord], interrupt
     (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
     print(text)
     print(f"grades: {out / 'grades.csv'}   feedback: {out / 'feedback'}/<student>/")
+    _write_lms(run, rows)
     if interrupted:
         print("interrupted: finished students are kept; run the same command again to resume",
               file=sys.stderr)
