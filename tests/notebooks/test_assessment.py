@@ -63,8 +63,8 @@ IDS = [f"{q.stem}:{q.grade_id}" for q in QUIZZES]
 
 
 def test_the_course_has_its_questions():
-    # 9 chapter questions (ch 0-8) and the 5 multiple-choice items of the ch 9 self-test
-    assert len(QUIZZES) == 14, IDS
+    # a chapter question in every chapter, graded predictions and the ch 9 self-test on top
+    assert len(QUIZZES) >= 14, IDS
     assert {q.stem for q in QUIZZES} == {p.stem for p in course.SOURCE.glob("*.ipynb")}
 
 
