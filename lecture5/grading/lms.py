@@ -211,18 +211,21 @@ def fill(roster: Roster, records: list[StudentRecord], column: str | None = None
                                         "assignment's points in the LMS")
         else:
             row[col] = ""  # an explicit blank until a submission fills it
-    taken: dict[int, str] = {}
-    for rec in sorted(records, key=lambda r: r.student):
-        sid = _norm(rec.student)
-        hits: list[int] = []
-        for by_value in index:
+    matches = []  # (key priority, student, record, row hits)
+    for rec in records:
+        sid, hits, priority = _norm(rec.student), [], len(index)
+        for priority, by_value in enumerate(index):
             hits = by_value.get(sid, [])
             if hits:
                 break
+        matches.append((priority, rec.student.casefold(), rec, hits))
+    taken: dict[int, str] = {}
+    # a match on an earlier key column (Canvas's login before its SIS id) claims a row first
+    for _, _, rec, hits in sorted(matches, key=lambda m: m[:2]):
         if len(hits) != 1:
             why = "no roster row" if not hits else f"{len(hits)} roster rows match it"
-            result.unmatched.append(f"{rec.student} ({why}; score {_score(rec.score) if rec.score is not None else 'blank'}, "
-                                    f"status {rec.status.value})")
+            score = _score(rec.score) if rec.score is not None else "blank"
+            result.unmatched.append(f"{rec.student} ({why}; score {score}, status {rec.status.value})")
             continue
         i = hits[0]
         if i in taken:
@@ -236,6 +239,8 @@ def fill(roster: Roster, records: list[StudentRecord], column: str | None = None
         rows[i][col] = _score(rec.score)
         result.filled.append(rec.student)
     result.missing = [_who(roster, rows[i]) for i in student_rows if i not in taken]
+    result.unmatched.sort(key=str.casefold)
+    result.filled.sort(key=str.casefold)
     return result
 
 
