@@ -2,7 +2,7 @@
 # The README's two commands are `python3 run.py lab` and `python3 run.py test` (= `make lab`, `make test`).
 PYTHON ?= python3
 
-.PHONY: lab test bench student check-student grade setup venv sysdeps clean
+.PHONY: lab test bench student check-student grade handin solutions publish setup venv sysdeps clean
 
 ## setup (or venv): the project's own .venv/, installed from the pins
 setup venv:
@@ -35,6 +35,18 @@ check-student:
 ## grade: grade a batch of submissions, e.g. make grade SUBMISSIONS=downloads.zip OUT=graded
 grade:
 	$(PYTHON) run.py grade $(SUBMISSIONS) --out $(OUT) $(ARGS)
+
+## handin: check your notebooks and pack lecture5-handin-<NAME>.zip, e.g. make handin NAME=jdoe
+handin:
+	$(PYTHON) run.py handin $(FOLDER) $(if $(NAME),--name $(NAME),)
+
+## solutions: solution notebooks without hidden tests, for release after the deadline (OUT=build/solutions)
+solutions:
+	$(PYTHON) run.py solutions $(OUT)
+
+## publish: the student copy (no masters, no git history), e.g. make publish DIR=../lecture5-students
+publish:
+	$(PYTHON) run.py publish $(DIR)
 
 clean:
 	rm -rf .venv

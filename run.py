@@ -7,11 +7,19 @@
     python3 run.py student    regenerate notebooks/ from the masters
     python3 run.py check      fail if notebooks/ is stale or leaks solutions
     python3 run.py grade SUBMISSIONS --out OUT [...]   grade a batch (TA)
+    python3 run.py handin [FOLDER] [--name NAME]      check your notebooks, pack the hand-in zip
+    python3 run.py solutions [OUT]   solution notebooks without hidden tests (default build/solutions)
+    python3 run.py publish DIR       write the student copy (no masters) into a new folder
 
 Every command first makes sure the project's own virtual environment `.venv/`
 exists and holds the pinned versions of `constraints.txt`. The install is
 skipped when neither `pyproject.toml` nor `constraints.txt` changed since the
 last one, so a rerun installs nothing.
+
+In the student copy (`run.py publish`: no masters in autograder/source/), the
+environment is the students' one, `binder/requirements.txt`: the same pins as
+Binder, without nbgrader (no Nbgrader menu, Validate button or Create Assignment
+panel); only `lab` and `handin` are there.
 """
 
 from __future__ import annotations
@@ -26,13 +34,30 @@ ROOT = Path(__file__).resolve().parent
 VENV = ROOT / ".venv"
 BIN = VENV / "bin"
 STAMP = VENV / ".installed"
-PINNED = ("pyproject.toml", "constraints.txt")
+PINNED = ("pyproject.toml", "constraints.txt", "binder/requirements.txt")
+#: What only the course's own repository can do (the student copy has no masters).
+STAFF_COMMANDS = {"test", "bench", "student", "check", "grade", "solutions", "publish"}
+
+
+def student_copy(root: Path = ROOT) -> bool:
+    """The student copy has no masters (``autograder/source/``)."""
+    return not (root / "autograder" / "source").is_dir()
+
+
+def install_args(root: Path = ROOT) -> list[str]:
+    """pip's arguments: the students' pins (binder/, no nbgrader) in the student copy, else
+    the course and test extras for TAs and developers."""
+    if student_copy(root):
+        return ["-r", "binder/requirements.txt"]
+    return ["-c", "constraints.txt", "-e", ".[course,test]"]
 
 
 def _fingerprint() -> str:
     digest = hashlib.sha256()
     for name in PINNED:
-        digest.update((ROOT / name).read_bytes())
+        if (ROOT / name).exists():
+            digest.update(name.encode() + b"\0" + (ROOT / name).read_bytes())
+    digest.update(" ".join(install_args()).encode())
     return digest.hexdigest()
 
 
@@ -46,7 +71,7 @@ def ensure_venv() -> None:
         return
     print("installing the pinned environment into .venv/ (about a minute) ...", flush=True)
     subprocess.run([str(BIN / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-                    "-c", "constraints.txt", "-e", ".[course,test]"], cwd=ROOT, check=True)
+                    *install_args()], cwd=ROOT, check=True)
     STAMP.write_text(wanted + "\n")
 
 
@@ -66,9 +91,13 @@ def main(argv: list[str]) -> int:
         print(__doc__)
         return 0
     command, rest = argv[0], argv[1:]
-    known = {"lab", "test", "bench", "student", "check", "grade", "setup"}
+    known = {"lab", "test", "bench", "student", "check", "grade", "setup", "handin", "solutions", "publish"}
     if command not in known:
         print(f"unknown command {command!r}; expected one of {', '.join(sorted(known))}", file=sys.stderr)
+        return 2
+    if command in STAFF_COMMANDS and student_copy():
+        print(f"`run.py {command}` needs the course's own repository (the masters); this is the "
+              "student copy, which has `lab` and `handin`", file=sys.stderr)
         return 2
     ensure_venv()
     if command == "setup":
@@ -87,6 +116,10 @@ def main(argv: list[str]) -> int:
         return _run([BIN / "python", "-m", "lecture5.course", "release", *rest])
     if command == "check":
         return _run([BIN / "python", "-m", "lecture5.course", "check", *rest])
+    if command in ("solutions", "publish"):
+        return _run([BIN / "python", "-m", "lecture5.course", command, *rest])
+    if command == "handin":
+        return _run([BIN / "python", "-m", "lecture5.handin", *rest])
     return _run([BIN / "lecture5-grade", *rest])
 
 

@@ -9,6 +9,8 @@ Usage::
 
     python -m lecture5.course release [--only NN_name ...]   # regenerate notebooks/
     python -m lecture5.course check                          # fail if notebooks/ is stale or leaks
+    python -m lecture5.course solutions [OUT]                # solution notebooks, no hidden tests
+    python -m lecture5.course publish DIR                    # the student copy (no masters)
 
 Both work on a throw-away copy of the course, so the real gradebook is never touched.
 Cells, marked regions and the secret lines the check looks for are read through
@@ -28,7 +30,8 @@ from pathlib import Path
 from .notebook import ASSIGNMENT, MARKERS, cells, load, secret_lines, write
 
 __all__ = ["ROOT", "COURSE", "SOURCE", "NOTEBOOKS", "masters", "scratch_course", "nbgrader",
-           "release_to", "release", "check", "MANIFEST", "chapters"]
+           "release_to", "release", "check", "MANIFEST", "chapters", "SOLUTIONS", "solutions",
+           "RAISES", "tag_expected_errors", "PUBLISHED_FILES", "publish"]
 
 ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "autograder"
@@ -200,13 +203,117 @@ def chapters() -> list[dict]:
             for p in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))]
 
 
+# --------------------------------------------------------------------------- solutions and the student copy
+
+SOLUTIONS = ROOT / "build" / "solutions"
+
+
+def solutions(out=SOLUTIONS) -> list[Path]:
+    """Write the solution notebooks for students: the masters with their hidden tests removed
+    by nbgrader's ``ClearHiddenTests`` and the solution markers dropped (the solutions stay).
+
+    Only ``NN_name.ipynb`` files are written into ``out``; nothing else there is touched.
+    """
+    import nbformat
+    from nbgrader.preprocessors import ClearHiddenTests
+
+    paths = masters()
+    if not paths:
+        raise SystemExit(f"no master notebooks in {SOURCE}: solutions are made from the masters")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    clear = ClearHiddenTests()
+    written = []
+    for path in paths:
+        nb = nbformat.read(path, as_version=4)
+        nb, _ = clear.preprocess(nb, {})
+        for cell in nb.cells:
+            if cell.cell_type == "code":
+                cell.source = "\n".join(ln for ln in cell.source.split("\n")
+                                        if not any(m in ln for m in MARKERS["solution"]))
+        dest = out / path.name
+        write(nb, dest)
+        written.append(dest)
+    return written
+
+
+#: The tag nbval honours on a cell that is expected to raise (``--nbval-lax`` included).
+RAISES = "raises-exception"
+
+
+def tag_expected_errors(nb) -> dict:
+    """Tag the answer and check cells of a released notebook ``raises-exception``.
+
+    In a blank student notebook exactly those cells raise ``NotImplementedError`` by design;
+    with the tag, ``pytest --nbval-lax`` passes on the release and still fails when any other
+    cell (imports, simulations, worked examples) breaks.
+    """
+    for cell in cells(nb):
+        if cell.cell_type == "code" and cell.role in ("answer", "grade"):
+            tags = cell.raw.setdefault("metadata", {}).setdefault("tags", [])
+            if RAISES not in tags:
+                tags.append(RAISES)
+    return nb
+
+
+#: What the student copy holds besides ``notebooks/`` and ``lecture5/``.
+PUBLISHED_FILES = ("README.md", "pyproject.toml", "constraints.txt", "run.py", "Makefile")
+
+
+def publish(dest, verify: bool = True) -> Path:
+    """Write the copy students and the Binder badge use into the new folder ``dest``.
+
+    It holds ``notebooks/`` (the release, tagged for nbval), ``lecture5/`` (the library, with
+    ``release.json``, the chapter list a hand-in needs), ``binder/``, the README,
+    ``pyproject.toml`` and the pins: no masters, no tests, no git history. ``dest`` must not
+    exist yet or be empty: nothing is ever overwritten. ``verify`` first runs :func:`check`
+    (notebooks/ up to date with the masters, no leak).
+    """
+    import json
+
+    dest = Path(dest)
+    if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
+        raise SystemExit(f"{dest} exists and is not an empty folder: publish writes a new copy, "
+                         "give a new folder")
+    problems = check() if verify else []
+    if problems:
+        raise SystemExit("notebooks/ is not a clean release of the masters; fix this first "
+                         "(python3 run.py student):\n  " + "\n  ".join(problems))
+    released = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
+    dest.mkdir(parents=True, exist_ok=True)
+    (dest / "notebooks").mkdir()
+    for path in released:
+        write(tag_expected_errors(load(path)), dest / "notebooks" / path.name)
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", "release.json")
+    shutil.copytree(ROOT / "lecture5", dest / "lecture5", ignore=ignore)
+    shutil.copytree(ROOT / "binder", dest / "binder", ignore=ignore, symlinks=False)
+    for name in PUBLISHED_FILES:
+        if (ROOT / name).exists():
+            shutil.copy2(ROOT / name, dest / name)
+    manifest = {"assignment": ASSIGNMENT, "chapters": chapters()}
+    (dest / "lecture5" / MANIFEST.name).write_text(json.dumps(manifest, indent=1) + "\n", encoding="utf-8")
+    return dest
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m lecture5.course", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
     rel = sub.add_parser("release", help="regenerate notebooks/ from the masters")
     rel.add_argument("--only", nargs="+", metavar="NN_name", help="release only these notebooks")
     sub.add_parser("check", help="fail if notebooks/ is stale or leaks solutions or hidden tests")
+    sol = sub.add_parser("solutions", help="solution notebooks (masters without hidden tests) for students")
+    sol.add_argument("out", nargs="?", type=Path, default=SOLUTIONS, help="folder (default build/solutions)")
+    pub = sub.add_parser("publish", help="write the student copy (for students and the Binder badge)")
+    pub.add_argument("dest", type=Path, help="a new (or empty) folder")
     args = parser.parse_args(argv)
+    if args.command == "solutions":
+        for path in solutions(args.out):
+            print(f"wrote {path}")
+        return 0
+    if args.command == "publish":
+        dest = publish(args.dest)
+        print(f"wrote the student copy to {dest}: {', '.join(sorted(p.name for p in dest.iterdir()))}")
+        return 0
     if args.command == "release":
         for path in release(args.only):
             print(f"wrote {path.relative_to(ROOT)}")
