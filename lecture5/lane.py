@@ -71,7 +71,7 @@ __all__ = ["EXPERT_GAINS", "expert_action", "road_yaw", "lane_step", "lane_state
            "DT", "SPEED", "LANE_HALF_WIDTH", "CROSSWIND", "SHOULDER_PUSH", "K_OFFSET", "K_HEADING",
            "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
            "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
-           "steps_in_band", "RecoveryComparison", "compare_recovery",
+           "steps_in_band", "policy_episode", "RecoveryComparison", "compare_recovery",
            "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger",
            "rollout_many", "LEARNER_LABELS", "learner_label", "LearnerCosts", "learner_costs", "compare_learners"]
 
@@ -116,10 +116,17 @@ def road_yaw(offsets) -> np.ndarray:
 
 
 def _road_yaw(y):
-    """d(y) for a Python float or an array: the same arithmetic, bit for bit, in both cases."""
-    beyond = abs(y) - LANE_HALF_WIDTH
-    side = (y > 0) * 1.0 - (y < 0) * 1.0                  # sign(y)
-    return CROSSWIND + SHOULDER_PUSH * side * ((beyond > 0) * beyond)
+    """d(y) for a Python float or an array: the same arithmetic, bit for bit, in both cases.
+
+    sign(y) · max(|y| − LANE_HALF_WIDTH, 0) is computed as y − clip(y, −LANE_HALF_WIDTH,
+    LANE_HALF_WIDTH): exactly y − w beyond the right edge, y + w beyond the left one,
+    0 inside, with one min and one max (of floats, or elementwise of arrays).
+    """
+    if isinstance(y, float):
+        over = y - min(max(y, -LANE_HALF_WIDTH), LANE_HALF_WIDTH)
+    else:
+        over = y - np.minimum(np.maximum(y, -LANE_HALF_WIDTH), LANE_HALF_WIDTH)
+    return CROSSWIND + SHOULDER_PUSH * over
 
 
 def _expert(y, theta):
@@ -469,11 +476,16 @@ def _rollout_batch(steer, kicks, ys, ths):
     """
     y, th = ys[:, 0].copy(), ths[:, 0].copy()
     on_road = np.abs(y) <= CLIFF_OFFSET
-    for t in range(kicks.shape[1]):
-        y_next, th_next = _advance(y, th, steer(y, th) + kicks[:, t])
-        y, th = np.where(on_road, y_next, y), np.where(on_road, th_next, th)
+    horizon = kicks.shape[1]
+    by_step = np.ascontiguousarray(kicks.T)            # time-major: each step reads and writes one row
+    Y, TH = np.empty((horizon, y.size)), np.empty((horizon, y.size))
+    for t in range(horizon):
+        y_next, th_next = _advance(y, th, steer(y, th) + by_step[t])
+        np.copyto(y, y_next, where=on_road)            # a car off the road stays where it left it
+        np.copyto(th, th_next, where=on_road)
         on_road &= np.abs(y) <= CLIFF_OFFSET
-        ys[:, t + 1], ths[:, t + 1] = y, th
+        Y[t], TH[t] = y, th
+    ys[:, 1:], ths[:, 1:] = Y.T, TH.T
 
 
 def _rollout_scalar(w, kicks, y, th):
@@ -597,6 +609,26 @@ def run_episode(world: CliffWalkWorld, epsilon, seed: int = 0, policy: str = "cl
     kicks = kick_schedule(epsilon, horizon, rng=np.random.default_rng(seed))
     y, th = rollout_offsets(weights[policy], kicks)
     return Episode(offsets=y, headings=th, kicks=kicks, band=world.band)
+
+
+def policy_episode(policy, epsilon, seed: int = 0, band=None, horizon: int = HORIZON) -> Episode:
+    """One seeded episode of any policy (a clone's weights, ``"expert"``), under :func:`run_episode`'s kicks.
+
+    ``run_episode(world, ε, seed, policy="clone")`` and
+    ``policy_episode(world.w_clone, ε, seed, world.band)`` are the same episode, so a
+    DAgger clone can be driven next to the cliff walk's clones under the same kicks.
+
+    Examples
+    --------
+    >>> world = make_world(0)
+    >>> a = policy_episode(world.w_clone, 0.05, seed=2, band=world.band)
+    >>> bool(np.allclose(a.offsets, run_episode(world, 0.05, seed=2).offsets))
+    True
+    """
+    band = make_world(0).band if band is None else _check_band(band)
+    kicks = kick_schedule(epsilon, horizon, rng=np.random.default_rng(seed))
+    y, th = rollout_offsets(policy, kicks)
+    return Episode(offsets=y, headings=th, kicks=kicks, band=tuple(band))
 
 
 @dataclass(frozen=True)
@@ -859,10 +891,16 @@ def _steer_many(policies, n):
         return steer
     W = np.repeat(np.array([w if w is not None else np.zeros(3) for _, w, _ in kinds]), n, axis=0)
     w0, w1, w2 = W[:, 0].copy(), W[:, 1].copy(), W[:, 2].copy()
-    expert_rows = np.repeat([is_expert for _, _, is_expert in kinds], n)
-    if not expert_rows.any():
+    experts = [slice(i * n, (i + 1) * n) for i, (_, _, is_expert) in enumerate(kinds) if is_expert]
+    if not experts:
         return lambda y, th: w0 * y + w1 * th + w2
-    return lambda y, th: np.where(expert_rows, _expert(y, th), w0 * y + w1 * th + w2)
+
+    def steer(y, th):
+        out = w0 * y + w1 * th + w2
+        for rows in experts:
+            out[rows] = _expert(y[rows], th[rows])
+        return out
+    return steer
 
 
 def rollout_many(policies, kicks, start=(0.0, 0.0)) -> tuple:
@@ -971,6 +1009,31 @@ class LearnerCosts:
         if a <= 0 or b <= 0:
             return float("nan")
         return float(np.log(b / a) / np.log(h_to / h_from))
+
+    def only(self, names) -> "LearnerCosts":
+        """The same measurement restricted to some learners (in the order given)."""
+        names = tuple(names)
+        missing = [n for n in names if n not in self.names]
+        if missing:
+            raise ValueError(f"no learner named {missing} in this measurement; it has {list(self.names)}")
+        per_episode = {cost: {n: v[n] for n in names} for cost, v in self.per_episode.items()}
+        return LearnerCosts(epsilon=self.epsilon, horizons=self.horizons, n_episodes=self.n_episodes,
+                            band=self.band, names=names, per_episode=per_episode, run=self.run)
+
+    def combined(self, other: "LearnerCosts") -> "LearnerCosts":
+        """These learners and ``other``'s in one table; both must come from the same episodes.
+
+        Raises ``ValueError`` unless ε, the horizons, the number of episodes and the
+        band agree (a measurement made with the same ``seed`` then saw the same kicks).
+        """
+        same = (self.epsilon == other.epsilon and np.array_equal(self.horizons, other.horizons)
+                and self.n_episodes == other.n_episodes and tuple(self.band) == tuple(other.band))
+        if not same:
+            raise ValueError("can only combine measurements of the same epsilon, horizons, episodes and band")
+        names = self.names + tuple(n for n in other.names if n not in self.names)
+        per_episode = {cost: {**self.per_episode[cost], **other.per_episode[cost]} for cost in self.per_episode}
+        return LearnerCosts(epsilon=self.epsilon, horizons=self.horizons, n_episodes=self.n_episodes,
+                            band=self.band, names=names, per_episode=per_episode, run=self.run or other.run)
 
     def table(self, horizon: int = HORIZON) -> str:
         """A plain-text table of both costs at one horizon, one row per learner."""

@@ -13,7 +13,8 @@ use, so ``l5.plotting.returns.draw_partial_sums`` works after ``import lecture5 
 
 import importlib
 
-_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "lane", "cloning", "compounding", "ladder", "style"})
+_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "lane", "cloning", "compounding", "dagger", "ladder",
+                         "style"})
 
 
 def __getattr__(name):

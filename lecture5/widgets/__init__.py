@@ -19,7 +19,7 @@ from ._common import Simulation, figure_image, grading_mode, show
 
 __all__ = ["Simulation", "figure_image", "grading_mode", "show"]
 
-_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "lane", "compounding"})
+_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "lane", "compounding", "dagger"})
 
 
 def __getattr__(name):

@@ -1,0 +1,162 @@
+"""Chapter 10's simulation: the DAgger clone next to clean BC under the same kicks, and each learner's cost.
+
+The builder returns an ``ipywidgets.VBox`` whose controls are attributes
+(``epsilon_slider``, ``rounds_slider``, ``seed_box``, ``next_button``,
+``expert_box``, ``status``, ``output``, ``image``, ``figure``), so a test can drive it
+without a browser. Everything shown is computed by the library: DAgger by
+:func:`lecture5.lane.dagger` (trained once per ε, all rounds at once), the
+episodes by :func:`lecture5.lane.policy_episode` (the kicks of Simulation 5), the
+curves by :func:`lecture5.lane.learner_costs`.
+"""
+
+from __future__ import annotations
+
+import ipywidgets as widgets
+import numpy as np
+
+from ..lane import DAGGER_ROUNDS, HORIZON, dagger, learner_costs, make_world, policy_episode
+from ..plotting import style
+from ..plotting.dagger import cost_artists, draw_cost_curves, draw_dagger_road, update_cost_curves, \
+    update_dagger_road
+from ._common import Simulation
+
+__all__ = ["dagger_widget", "MAX_ROUNDS", "WIDGET_HORIZONS", "WIDGET_EPISODES", "TRAIN_SEED"]
+
+#: Largest number of DAgger rounds the rounds slider offers: the rounds chapter 10 measures.
+MAX_ROUNDS = DAGGER_ROUNDS
+#: Horizons and episodes of the widget's cost curves (fewer than the chapter's table, to stay fast).
+WIDGET_HORIZONS = (25, 50, 100, 200, 400)
+WIDGET_EPISODES = 200
+#: Seed of DAgger's own rollouts, as in :func:`lecture5.lane.compare_learners`.
+TRAIN_SEED = 100
+DPI = 80
+
+
+def _describe(name: str, ep) -> str:
+    if ep.first_exit is None:
+        return f"{name}: never left the band"
+    where = f"{name}: left the band at step {ep.first_exit}"
+    if ep.fell_off is not None:
+        where += f", off the road at step {ep.fell_off}"
+    return where + f" ({ep.fraction_outside:.0%} of steps outside)"
+
+
+def _status(state, epsilon, seed, k) -> str:
+    eps = state["episodes"]
+    run, costs = state["run"], state["costs"]
+    i = costs.index(HORIZON)
+    p_bc, p_dg = costs.mean("clone", "off_road")[i], costs.mean(f"dagger {k}", "off_road")[i]
+    who = "DAgger clone (= BC: no round yet)" if k == 0 else f"DAgger clone after {k} round{'s' if k > 1 else ''}"
+    n_kicks = int((eps["clone"].kicks != 0).sum())
+    return "<br>".join([
+        f"seed {seed}, ε = {epsilon:.2f}: {n_kicks} kicks in {HORIZON} steps; DAgger's data: "
+        f"{run.n_samples[k]:,} labelled states ({run.n_samples[0]:,} demonstrations + "
+        f"{run.n_samples[k] - run.n_samples[0]:,} visited and labelled by the expert)",
+        _describe("clean BC", eps["clone"]) + "; " + _describe(who, eps["dagger"]),
+        f"over {costs.n_episodes} episodes of {HORIZON} steps: BC leaves the road in {p_bc:.0%} of them, "
+        f"the DAgger clone in {p_dg:.0%}",
+    ])
+
+
+def _controls(epsilon, rounds, seed, show_expert) -> dict:
+    return {
+        "epsilon_slider": widgets.FloatSlider(value=epsilon, min=0.0, max=0.2, step=0.01, readout_format=".2f",
+                                              description="per-step error ε", continuous_update=False,
+                                              style={"description_width": "initial"}),
+        "rounds_slider": widgets.IntSlider(value=rounds, min=0, max=MAX_ROUNDS, description="DAgger rounds",
+                                           continuous_update=True, style={"description_width": "initial"}),
+        "seed_box": widgets.IntText(value=seed, description="seed", layout=widgets.Layout(width="150px")),
+        "next_button": widgets.Button(description="Next seed", icon="forward",
+                                      tooltip="Add 1 to the seed: new kicks for the paths on the road"),
+        "expert_box": widgets.Checkbox(value=show_expert, description="expert under the same kicks", indent=False),
+    }
+
+
+def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_expert: bool = False, world=None):
+    """Build chapter 10's simulation and return it as a VBox (a :class:`~lecture5.widgets.Simulation`'s box).
+
+    The ε slider retrains DAgger at the new ε (all ``MAX_ROUNDS`` rounds) and
+    re-measures every learner's cost; the rounds slider picks which DAgger
+    clone drives and which curve is shown; the seed (box or Next seed) draws new
+    kicks for the paths. Every redraw is blitted over the cached road and axes.
+
+    Parameters
+    ----------
+    epsilon : float in [0, 0.2]
+        Per-step kick probability, for DAgger's rollouts and for the episodes shown.
+    rounds : int in [0, MAX_ROUNDS]
+        DAgger rounds of the clone shown (0 is BC itself).
+    seed : int
+        Seed of the kicks of the paths (the same as Simulation 5's for one seed and ε).
+    show_expert : bool
+        Also drive the expert under the same kicks (a grey dashed path).
+    world : lecture5.lane.CliffWalkWorld, optional
+        Defaults to ``make_world(0)``.
+    """
+    if not 0 <= rounds <= MAX_ROUNDS:
+        raise ValueError(f"rounds must be between 0 and {MAX_ROUNDS}; got {rounds!r}")
+    world = make_world(0) if world is None else world
+    state = {}
+
+    def measure(eps, k):
+        """Train DAgger at ε (every round) and measure the fixed learners and DAgger round k in one batch.
+
+        Other rounds' curves are measured when the rounds slider first reaches them, on the same kicks.
+        """
+        run = dagger(eps, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+        fixed = {"clone": world.w_clone, "recovery": world.w_recovery, "expert": "expert"}
+        both = learner_costs({**fixed, f"dagger {k}": run.weights[k]}, eps, WIDGET_HORIZONS, world.band,
+                             WIDGET_EPISODES, seed=0)
+        state.update(run=run, epsilon=eps, base=both.only(fixed), by_round={k: both})
+
+    def costs_with(k):
+        """The fixed learners and DAgger round k, on the same episodes (round 0 is the clean clone)."""
+        if k not in state["by_round"]:
+            extra = learner_costs({f"dagger {k}": state["run"].weights[k]}, state["epsilon"], WIDGET_HORIZONS,
+                                  world.band, WIDGET_EPISODES, seed=0)
+            state["by_round"][k] = state["base"].combined(extra)
+        return state["by_round"][k]
+
+    measure(float(epsilon), int(rounds))
+    fig, (road_ax, cost_ax) = style.new_figure(11.5, 4.6, ncols=2, gridspec_kw={"width_ratios": [1.45, 1.0]})
+    road = draw_dagger_road(road_ax, world.band, float(HORIZON))
+    curves = draw_cost_curves(cost_ax, costs_with(int(rounds)), names=("clone", "recovery", "dagger", "expert"),
+                              legend="below", labels={"dagger": "DAgger clone (rounds slider)"},
+                              slots={"dagger": f"dagger {int(rounds)}"})
+    cost_ax.set_title("steps outside the band against H", fontsize=10)
+    style.caption(fig, "Left: one episode, the same kicks for every driver. Right: mean ± 1 s.e. over "
+                       f"{WIDGET_EPISODES} episodes, next to chapter 8's ε·H and ε·H² for this ε.")
+    moving = [*road["paths"].values(), *road["dots"].values(), road["kicks"], road["title"], *cost_artists(curves)]
+    sim = Simulation(fig, {"road": road, "curves": curves}, moving=moving, dpi=DPI)
+    c = _controls(float(epsilon), int(rounds), int(seed), show_expert)
+    sim.control(**c)
+    status = widgets.HTML()
+
+    def redraw():
+        eps, k, s = state["epsilon"], int(c["rounds_slider"].value), int(c["seed_box"].value)
+        run = state["run"]
+        state["episodes"] = {
+            "clone": policy_episode(world.w_clone, eps, s, world.band),
+            "dagger": policy_episode(run.weights[k], eps, s, world.band),
+            "expert": policy_episode("expert", eps, s, world.band) if c["expert_box"].value else None}
+        update_dagger_road(road, state["episodes"], title=f"seed {s} · ε = {eps:.2f} · DAgger rounds: {k}")
+        state["costs"] = costs_with(k)
+        update_cost_curves(curves, state["costs"], slots={"dagger": f"dagger {k}"})
+        status.value = _status(state, eps, s, k)
+        sim.refresh()
+
+    def new_epsilon():
+        measure(float(c["epsilon_slider"].value), int(c["rounds_slider"].value))
+        redraw()
+
+    def next_seed():
+        c["seed_box"].value = int(c["seed_box"].value) + 1   # its observer redraws
+
+    sim.on(new_epsilon, c["epsilon_slider"])
+    sim.on(redraw, c["rounds_slider"], c["seed_box"], c["expert_box"])
+    sim.on(next_seed, c["next_button"])
+    redraw()
+    rows = [widgets.HBox([c["epsilon_slider"], c["rounds_slider"]]),
+            widgets.HBox([c["seed_box"], c["next_button"], c["expert_box"]])]
+    return sim.box(rows, [status], status=status, world=world, state=state, redraw=redraw)
+
