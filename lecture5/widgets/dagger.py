@@ -20,7 +20,7 @@ from ..plotting.dagger import cost_artists, draw_cost_curves, draw_dagger_road, 
     update_dagger_road
 from ._common import Simulation
 
-__all__ = ["dagger_widget", "MAX_ROUNDS", "WIDGET_HORIZONS", "WIDGET_EPISODES", "TRAIN_SEED"]
+__all__ = ["dagger_widget", "MAX_ROUNDS", "WIDGET_HORIZONS", "WIDGET_EPISODES", "TRAIN_SEED", "EPSILON_MAX"]
 
 #: Largest number of DAgger rounds the rounds slider offers: the rounds chapter 10 measures.
 MAX_ROUNDS = DAGGER_ROUNDS
@@ -30,6 +30,8 @@ WIDGET_EPISODES = 200
 #: Seed of DAgger's own rollouts, as in :func:`lecture5.lane.compare_learners`.
 TRAIN_SEED = 100
 DPI = 80
+#: Right end of the ε slider.
+EPSILON_MAX = 0.2
 
 
 def _describe(name: str, ep) -> str:
@@ -60,7 +62,7 @@ def _status(state, epsilon, seed, k) -> str:
 
 def _controls(epsilon, rounds, seed, show_expert) -> dict:
     return {
-        "epsilon_slider": widgets.FloatSlider(value=epsilon, min=0.0, max=0.2, step=0.01, readout_format=".2f",
+        "epsilon_slider": widgets.FloatSlider(value=epsilon, min=0.0, max=EPSILON_MAX, step=0.01, readout_format=".2f",
                                               description="per-step error ε", continuous_update=False,
                                               style={"description_width": "initial"}),
         "rounds_slider": widgets.IntSlider(value=rounds, min=0, max=MAX_ROUNDS, description="DAgger rounds",
@@ -82,7 +84,7 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
 
     Parameters
     ----------
-    epsilon : float in [0, 0.2]
+    epsilon : float in [0, EPSILON_MAX]
         Per-step kick probability, for DAgger's rollouts and for the episodes shown.
     rounds : int in [0, MAX_ROUNDS]
         DAgger rounds of the clone shown (0 is BC itself).
@@ -93,6 +95,8 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
     world : lecture5.lane.CliffWalkWorld, optional
         Defaults to ``make_world(0)``.
     """
+    if not 0.0 <= epsilon <= EPSILON_MAX:
+        raise ValueError(f"epsilon must be in [0, {EPSILON_MAX}] (the slider's range); got {epsilon!r}")
     if not 0 <= rounds <= MAX_ROUNDS:
         raise ValueError(f"rounds must be between 0 and {MAX_ROUNDS}; got {rounds!r}")
     world = make_world(0) if world is None else world

@@ -1,0 +1,169 @@
+"""Chapter 10's simulation driven from Python: the DAgger clone next to BC, and the cost curves it shows."""
+
+import io
+
+import numpy as np
+import pytest
+
+import lecture5 as l5
+from lecture5 import lane
+from lecture5.plotting import dagger as pd
+from lecture5.plotting import style
+from lecture5.widgets.dagger import MAX_ROUNDS, TRAIN_SEED, WIDGET_EPISODES, WIDGET_HORIZONS, dagger_widget
+
+
+@pytest.fixture(scope="module")
+def world():
+    return lane.make_world(0)
+
+
+@pytest.fixture()
+def box(world):
+    return dagger_widget(epsilon=0.05, rounds=3, seed=2, world=world)
+
+
+def _path(box, name):
+    x, y = box.artists["road"]["paths"][name].get_data()
+    return np.asarray(x, float), np.asarray(y, float)
+
+
+def _curve(box, slot="dagger"):
+    x, y = box.artists["curves"]["curves"][slot].lines[0].get_data()
+    return np.asarray(x, float), np.asarray(y, float)
+
+
+def _png(box):
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(box.image.value)).convert("RGB"), float)
+
+
+def test_widget_exposes_labelled_controls(box):
+    for name in ("epsilon_slider", "rounds_slider", "seed_box", "next_button", "expert_box", "status",
+                 "output", "image", "figure", "artists"):
+        assert hasattr(box, name), name
+    assert box.epsilon_slider.description and box.rounds_slider.description
+    assert box.next_button.description and box.next_button.tooltip
+    assert box.rounds_slider.max == MAX_ROUNDS == lane.DAGGER_ROUNDS
+    assert box.image.value[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not box.output.outputs
+
+
+def test_paths_are_the_library_episodes_under_simulation_5s_kicks(box, world):
+    run = l5.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    x, y = _path(box, "clone")
+    np.testing.assert_allclose(y, np.clip(lane.run_episode(world, 0.05, seed=2).offsets, -2.6, 2.6))
+    _, y_dagger = _path(box, "dagger")
+    want = lane.policy_episode(run.weights[3], 0.05, 2, world.band).offsets
+    np.testing.assert_allclose(y_dagger, np.clip(want, -2.6, 2.6))
+    assert _path(box, "expert")[1].size == 0                    # expert hidden by default
+    assert "3 rounds" in box.status.value and "seed 2" in box.status.value
+
+
+def test_the_curves_are_the_library_measurement(box, world):
+    run = l5.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    want = lane.learner_costs({"clone": world.w_clone, "dagger 3": run.weights[3]}, 0.05, WIDGET_HORIZONS,
+                              world.band, WIDGET_EPISODES, seed=0)
+    x, y = _curve(box, "clone")
+    np.testing.assert_allclose(x, WIDGET_HORIZONS)
+    np.testing.assert_allclose(y, want.mean("clone"))
+    np.testing.assert_allclose(_curve(box)[1], want.mean("dagger 3"))
+    bound = box.artists["curves"]["guides"]["bound"]
+    h = np.asarray(bound.get_xdata(), float)
+    np.testing.assert_allclose(bound.get_ydata(), 0.05 * h.round() ** 2)
+
+
+def test_rounds_slider_moves_only_the_dagger_path_and_curve(box):
+    clone_before, dagger_before, curve_before = _path(box, "clone")[1], _path(box, "dagger")[1], _curve(box)[1]
+    png = box.image.value
+    box.rounds_slider.value = 1
+    assert np.array_equal(_path(box, "clone")[1], clone_before)
+    assert not np.array_equal(_curve(box)[1], curve_before)
+    assert box.image.value != png
+    box.rounds_slider.value = 0                                  # round 0 is BC itself
+    np.testing.assert_allclose(_path(box, "dagger")[1], _path(box, "clone")[1])
+    np.testing.assert_allclose(_curve(box)[1], _curve(box, "clone")[1])
+    assert "no round yet" in box.status.value
+    assert not box.output.outputs
+    assert dagger_before.size
+
+
+def test_epsilon_retrains_dagger_and_remeasures(box, world):
+    box.epsilon_slider.value = 0.1
+    assert box.state["run"].epsilon == 0.1
+    run = l5.dagger(0.1, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    for a, b in zip(box.state["run"].weights, run.weights):
+        np.testing.assert_array_equal(a, b)
+    base = lane.learner_costs({"clone": world.w_clone}, 0.1, WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
+    np.testing.assert_allclose(_curve(box, "clone")[1], base.mean("clone"))
+    np.testing.assert_allclose(_path(box, "clone")[1], np.clip(lane.run_episode(world, 0.1, seed=2).offsets, -2.6, 2.6))
+    assert "ε = 0.10" in box.status.value
+    assert not box.output.outputs
+
+
+def test_new_seed_new_kicks_same_curves(box):
+    before, curve = _path(box, "clone")[1].copy(), _curve(box)[1].copy()
+    box.next_button.click()
+    assert box.seed_box.value == 3
+    assert not np.array_equal(_path(box, "clone")[1], before)
+    np.testing.assert_array_equal(_curve(box)[1], curve)
+    assert "seed 3" in box.status.value
+
+
+def test_expert_box_shows_the_expert_under_the_same_kicks(box, world):
+    box.expert_box.value = True
+    np.testing.assert_allclose(_path(box, "expert")[1],
+                               np.clip(lane.run_episode(world, 0.05, seed=2, policy="expert").offsets, -2.6, 2.6))
+    box.expert_box.value = False
+    assert _path(box, "expert")[1].size == 0
+
+
+def test_a_failing_callback_reports_in_the_output_and_recovers(box):
+    box.seed_box.value = -1                                      # numpy refuses negative seeds
+    assert box.output.outputs and "ValueError" in box.output.outputs[0]["text"]
+    box.seed_box.value = 4
+    assert not box.output.outputs
+
+
+def test_blitted_frame_matches_a_full_render(box):
+    box.rounds_slider.value = 2
+    box.epsilon_slider.value = 0.08
+    fast = _png(box)
+    box.image.full_refresh()
+    full = _png(box)
+    box.image.refresh()
+    assert fast.shape == full.shape
+    assert np.mean(np.abs(fast - full)) < 1.0
+
+
+def test_widget_rejects_bad_arguments():
+    with pytest.raises(ValueError, match="epsilon"):
+        dagger_widget(epsilon=0.5)
+    with pytest.raises(ValueError, match="rounds"):
+        dagger_widget(rounds=MAX_ROUNDS + 1)
+
+
+def test_notebook_figure_has_both_costs_and_every_learner():
+    costs = lane.compare_learners(0.05, n_rounds=2, horizons=(25, 100, 400), n_episodes=100)
+    fig, axes, artists = pd.dagger_cost_figure(costs)
+    assert axes[0].get_yscale() == "log" and axes[1].get_yscale() == "linear"
+    labels = [t.get_text() for t in axes[1].get_legend().get_texts()]
+    for name in costs.names:
+        assert lane.learner_label(name) in labels
+    assert any("ε·H²" in t for t in labels) and any("ε·H " in t + " " for t in labels)
+    x, y = artists[1]["curves"]["clone"].lines[0].get_data()
+    np.testing.assert_allclose(y, costs.mean("clone", "off_road"))
+    assert fig.texts and "ε·H²" in fig.texts[0].get_text()
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+
+
+def test_road_has_three_paths_and_a_legend_below():
+    fig, ax = style.new_figure(8, 3)
+    art = pd.draw_dagger_road(ax, (-0.4, 0.4), 200.0)
+    assert set(art["paths"]) == {"clone", "dagger", "expert"} and set(art["dots"]) == set(art["paths"])
+    assert "DAgger clone" in [t.get_text() for t in ax.get_legend().get_texts()]
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
