@@ -22,7 +22,7 @@ from .mdp import RIGHT, TabularMDP, check_policy, check_state, hallway
 from .text import signed
 
 __all__ = ["discounted_return", "discount_weights", "Trajectory", "rollout", "return_bound",
-           "partial_sums", "sample_rollouts",
+           "partial_sums", "sample_rollouts", "next_state_shares",
            "trip_rewards", "discounted_rewards", "go_return", "stay_return", "go_return_curve",
            "TripComparison", "compare_trip"]
 
@@ -210,6 +210,44 @@ def sample_rollouts(mdp: TabularMDP, policy, start: int, horizon: int, seeds) ->
     return [rollout(mdp, policy, start, horizon, np.random.default_rng(seed)) for seed in seeds]
 
 
+def next_state_shares(trajectories, state: int, n_states: int) -> dict:
+    """Empirical p(s_{t+1} | s_t = ``state``), split by the state s_{t-1} the robot came from.
+
+    Every time t ≥ 1 at which a trajectory stands on ``state`` and takes one more step is
+    counted once, in the group of its previous state s_{t-1}. If the state is Markov, every
+    group estimates the same distribution, whatever the road that led there (up to
+    sampling noise).
+
+    Parameters
+    ----------
+    trajectories : sequence of :class:`Trajectory` (or of state sequences)
+    state : int
+        The state whose next steps are counted.
+    n_states : int
+        Number of states (the length of each share vector).
+
+    Returns
+    -------
+    dict
+        ``{previous state: (shares, visits)}``, sorted by previous state: ``shares[s']`` is the
+        fraction of the ``visits`` steps from ``state`` that went to ``s'``.
+
+    Examples
+    --------
+    >>> runs = [[0, 1, 2, 3], [2, 1, 2, 1], [3, 2, 3]]
+    >>> {k: (v.tolist(), n) for k, (v, n) in next_state_shares(runs, 2, 4).items()}
+    {1: ([0.0, 0.5, 0.0, 0.5], 2), 3: ([0.0, 0.0, 0.0, 1.0], 1)}
+    """
+    groups: dict[int, list[int]] = {}
+    for run in trajectories:
+        states = [int(s) for s in getattr(run, "states", run)]
+        for before, now, after in zip(states, states[1:], states[2:]):
+            if now == state:
+                groups.setdefault(before, []).append(after)
+    return {before: (np.bincount(nxt, minlength=n_states) / len(nxt), len(nxt))
+            for before, nxt in sorted(groups.items())}
+
+
 # -- chapter 0: the hallway trip --------------------------------------------------------
 
 def trip_rewards(start: int = 0, n_tiles: int = 6, step_cost: float = -0.1,
@@ -311,9 +349,19 @@ class TripComparison:
 
     @property
     def verdict_text(self) -> str:
-        """One sentence saying which choice wins, and by what score."""
-        head = (f"γ = {self.gamma:.2f}, from tile {self.start}: the trip scores {signed(self.go)}, "
-                f"staying scores {signed(self.stay)}.")
+        """One sentence saying which choice wins, and by what score (3 decimals)."""
+        return self.verdict_sentence()
+
+    def verdict_sentence(self, decimals: int = 3) -> str:
+        """:attr:`verdict_text` with the scores written to ``decimals`` decimals.
+
+        Examples
+        --------
+        >>> compare_trip(0.5, start=3).verdict_sentence(2).split(":")[1]
+        ' the trip scores +0.40, staying scores +0.00. The trip pays'
+        """
+        head = (f"γ = {self.gamma:.2f}, from tile {self.start}: the trip scores {signed(self.go, decimals)}, "
+                f"staying scores {signed(self.stay, decimals)}.")
         tail = {"go": "The trip pays: the dock's reward outweighs the discounted step costs.",
                 "stay": "Staying put wins: the far-off dock looks too small next to the step costs.",
                 "tie": "A tie: this γ is exactly where the trip starts to pay."}[self.verdict]

@@ -23,8 +23,11 @@ __all__ = ["draw_hallway", "update_hallway", "draw_step_bars", "update_step_bars
 _TILE_FACE = "#F2F2F2"
 
 
-def draw_hallway(ax, comparison):
-    """The tiles 0..n−1 (dock on the right), the robot on its start tile, and its trip as an arrow."""
+def draw_hallway(ax, comparison, decimals: int = 3):
+    """The tiles 0..n−1 (dock on the right), the robot on its start tile, and its trip as an arrow.
+
+    The verdict above the tiles writes the scores with ``decimals`` decimals.
+    """
     n = comparison.n_tiles
     tiles = []
     for i in range(n):
@@ -44,11 +47,11 @@ def draw_hallway(ax, comparison):
     ax.set_ylim(-0.05, 1.55)
     ax.set_axis_off()
     artists = {"tiles": tiles, "robot": robot, "arrow": arrow, "verdict": verdict}
-    update_hallway(artists, comparison)
+    update_hallway(artists, comparison, decimals)
     return artists
 
 
-def update_hallway(artists, comparison):
+def update_hallway(artists, comparison, decimals: int = 3):
     """Move the robot to ``comparison.start``, redraw the trip arrow and the verdict."""
     n, start = comparison.n_tiles, comparison.start
     artists["robot"].set_data([start + 0.47], [0.68])
@@ -56,17 +59,18 @@ def update_hallway(artists, comparison):
     win = comparison.verdict
     text = {"go": "the trip pays: go to the dock", "stay": "staying put wins",
             "tie": "a tie: the break-even discount"}[win]
-    artists["verdict"].set_text(f"γ = {comparison.gamma:.2f}:  go {signed(comparison.go)}  vs  stay "
-                                f"{signed(comparison.stay)}  →  {text}")
+    artists["verdict"].set_text(f"γ = {comparison.gamma:.2f}:  go {signed(comparison.go, decimals)}  vs  stay "
+                                f"{signed(comparison.stay, decimals)}  →  {text}")
     artists["verdict"].set_color(COLORS["blue"] if win == "go" else COLORS["vermillion"])
     return artists
 
 
-def draw_step_bars(ax, comparison, max_steps: int | None = None):
+def draw_step_bars(ax, comparison, max_steps: int | None = None, decimals: int = 3):
     """Bars of each step's reward r_t (outline) and its discounted worth γ^t r_t (filled).
 
     ``max_steps`` bars are made once (default: the longest trip, n_tiles − 1);
-    steps the current trip does not take are hidden.
+    steps the current trip does not take are hidden. The title writes the total score
+    with ``decimals`` decimals.
     """
     max_steps = comparison.n_tiles - 1 if max_steps is None else int(max_steps)
     t = np.arange(max_steps)
@@ -83,11 +87,11 @@ def draw_step_bars(ax, comparison, max_steps: int | None = None):
     ax.set_ylabel("reward (battery units)")
     ax.legend(loc="upper center", ncols=2, fontsize=8, frameon=False)
     artists = {"raw": raw, "weighted": weighted, "total": total}
-    update_step_bars(artists, comparison)
+    update_step_bars(artists, comparison, decimals)
     return artists
 
 
-def update_step_bars(artists, comparison):
+def update_step_bars(artists, comparison, decimals: int = 3):
     """Set the bar heights to the trip's r_t and γ^t r_t, and the total-score text."""
     T = comparison.rewards.size
     for t, (raw, w) in enumerate(zip(artists["raw"], artists["weighted"])):
@@ -98,7 +102,7 @@ def update_step_bars(artists, comparison):
             raw.set_height(comparison.rewards[t])
             w.set_height(comparison.weighted[t])
             w.set_color(COLORS["blue"] if comparison.weighted[t] >= 0 else COLORS["vermillion"])
-    artists["total"].set_text(f"total score G = Σₜ γᵗ rₜ = {signed(comparison.go)}")
+    artists["total"].set_text(f"total score G = Σₜ γᵗ rₜ = {signed(comparison.go, decimals)}")
     return artists
 
 
@@ -128,27 +132,28 @@ def update_score_curve(artists, comparison, gammas=None, curve=None):
     return artists
 
 
-def hallway_figure(comparison, gammas, curve):
+def hallway_figure(comparison, gammas, curve, decimals: int = 3):
     """The whole chapter-0 figure: hallway on top, step bars and score curve below.
 
-    Returns ``(fig, artists)`` where ``artists`` has keys ``"hallway"``, ``"bars"``, ``"curve"``.
+    Scores are written with ``decimals`` decimals. Returns ``(fig, artists)`` where
+    ``artists`` has keys ``"hallway"``, ``"bars"``, ``"curve"``.
     """
     fig, axes = new_figure(8.6, 5.4, nrows=2, ncols=2, gridspec_kw={"height_ratios": [1, 2.2]})
     grid = axes[0, 0].get_gridspec()
     axes[0, 0].remove()
     axes[0, 1].remove()
     top = fig.add_subplot(grid[0, :])
-    artists = {"hallway": draw_hallway(top, comparison),
-               "bars": draw_step_bars(axes[1, 0], comparison),
+    artists = {"hallway": draw_hallway(top, comparison, decimals),
+               "bars": draw_step_bars(axes[1, 0], comparison, decimals=decimals),
                "curve": draw_score_curve(axes[1, 1], gammas, curve, comparison)}
     caption(fig, "Filled bars shrink as γᵗ falls; the trip pays where the blue curve rises above the dashed stay-put line.")
     return fig, artists
 
 
-def update_hallway_figure(artists, comparison, gammas=None, curve=None):
-    """Update every artist of :func:`hallway_figure` in place."""
-    update_hallway(artists["hallway"], comparison)
-    update_step_bars(artists["bars"], comparison)
+def update_hallway_figure(artists, comparison, gammas=None, curve=None, decimals: int = 3):
+    """Update every artist of :func:`hallway_figure` in place (scores to ``decimals`` decimals)."""
+    update_hallway(artists["hallway"], comparison, decimals)
+    update_step_bars(artists["bars"], comparison, decimals)
     update_score_curve(artists["curve"], comparison, gammas, curve)
     return artists
 

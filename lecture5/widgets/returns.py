@@ -20,9 +20,9 @@ def _moving_artists(artists):
     return moving, occasional
 
 
-def _verdict_html(comparison) -> str:
+def _verdict_html(comparison, decimals: int = 3) -> str:
     colour = "#0072B2" if comparison.verdict == "go" else "#D55E00"
-    return f"<span style='color:{colour}'><b>{comparison.verdict_text}</b></span>"
+    return f"<span style='color:{colour}'><b>{comparison.verdict_sentence(decimals)}</b></span>"
 
 
 def _sliders(gamma, start, n_tiles):
@@ -35,8 +35,12 @@ def _sliders(gamma, start, n_tiles):
     return gamma_slider, start_slider
 
 
-def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: int = 80):
+def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: int = 80,
+                   decimals: int = 3):
     """Build the hallway simulation: sliders for γ and the start tile, the figure, a verdict line.
+
+    Every score is written with ``decimals`` decimals (chapter 0 shows 2, the slider's own
+    resolution, so that the simulation does not print answers that later exercises ask for).
 
     Both sliders update the artists in place and redraw only those that move
     (blitted): γ moves the bars, marker and texts over a cached background; a
@@ -51,12 +55,12 @@ def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: in
     gammas = np.linspace(0.0, 1.0, 201)
     comparison = returns.compare_trip(gamma, start, n_tiles)
     fig, artists = returns_plot.hallway_figure(comparison, gammas,
-                                               returns.go_return_curve(gammas, start, n_tiles))
+                                               returns.go_return_curve(gammas, start, n_tiles), decimals)
     moving, occasional = _moving_artists(artists)
     sim = Simulation(fig, artists, moving=moving, occasional=occasional, dpi=dpi)
     gamma_slider, start_slider = _sliders(gamma, start, n_tiles)
     sim.control(gamma_slider=gamma_slider, start_slider=start_slider)
-    verdict = widgets.HTML(_verdict_html(comparison))
+    verdict = widgets.HTML(_verdict_html(comparison, decimals))
     shown = {"start": start}
 
     def redraw():
@@ -65,9 +69,9 @@ def hallway_widget(gamma: float = 0.5, start: int = 0, n_tiles: int = 6, dpi: in
         if c.start != shown["start"]:
             curve = returns.go_return_curve(gammas, c.start, n_tiles)
             shown["start"] = c.start
-        returns_plot.update_hallway_figure(artists, c, gammas, curve)
+        returns_plot.update_hallway_figure(artists, c, gammas, curve, decimals)
         box.comparison = c
-        verdict.value = _verdict_html(c)
+        verdict.value = _verdict_html(c, decimals)
         sim.refresh(rebase=curve is not None)  # a new start tile: the occasional artists moved too
 
     sim.on(redraw, gamma_slider, start_slider)
