@@ -1,4 +1,5 @@
-"""Self-checks of chapter 0 (the hallway): the trip's score, the break-even discount, the quiz.
+"""Self-checks of chapter 0 (the hallway): the prediction before Simulation 1, the trip's score,
+the break-even discount, the quiz.
 
 Every hint names a likely mistake; none contains the expected value.
 """
@@ -8,7 +9,27 @@ from __future__ import annotations
 from ..returns import go_return, trip_rewards
 from . import Case, Mistake, answer_hash, as_number, check_choice, check_function, check_number
 
-__all__ = ["check_trip_score", "check_break_even", "check_quiz"]
+__all__ = ["check_prediction", "check_trip_score", "check_break_even", "check_quiz"]
+
+def check_prediction(choice) -> None:
+    """The prediction before Simulation 1: how the break-even γ moves when the robot starts on tile 3."""
+    check_choice(
+        choice, label="Chapter 0 prediction", answer="081fe580d4e5ded5",
+        feedback={
+            "a": "From tile 3 the trip is one cost, then the dock: its score is −0.1 + γ · 1.0, which turns "
+                 "positive as soon as γ passes 0.1. From tile 0 the dock's reward sits behind four costs and "
+                 "is shrunk by γ⁴, so it takes far more patience. The fewer discounted steps stand between "
+                 "the robot and its reward, the smaller the γ that makes the walk worth it.",
+            "b": "discounting never lets a reward add up over time: every extra move in front of the dock "
+                 "multiplies its reward by one more factor γ ≤ 1. Count those factors from tile 0 and from "
+                 "tile 3.",
+            "c": "the step cost and the dock's reward are the same from every tile, but the number of factors "
+                 "γ on the dock's reward is not. Write out the score from tile 3 and compare it with the one "
+                 "from tile 0.",
+            "d": "at γ = 0 only the first reward counts, and from tile 3 that is a step cost of −0.1, so "
+                 "staying put still wins there. Only from tile 4, where the first move reaches the dock, does "
+                 "the trip pay at every γ."})
+
 
 _CASES = [(0.5, 0), (0.9, 0), (0.99, 0), (0.7, 1), (0.9, 3), (0.3, 4), (1.0, 0), (0.0, 2)]
 

@@ -76,18 +76,29 @@ def test_break_even_hints_never_reveal_it(value, hint):
     assert "0.713" not in message and "0.7129" not in message and "0.712" not in message.replace(str(value), "")
 
 
+def test_the_prediction_explains_without_giving_away_exercise_0_2(capsys):
+    """Its explanation (shown once the prediction is right) and hints name no break-even of tile 0."""
+    ch00.check_prediction("a")
+    texts = [capsys.readouterr().out] + [_fails(ch00.check_prediction, letter) for letter in "bcd"]
+    for text in texts:
+        assert "0.71" not in text and "0.7129" not in text
+    assert "0.1" in texts[0], "the explanation derives the break-even from tile 3"
+
+
 def test_no_public_function_gives_the_break_even():
     names = [n for n in dir(l5.returns) + dir(l5) if "break" in n.lower() or "root" in n.lower()]
     assert not names
 
 
-@pytest.mark.parametrize("module, right", [(ch00, "b"), (ch01, "d"), (ch02, "c")])
-def test_quizzes_explain_right_and_hint_wrong(module, right, capsys):
-    module.check_quiz(right.upper())
+@pytest.mark.parametrize("check, right", [(ch00.check_prediction, "a"), (ch00.check_quiz, "b"),
+                                          (ch01.check_quiz, "d"), (ch02.check_quiz, "c")],
+                         ids=["ch0-prediction", "ch0", "ch1", "ch2"])
+def test_quizzes_explain_right_and_hint_wrong(check, right, capsys):
+    check(right.upper())
     assert "passed" in capsys.readouterr().out
     hints = set()
     for letter in "abcd".replace(right, ""):
-        message = _fails(module.check_quiz, letter)
+        message = _fails(check, letter)
         assert f" {right}." not in message and f"({right})" not in message
         hints.add(message)
     assert len(hints) == 3, "each wrong letter deserves its own hint"

@@ -33,6 +33,9 @@ WRONG = {
         "        gamma_break_even = g\n"
         "        break\n")},
     "read-off-the-slider": {"ex-break-even": "gamma_break_even = 0.71\n"},
-    "quiz-a": {"q-chapter0": 'answer = "a"\n'},
-    "quiz-d": {"q-chapter0": 'answer = "d"\n'},
+    "prediction-rises": {"q-predict-closer": 'answer_prediction = "b"\n'},
+    "prediction-unchanged": {"q-predict-closer": 'answer_prediction = "c"\n'},
+    "prediction-pays-at-every-gamma": {"q-predict-closer": 'answer_prediction = "D"\n'},
+    "quiz-a": {"q-chapter0": 'answer_question = "a"\n'},
+    "quiz-d": {"q-chapter0": 'answer_question = "d"\n'},
 }
