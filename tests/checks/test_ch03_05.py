@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
+from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, answer_hash, ch03, ch04, ch05
 from lecture5.grading.hidden import library_calls
 
@@ -76,6 +77,33 @@ def test_hand_checks_raise_not_implemented_on_none_and_reject_non_numbers(check)
         check(None)
     assert "single number" in _fails(check, "0.458")
     assert "single number" in _fails(check, [0.458])
+
+
+def _hidden_accepts(stem, grade_id, name, value) -> bool:
+    """Whether the hidden tests of grade cell ``grade_id`` pass with ``name = value``."""
+    cell = notebook.find(notebook.load(course.SOURCE / f"{stem}.ipynb"), grade_id)
+    try:
+        exec("\n".join(notebook.region_lines(cell.source, notebook.HIDDEN)), {name: value})  # noqa: S102
+    except AssertionError:
+        return False
+    return True
+
+
+def _self_check_accepts(check, value) -> bool:
+    try:
+        check(value)
+    except CheckFailed:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("value", [0.458, 0.4584, 0.45849, 0.4585, 0.4575, 0.45749, 0.4576, 0.459, 0.457,
+                                   0.46, np.float64(0.458), "0.458", True, [0.458]])
+def test_hand_return_self_check_and_hidden_test_accept_the_same_answers(value, capsys):
+    """Exercise 3.1: the hidden test rounds to 3 decimals like the self-check (0.4575, which rounds
+    to 0.457, and the string "0.458" used to pass the hidden test's ±0.00051 window on float())."""
+    assert _hidden_accepts("03_return", "test-return-hand", "G_by_hand", value) == \
+        _self_check_accepts(ch03.check_hand_return, value)
 
 
 # --------------------------------------------------------------------------- chapter questions
