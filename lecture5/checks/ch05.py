@@ -52,6 +52,24 @@ _QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is rig
          " V(A) = −0.2 + 0.9 · V(B).",
 }
 
+_PREDICTION = "025e3a01c05a50b8"
+_PREDICTION_FEEDBACK = {
+    "a": "The reward does cross the hallway in nine sweeps, but a robot that can step back makes every "
+         "tile's value depend on the tile to its left too. Does a sweep then ever land exactly?",
+    "b": "Each sweep multiplies what is left of the error by at most γ, so the values approach the fixed "
+         "point geometrically and never reach it exactly; the loop stops when a sweep's change drops below "
+         "tol. Run the next cell to count the sweeps.",
+    "c": "A sweep uses only the old values of a tile's neighbours, so the reward moves at most one tile per "
+         "sweep, whatever the policy.",
+    "d": "With γ < 1 no return can exceed r_max/(1 − γ) in size, so the values are finite and the sweeps "
+         "cannot drift forever. What happens to the size of each change instead?",
+}
+
+
+def check_prediction(answer_sweeps) -> None:
+    """Prediction 5: how many sweeps the stochastic policy needs."""
+    check_choice(answer_sweeps, label="Prediction 5", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
+
 
 def check_hand_VB(V_B) -> None:
     """V(B) of the A → B → DOCK chain under "always right", γ = 0.9."""

@@ -99,11 +99,12 @@ def test_no_option_stands_out_by_its_length(quiz):
 
 @pytest.mark.parametrize("quiz", QUIZZES, ids=IDS)
 def test_one_answer_variable_convention(quiz):
-    several = sum(q.stem == quiz.stem for q in QUIZZES) > 1
-    if several:   # the self-test asks several questions in one notebook: answer_<item>
-        assert quiz.variable.startswith("answer_"), quiz.variable
-    else:
+    # The chapter question ("**Question N**") answers in `answer`; every other choice of a
+    # notebook (a graded prediction, an item of the self-test) in `answer_<item>`.
+    if re.search(r"\*\*Question \d+ \(", quiz.question):
         assert quiz.variable == "answer", quiz.variable
+    else:
+        assert quiz.variable.startswith("answer_"), quiz.variable
     assert f"{quiz.variable} = None" in notebook.find(notebook.load(course.SOURCE / f"{quiz.stem}.ipynb"),
                                                       quiz.grade_id).source
 
