@@ -36,6 +36,6 @@ WRONG = {
     "prediction-rises": {"q-predict-closer": 'answer_prediction = "b"\n'},
     "prediction-unchanged": {"q-predict-closer": 'answer_prediction = "c"\n'},
     "prediction-pays-at-every-gamma": {"q-predict-closer": 'answer_prediction = "D"\n'},
-    "quiz-a": {"q-chapter0": 'answer_question = "a"\n'},
-    "quiz-d": {"q-chapter0": 'answer_question = "d"\n'},
+    "quiz-a": {"q-chapter0": 'answer = "a"\n'},
+    "quiz-d": {"q-chapter0": 'answer = "d"\n'},
 }
