@@ -138,12 +138,22 @@ def _find_files(folder: Path, chapters: list[dict]) -> tuple[dict[str, Path], di
     names = {ch["file"] for ch in chapters}
     others = sorted(p for p in folder.glob("*.ipynb") if p.is_file() and p.name not in names)
     parsed = {p: _read_json(p)[0] for p in others}
-    claimed: set[Path] = set()
+    # a file named after a chapter ("03_return (1)", "Copy of 03_return") is that chapter's;
+    # any other notebook is the chapter whose cell ids it carries most of
+    by_name = {p: [ch["file"] for ch in chapters if Path(ch["file"]).stem in p.stem] for p in others}
+    owner: dict[Path, str] = {p: names[0] for p, names in by_name.items() if len(names) == 1}
+    for p in others:
+        if p in owner or parsed[p] is None:
+            continue
+        ids = _grade_ids(parsed[p])
+        overlap = {ch["file"]: len(ids & set(ch["grade_ids"])) for ch in chapters}
+        best = max(overlap.values(), default=0)
+        hits = [f for f, n in overlap.items() if n == best]
+        if best and len(hits) == 1:
+            owner[p] = hits[0]
     for ch in chapters:
         stem = Path(ch["file"]).stem
-        wanted = set(ch["grade_ids"])
-        candidates = [p for p in others if p not in claimed and (
-            stem in p.stem or (wanted and parsed[p] is not None and wanted & _grade_ids(parsed[p])))]
+        candidates = [p for p in others if owner.get(p) == ch["file"]]
         if not candidates:
             if ch["file"] not in found:
                 warnings.append(f"{ch['file']} is missing from {folder}: save it there under this name "
@@ -155,12 +165,10 @@ def _find_files(folder: Path, chapters: list[dict]) -> tuple[dict[str, Path], di
             warnings.append(f"{listed} also hold{'s' if len(candidates) == 1 else ''} chapter {stem}: "
                             f"not handed in; only {ch['file']} is. Copy your work into {ch['file']} "
                             "if that is the version you mean")
-            claimed.update(candidates)
             continue
         use = candidates[0]
         found[ch["file"]] = use
         renamed[ch["file"]] = use.name
-        claimed.update(candidates)
         more = f" (the newest of {listed})" if len(candidates) > 1 else ""
         warnings.append(f"{ch['file']} is missing, but {use.name!r}{more} holds chapter {stem}: it is "
                         f"handed in under its own name; rename it to {ch['file']} to be safe")
@@ -309,7 +317,9 @@ def _run_chapter(ch: ChapterProgress, nb: dict, timeout: float, bar) -> None:
         else:
             exercise.state = NOT_YET
             name = check_errors[0]
-            if name == "KeyboardInterrupt":
+            if "KeyboardInterrupt" in answer_errors:
+                exercise.note = f"the answer cell was stopped after {timeout:g} s (an endless loop?)"
+            elif name == "KeyboardInterrupt":
                 exercise.note = f"stopped after {timeout:g} s (an endless loop?)"
             elif name not in ("CheckFailed", "AssertionError"):
                 exercise.note = f"the check raised {name}"

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import importlib
 import io
 import os
 import re
@@ -117,7 +118,7 @@ def path(tmp_path_factory):
 
 def test_progress_table_says_what_each_exercise_is(path):
     text = path["ana_text"]
-    progress = l5.handin.__globals__["check_progress"](path["ana"], progress_bar=False)
+    progress = importlib.import_module("lecture5.handin").check_progress(path["ana"], progress_bar=False)
     want = {PASSED: 0, NOT_YET: 0, NOT_TRIED: 0}
     for i, plan in path["plans"].items():
         ch = progress.chapters[i]
