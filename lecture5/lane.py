@@ -66,13 +66,13 @@ import numpy as np
 from . import cloning
 from ._validate import check_count, check_epsilon, check_horizon, check_probability, lane_states
 
-__all__ = ["EXPERT_GAINS", "expert_action", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
+__all__ = ["EXPERT_GAINS", "expert_action", "lane_rule", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
            "off_lane_states", "DEMO_SEED", "demo_data",
            "DT", "SPEED", "LANE_HALF_WIDTH", "CROSSWIND", "SHOULDER_PUSH", "K_OFFSET", "K_HEADING",
            "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
            "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
            "steps_in_band", "policy_episode", "RecoveryComparison", "compare_recovery",
-           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger",
+           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger", "shoulder_gaps",
            "rollout_many", "LEARNER_LABELS", "learner_label", "LearnerCosts", "learner_costs", "compare_learners"]
 
 #: Time step of the lane-keeping dynamics, in seconds.
@@ -167,6 +167,20 @@ def expert_action(states, noise: float = 0.0, rng=None) -> np.ndarray:
         rng = np.random.default_rng() if rng is None else rng
         a = a + rng.normal(0.0, noise, size=a.shape)
     return a
+
+
+def lane_rule(states) -> np.ndarray:
+    """The expert's in-lane rule φ(s) · EXPERT_GAINS applied everywhere: an expert blind to the shoulder.
+
+    It equals :func:`expert_action` inside the lane and under-steers beyond it;
+    chapter 10's checks hand it to a DAgger round as another expert to ask.
+
+    Examples
+    --------
+    >>> lane_rule([[0.0, 0.0], [1.0, 0.0]])
+    array([-0.3, -0.7])
+    """
+    return cloning.lane_features(states) @ EXPERT_GAINS
 
 
 def lane_step(states, actions) -> np.ndarray:
@@ -793,6 +807,36 @@ class DaggerRun:
         """(states, actions) of the data set after round ``round_``."""
         n = self.n_samples[round_]
         return self.states[:n], self.actions[:n]
+
+    def shoulder_gap(self, offset: float = 1.0) -> tuple:
+        """Each round's clone minus the expert, in rad/s, at (offset, heading 0) beyond the lane edge.
+
+        Positive: the clone steers back less hard than the expert (it under-corrects).
+        """
+        return shoulder_gaps(self.weights, offset)
+
+    def table(self, offset: float = 1.0) -> str:
+        """A plain-text table: per round, the data set size, the clone's weights, its fit and its shoulder gap."""
+        lines = [f"DAgger at eps = {self.epsilon:g}: {self.n_episodes} rollouts of {self.horizon} steps per round",
+                 f"{'round':>5} | {'pairs':>6} | {'w (offset, heading, 1)':>24} | {'RMS fit error':>13} | "
+                 f"{f'clone - expert at {offset:g} m':>22}"]
+        for i, (w, n, r, g) in enumerate(zip(self.weights, self.n_samples, self.fit_rmse, self.shoulder_gap(offset))):
+            ws = " ".join(f"{v:7.3f}" for v in w)
+            lines.append(f"{i:>5} | {n:>6} | {ws:>24} | {r:>13.3f} | {g:>+22.2f}")
+        return "\n".join(lines)
+
+
+def shoulder_gaps(weights, offset: float = 1.0) -> tuple:
+    """For each clone, φ(s)·w − a*(s) at s = (offset, 0): how much weaker than the expert it steers there.
+
+    Examples
+    --------
+    >>> shoulder_gaps([EXPERT_GAINS], 1.0)
+    (1.5,)
+    """
+    s = np.array([[float(offset), 0.0]])
+    a_star = float(expert_action(s)[0])
+    return tuple(round(float((cloning.lane_features(s) @ np.asarray(w, float))[0]) - a_star, 12) for w in weights)
 
 
 def _rmse(w, S, A) -> float:

@@ -1,0 +1,277 @@
+"""Self-checks of chapter 10 (a DAgger preview: one round, a few rounds, and what DAgger asks for).
+
+Each check passes, or raises :class:`~lecture5.checks.CheckFailed` with a hint that
+names the likely mistake. No message contains an expected value: the checks compare
+with the library's own round (:func:`lecture5.lane.dagger_round`) and DAgger
+(:func:`lecture5.dagger`) internally and report only what kind of difference they see.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..cloning import fit_bc, lane_features
+from ..lane import (CLIFF_OFFSET, DAGGER_EPISODES, HORIZON, dagger, dagger_round, expert_action, kick_schedule,
+                    lane_rule, make_world, rollout_offsets, shoulder_gaps)
+from . import Library, as_array, call_student, check_choice, fail, passed, require
+
+__all__ = ["check_dagger_round", "check_lab", "show_rounds", "check_question", "ROUND_HELPERS", "LAB"]
+
+#: Library functions a DAgger round may use (rolling out, the expert, the fit) and the helpers they call.
+#: Calling the library's own round (``dagger_round``, ``dagger``) is what the exercise rules out.
+ROUND_HELPERS = ("rollout_offsets", "_policy_fn", "_steering_fn", "_rollout_batch", "_rollout_scalar",
+                 "_advance", "_road_yaw", "_expert", "expert_action", "lane_rule", "lane_states",
+                 "lane_features", "fit_bc", "predict", "<lambda>", "<genexpr>", "<listcomp>")
+
+#: Exercise 10.2's set-up: ε, rounds, episodes per round and the seed of the one generator.
+LAB = {"epsilon": 0.05, "n_rounds": 4, "n_episodes": DAGGER_EPISODES, "seed": 10}
+
+_LABEL = "Exercise 10.1"
+_RTOL = 1e-6
+
+
+def _world():
+    return make_world(0)
+
+
+def _cases():
+    """(name, args) of the visible cases; args = (w, states, actions, kicks, expert)."""
+    world = _world()
+    kicks = kick_schedule(0.05, HORIZON, 20, rng=np.random.default_rng(1))
+    off_the_road = np.full((2, 40), 1.5)            # kicked left at every step: the clone leaves the road
+    off_the_road[1] *= -1.0
+    few = world.demos.states[:5], world.demos.actions[:5]
+    return [
+        ("dagger_round(world.w_clone, demos, kicks of 20 episodes, l5.expert_action)",
+         (world.w_clone, world.demos.states, world.demos.actions, kicks, expert_action)),
+        ("dagger_round(world.w_recovery, 5 demos, kicks that push the car off the road, l5.expert_action)",
+         (world.w_recovery, *few, off_the_road, expert_action)),
+        ("dagger_round(world.w_clone, 5 demos, kicks of 20 episodes, l5.lane.lane_rule)",
+         (world.w_clone, *few, kicks, lane_rule)),
+    ]
+
+
+def _rows(states, actions):
+    """(state, action) triples sorted row by row, so the order of the new pairs does not matter."""
+    T = np.column_stack([states, actions])
+    return T[np.lexsort(T.T[::-1])]
+
+
+def _same_data(S, A, S_want, A_want) -> bool:
+    return S.shape == S_want.shape and A.shape == A_want.shape and np.allclose(
+        _rows(S, A), _rows(S_want, A_want), rtol=_RTOL, atol=1e-9)
+
+
+def _visited(w, kicks, upto_last=False, on_road_only=True):
+    y, th = rollout_offsets(w, kicks)
+    if not upto_last:
+        y, th = y[:, :-1], th[:, :-1]
+    keep = np.abs(y) <= CLIFF_OFFSET if on_road_only else np.ones(y.shape, bool)
+    return np.column_stack([y[keep], th[keep]])
+
+
+def _unpack(out, what):
+    if out is None:
+        fail(_LABEL, f"{what} returned None: did you forget the `return` statement?")
+    if not isinstance(out, (tuple, list)) or len(out) != 3:
+        fail(_LABEL, f"{what} must return three things, (w_new, states_new, actions_new); "
+                     f"got {type(out).__name__}.")
+    w = as_array(_LABEL, out[0], f"{what}[0] (w_new)")
+    S = as_array(_LABEL, out[1], f"{what}[1] (states_new)")
+    A = as_array(_LABEL, out[2], f"{what}[2] (actions_new)")
+    if w.shape != (3,):
+        fail(_LABEL, f"on {what}: w_new must hold 3 weights on (offset, heading, 1); got shape {w.shape}.")
+    if S.ndim != 2 or S.shape[1] != 2:
+        fail(_LABEL, f"on {what}: states_new must have one row (offset, heading) per state; got shape {S.shape}.")
+    if A.shape != (S.shape[0],):
+        fail(_LABEL, f"on {what}: actions_new needs one action per state, shape ({S.shape[0]},); "
+                     f"got shape {A.shape}.")
+    return w, S, A
+
+
+def _diagnose(args, w_new, S, A):
+    """A hint for a wrong round, or None if it is right."""
+    w, S0, A0, kicks, expert = args
+    w_want, S_want, A_want = dagger_round(w, S0, A0, kicks, expert)
+    n0, m = len(A0), len(A_want) - len(A0)
+    if len(A) == m and len(A0):
+        return ("your data set holds only this round's pairs: DAgger aggregates, it keeps every earlier pair "
+                "(the demonstrations too) and adds the new ones.")
+    if len(A) == n0:
+        return "no new pairs were added: label the states your rollout visited and append them to the data set."
+    old_first = len(A) >= n0 and np.allclose(S[:n0], S0) and np.allclose(A[:n0], A0)
+    if len(A) != len(A_want):
+        extra = len(A) - n0
+        if extra == _visited(w, kicks, upto_last=True).shape[0]:
+            return ("you also labelled the last state s_H: the clone steers from s_0 .. s_(H-1); s_H is where "
+                    "the episode ends (offsets[:, :-1]).")
+        by_expert = _visited("expert", kicks)
+        if old_first and extra == len(by_expert) and np.allclose(_rows(S[n0:], 0 * A[n0:]),
+                                                                 _rows(by_expert, np.zeros(len(by_expert)))):
+            return ("those are the states the expert visits: DAgger rolls out the *current clone* w, so that the "
+                    "expert labels the states the clone itself gets into.")
+        if extra == _visited(w, kicks, on_road_only=False).shape[0]:
+            return ("you labelled the states after the car left the road too: once |offset| > CLIFF_OFFSET the "
+                    "car is frozen in the ditch and steers no more; keep only the states still on the road.")
+        return ("the number of new pairs is not the number of on-road states s_0 .. s_(H-1) of your rollouts: "
+                "roll out w under the given kicks, keep the states with |offset| <= CLIFF_OFFSET before the last "
+                "step, one row per state.")
+    if not old_first:
+        return "keep the old data first, unchanged, and append the new pairs after them."
+    S_new, A_new = S[n0:], A[n0:]
+    if _same_data(S_new, A_new, S_want[n0:], A_want[n0:]):
+        pass
+    elif np.allclose(A_new, lane_features(S_new) @ np.asarray(w, float), rtol=_RTOL, atol=1e-9):
+        return ("the new labels are the clone's own actions: DAgger asks the *expert* what to do in each visited "
+                "state (call expert(states)); relabelling with the clone teaches it nothing.")
+    elif not np.allclose(A_new, np.asarray(expert(S_new), float).reshape(-1), rtol=_RTOL, atol=1e-9):
+        return ("label the new states with the `expert` you are given (it is not always l5.expert_action): "
+                "expert(states) returns one action per state.")
+    else:
+        return ("the new states are not the ones your clone visits under these kicks: roll out w itself "
+                "(l5.lane.rollout_offsets(w, kicks)), one row per state s_t with t < H still on the road.")
+    if np.allclose(w_new, np.asarray(w, float), rtol=_RTOL, atol=1e-9) and not np.allclose(w_want, w):
+        return "w_new is the old w: refit by least squares on the whole aggregated data set."
+    if np.allclose(w_new, fit_bc(lane_features(S_new), A_new), rtol=_RTOL, atol=1e-8):
+        return ("w_new is fit on this round's new pairs only: refit on the whole aggregated data set "
+                "(old pairs and new ones).")
+    if not np.allclose(w_new, w_want, rtol=_RTOL, atol=1e-8):
+        return ("w_new is not the least-squares fit of the features φ(s) = (offset, heading, 1) of states_new "
+                "to actions_new (l5.fit_bc(l5.lane_features(states_new), actions_new), or np.linalg.lstsq).")
+    return None
+
+
+def check_dagger_round(dagger_round_fn) -> None:
+    """Exercise 10.1: ``dagger_round(w, states, actions, kicks, expert) -> (w_new, states_new, actions_new)``."""
+    require(dagger_round_fn, _LABEL)
+    if not callable(dagger_round_fn):
+        fail(_LABEL, f"dagger_round must be a function, got {type(dagger_round_fn).__name__}.")
+    for i, (what, args) in enumerate(_cases()):
+        given = tuple(a.copy() if isinstance(a, np.ndarray) else a for a in args)
+        spy = {"modules": ("lecture5",), "allowed": ROUND_HELPERS,
+               "advice": "write the round yourself (rolling out, the expert and l5.fit_bc are allowed)."} \
+            if i == 0 else {}
+        out = call_student(_LABEL, dagger_round_fn, *given, what=what, **spy)
+        w_new, S, A = _unpack(out, what)
+        if any(isinstance(a, np.ndarray) and not np.array_equal(a, b) for a, b in zip(args, given)):
+            fail(_LABEL, f"on {what}: your function changed its inputs (states, actions or kicks); build new "
+                         "arrays (np.concatenate) instead of writing into the old ones.")
+        hint = _diagnose(args, w_new, S, A)
+        if hint:
+            fail(_LABEL, f"on {what}: {hint}")
+    passed(_LABEL, "your round rolls out the clone, asks the expert about every state it steered from, keeps "
+                   "the old data and refits on all of it.")
+
+
+# ---------------------------------------------------------------------------
+# Exercise 10.2: a few rounds, from one generator.
+
+def _lab_reference(rounds_from_bc=False, fresh_rng=False, from_demos=False):
+    """The weights and sizes of LAB's rounds, done right or with one known mistake."""
+    world = _world()
+    eps, n_rounds, n, seed = LAB["epsilon"], LAB["n_rounds"], LAB["n_episodes"], LAB["seed"]
+    if not (rounds_from_bc or fresh_rng or from_demos):
+        run = dagger(eps, n_rounds, n, rng=np.random.default_rng(seed), demos=world.demos)
+        return [np.asarray(w) for w in run.weights], list(run.n_samples)
+    rng = np.random.default_rng(seed)
+    w, S, A = world.w_clone, world.demos.states, world.demos.actions
+    weights, sizes = [w], [len(A)]
+    for _ in range(n_rounds):
+        if fresh_rng:
+            rng = np.random.default_rng(seed)
+        if from_demos:
+            S, A = world.demos.states, world.demos.actions
+        kicks = kick_schedule(eps, HORIZON, n, rng=rng)
+        w, S, A = dagger_round(weights[0] if rounds_from_bc else w, S, A, kicks)
+        weights.append(w)
+        sizes.append(len(A))
+    return weights, sizes
+
+
+def _weights_match(got, want) -> bool:
+    return len(got) == len(want) and all(np.allclose(g, x, rtol=_RTOL, atol=1e-8) for g, x in zip(got, want))
+
+
+def check_lab(lab_weights, lab_sizes) -> None:
+    """Exercise 10.2: the clone and the data set size after rounds 0..LAB['n_rounds'], from one generator."""
+    label = "Exercise 10.2"
+    require(lab_weights, label)
+    require(lab_sizes, label)
+    n_rounds = LAB["n_rounds"]
+    try:
+        weights = [np.asarray(w, dtype=float).reshape(-1) for w in lab_weights]
+        sizes = [float(n) for n in lab_sizes]
+    except (TypeError, ValueError):
+        fail(label, "lab_weights must be a list of weight arrays and lab_sizes a list of numbers.")
+    if len(weights) != len(sizes):
+        fail(label, "lab_weights and lab_sizes need one entry per round, the same number of each.")
+    if len(weights) == n_rounds:
+        fail(label, f"start both lists with round 0, behaviour cloning's own fit on the demonstrations, "
+                    f"then one entry after each of the {n_rounds} rounds.")
+    if len(weights) != n_rounds + 1:
+        fail(label, f"one entry for round 0 (BC) and one after each of the {n_rounds} rounds.")
+    if any(w.shape != (3,) or not np.isfinite(w).all() for w in weights):
+        fail(label, "every entry of lab_weights must hold 3 finite weights on (offset, heading, 1).")
+    if not np.allclose(weights[0], _world().w_clone, rtol=_RTOL, atol=1e-8):
+        fail(label, "round 0 must be the clean clone itself, world.w_clone (fit on world.demos).")
+    want_w, want_n = _lab_reference()
+    if _weights_match(weights, want_w) and sizes == [float(n) for n in want_n]:
+        passed(label, "every round's clone and data set size agree with the library's DAgger run from the same seed.")
+        return
+    for kwargs, hint in (
+            ({"rounds_from_bc": True}, "every round rolls out the BC clone: roll out the *newest* clone, the w "
+                                       "that the previous round returned, so the expert labels the states that "
+                                       "clone gets into."),
+            ({"fresh_rng": True}, "every round saw the same kicks: make the generator once, before the loop, and "
+                                  "draw each round's kicks from it."),
+            ({"from_demos": True}, "every round started again from the demonstrations: pass the aggregated "
+                                   "states and actions that the previous round returned to the next one.")):
+        bad_w, bad_n = _lab_reference(**kwargs)
+        if _weights_match(weights, bad_w) or sizes == [float(n) for n in bad_n]:
+            fail(label, hint)
+    if any(b <= a for a, b in zip(sizes, sizes[1:])):
+        fail(label, "the data set must grow every round: each round adds the states the clone visited.")
+    fail(label, f"your rounds differ from DAgger's: one generator rng = np.random.default_rng(seed) before the "
+                f"loop; each round kicks = l5.lane.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng), "
+                f"then your dagger_round with l5.expert_action on the newest clone and the aggregated data.")
+
+
+def show_rounds(lab_weights, lab_sizes) -> None:
+    """Print Exercise 10.2's rounds as a table (data set size, weights, shoulder gap), or a reminder.
+
+    Never raises: before the exercise is answered it says so instead.
+    """
+    try:
+        weights = [np.asarray(w, dtype=float).reshape(3) for w in lab_weights]
+        sizes = [int(n) for n in lab_sizes]
+        if len(weights) != len(sizes) or not weights:
+            raise ValueError
+    except (TypeError, ValueError):
+        print("  your rounds appear here once Exercise 10.2 has lab_weights and lab_sizes.")
+        return
+    print(f"{'round':>5} | {'pairs':>6} | {'w (offset, heading, 1)':>24} | clone - expert at 1 m (rad/s)")
+    for i, (w, n, g) in enumerate(zip(weights, sizes, shoulder_gaps(weights))):
+        print(f"{i:>5} | {n:>6} | {' '.join(f'{v:7.3f}' for v in w):>24} | {g:+.2f}")
+
+
+# ---------------------------------------------------------------------------
+# Chapter question.
+
+_QUESTION = "44ee2c5e83570bce"  # answer_hash of the right letter, salted with its label
+_QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
+    "a": "Reweighting cannot help where there are no data: the clean demonstrations contain no shoulder states "
+         "at all. DAgger needs new labels on the states the clone reaches, and only the expert can give them.",
+    "b": "DAgger's linear-in-H guarantee (Ross, Gordon & Bagnell 2011) holds because the training states follow "
+         "the learner. That needs an expert who can be asked, at training time, what to do in any state the "
+         "clone reaches, and it costs labels: here every round adds thousands of pairs to the 1,200 "
+         "demonstrations. A human expert may be slow, tired or unable to label a state they are not driving.",
+    "c": "A smaller per-step error shrinks ε, but the H² comes from staying lost after a slip, which a "
+         "better fit on the expert's own states does not change; BC's cost still grows like ε·H².",
+    "d": "DAgger's expert never drives the test episodes: the learner drives, alone. The expert only labels "
+         "states during training; at test time the clone must recover by itself.",
+}
+
+
+def check_question(answer) -> None:
+    """Chapter 10 question: what DAgger's guarantee needs from the expert, and what it costs."""
+    check_choice(answer, label="Chapter 10 question", answer=_QUESTION, feedback=_QUESTION_FEEDBACK)
