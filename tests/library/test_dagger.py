@@ -218,3 +218,17 @@ def test_the_table_names_every_learner_and_both_costs(measured):
         assert lane.learner_label(name) in text
     with pytest.raises(ValueError, match="was not measured"):
         measured.table(123)
+
+
+def test_what_chapter_10_says_about_the_measurement(measured):
+    """The notebook's prose reads these off the measurement; they must stay true."""
+    i = measured.index(lane.HORIZON)
+    rounds = [f"dagger {k}" for k in range(1, lane.DAGGER_ROUNDS + 1)]
+    at_h = {name: measured.mean(name)[i] for name in measured.names}
+    off = {name: measured.mean(name, "off_road")[i] for name in measured.names}
+    assert min(rounds, key=at_h.get) == "dagger 1"                       # the first round is the best
+    assert all(at_h[r] < at_h["expert"] for r in rounds)                  # below the expert, in the band
+    assert all(off["clone"] > 10 * off[r] and at_h["clone"] > 10 * at_h[r] for r in rounds)  # an order of magnitude
+    run = measured.run
+    assert min(run.fit_rmse[1:]) > 10 * run.fit_rmse[0]                   # no linear clone fits the labels
+    assert min(run.shoulder_gap()) > 0.5                                  # and all still under-steer at 1 m
