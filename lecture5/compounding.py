@@ -29,7 +29,7 @@ import numpy as np
 
 from ._validate import check_epsilon, check_horizon
 
-__all__ = ["expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound",
+__all__ = ["expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound", "union_bound",
            "CliffCurves", "MEASURED_HORIZONS", "cliff_curves", "measure_cliff_costs",
            "cliff_cost_std", "cost_ratio", "crossover_horizon"]
 
@@ -233,6 +233,24 @@ def bc_bound(epsilon, horizon):
     """
     eps, H, scalar = _broadcast(epsilon, horizon)
     cost = eps * H ** 2
+    return float(cost) if scalar else cost
+
+
+def union_bound(epsilon, horizon):
+    """The per-step bound 1 − (1−ε)^t ≤ ε·t summed over an episode: ε·H(H+1)/2.
+
+    It lies between the exact cost :func:`expected_cliff_cost` and the bound
+    :func:`bc_bound`, since H + 1 ≤ 2H for every H ≥ 1.
+
+    Examples
+    --------
+    >>> union_bound(0.02, 50)
+    25.5
+    >>> expected_cliff_cost(0.02, 50) <= union_bound(0.02, 50) <= bc_bound(0.02, 50)
+    True
+    """
+    eps, H, scalar = _broadcast(epsilon, horizon)
+    cost = eps * H * (H + 1) / 2
     return float(cost) if scalar else cost
 
 

@@ -13,10 +13,11 @@ import math
 import numpy as np
 
 from ..compounding import cliff_cost_std, expected_cliff_cost
-from . import (CheckFailed, answer_hash, as_number, call_student, check_choice, check_number, fail, passed,
+from . import (Case, CheckFailed, Mistake, as_number, call_student, check_choice, check_function, fail, passed,
                require)
 
-__all__ = ["check_mc_cliff_cost", "check_lab", "check_ratio", "reveal_model_ratio", "check_question", "Z_TOL"]
+__all__ = ["check_mc_cliff_cost", "check_lab", "check_prediction", "check_step_argument", "check_summed_bound",
+           "check_question", "Z_TOL"]
 
 #: How many standard errors a Monte Carlo mean may be away from the closed form.
 Z_TOL = 4.5
@@ -160,59 +161,98 @@ def check_lab(horizons, means, sems, epsilon, n_episodes) -> None:
     passed(label, "every measured point sits within its error bar budget of the exact curve.")
 
 
-_RATIO_OK = {"188a6856b12c0983", "a2336d7a91528b48"}  # answer_hash at 1 decimal of the accepted values
-_RATIO_HINTS = {
-    "386c16e4434b9a49": "That is the ratio of the bound ε·H², a worst-case prediction, not the cost the model "
-                        "measures. Compute J(0.02, 200) / J(0.02, 50).",
-    "3e76d8b9f3e785e6": "That is the ratio of the naive ε·H: it counts only the mistakes, not the steps spent "
-                        "lost after them.",
-    "24bdf31a55fae15a": "Upside down: divide the cost at H = 200 by the cost at H = 50.",
-    "3c3960009d532d61": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
-    "e14a47e78c50d889": "Close, but shifted by one step: the horizons are exactly 50 and 200 steps.",
-}
+# ---------------------------------------------------------------------------
+# Prediction 8: the growth from H = 50 to H = 200, predicted before measuring
 
-
-def check_ratio(ratio) -> None:
-    """Check the measured growth of the cost from H = 50 to H = 200 at ε = 0.02 (1 decimal)."""
-    check_number(ratio, label="Exercise 8.3", answer=_RATIO_OK, decimals=1, hints=_RATIO_HINTS,
-                 otherwise="Compute the model's expected cost at H = 200 and at H = 50 (closed form, or your "
-                           "Monte Carlo with at least 100 000 episodes), divide, and round to 1 decimal.",
-                 explanation="More than the naive 4×, clearly less than the bound's 16×: at H = 200, εH = 4, and "
-                             "a clone that is already lost cannot lose more than one step per step.")
-
-
-def reveal_model_ratio(ratio) -> None:
-    """Print the model's growth from H = 50 to 200 (computed by the library) once Exercise 8.3 is right.
-
-    Before that it prints a reminder instead, so the answer of Exercise 8.3 is
-    never shown to a student who has not found it. Never raises.
-    """
-    try:
-        ok = ratio is not None and answer_hash(as_number("ratio", ratio), 1, salt="Exercise 8.3") in _RATIO_OK
-    except CheckFailed:
-        ok = False
-    if not ok:
-        print("  the model's own ratio appears here once Exercise 8.3 is right.")
-        return
-    model = expected_cliff_cost(0.02, 200) / expected_cliff_cost(0.02, 50)
-    print(f"  the model's cost grows {model:.2f}x (closed form; your Exercise 8.3 gave {float(ratio):.2f})")
-
-
-_QUESTION = "2c86bfb198c1e2a0"
-_QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
+_PREDICTION = "c3c010eb75a74a1c"
+_PREDICTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
     "a": "4× is what you get by counting mistakes only (ε·H). In this model a slip leaves the policy lost, "
          "and every later step costs too, so the cost grows faster than H.",
     "b": "16× is the ratio of the bound ε·H². The bound describes the growth while εH ≪ 1; at ε = 0.02 the "
-         "horizon 200 has εH = 4, and the model measures far less than 16× there.",
-    "c": "Both numbers matter. The ε·H² bound (Ross & Bagnell 2010) predicts 16×, and it is the right "
-         "picture while εH ≪ 1: a slip then leaves most of the episode to be lost. The model measures much "
-         "less (your Exercise 8.3), because the cost can never exceed H: at εH = 4 almost every episode is "
-         "lost early, and each extra step adds about 1 — the curve has bent back to linear growth.",
+         "horizon 200 has εH = 4. Can a step ever cost more than 1?",
+    "c": "The ε·H² bound (Ross & Bagnell 2010) predicts 16×, and it is the right picture while εH ≪ 1: a "
+         "slip then leaves most of the episode to be lost. But the cost can never exceed H: at εH = 4 "
+         "almost every episode is lost early, and each extra step adds about 1, so the curve bends back "
+         "towards linear growth. The measurements below show where between 4× and 16× it lands.",
     "d": "Lost steps are not free: each step spent off the expert's states costs 1, and a longer episode "
          "has more of them.",
 }
 
 
+def check_prediction(answer_growth) -> None:
+    """Prediction 8: how the cost grows from H = 50 to H = 200 at ε = 2 %."""
+    check_choice(answer_growth, label="Prediction 8", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
+
+
+# ---------------------------------------------------------------------------
+# Exercise 8.3: the bound, derived
+
+_STEP = "281fd990a7cc9733"
+_STEP_FEEDBACK = {
+    "a": "The coins are independent, but the events \"slip at step k\" overlap: an episode can slip at "
+         "step 2 and again at step 5. Adding their chances counts such episodes twice, so the sum is only "
+         "an upper bound. Try ε = 0.5 and t = 2.",
+    "b": "Once lost, the clone stays lost, but only a clone that is still on can slip: step k adds "
+         "ε·(1−ε)^(k−1) to the chance of being lost, not ε. Try ε = 0.5 and t = 2.",
+    "c": "Lost at step t means that at least one of the first t coins came up \"slip\", and the chance of "
+         "a union of events is at most the sum of their chances: t coins of chance ε each give at most εt. "
+         "It is equality only for t = 1, and loose once εt nears 1, where it even exceeds 1.",
+    "d": "(1−ε)^t ≥ 1 − ε holds only for t ≤ 1: the chance of still being on shrinks with every step. "
+         "The inequality to justify is about 1 − (1−ε)^t, the chance of being lost, growing at most "
+         "linearly in t.",
+}
+
+
+def check_step_argument(answer_step) -> None:
+    """Exercise 8.3a: why 1 − (1−ε)^t ≤ εt."""
+    check_choice(answer_step, label="Exercise 8.3a", answer=_STEP, feedback=_STEP_FEEDBACK)
+
+
+def _summed(epsilon, horizon):
+    return epsilon * horizon * (horizon + 1) / 2
+
+
+_SUM_CASES = [(0.02, 50), (0.1, 1), (0.001, 1000), (0.3, 7), (0.0, 20)]
+_SUM_MISTAKES = [
+    Mistake("that is ε·H², the looser bound that comes after this sum. Add up εt for t = 1, …, H.",
+            compute=lambda e, h: e * h * h),
+    Mistake("that is ε·H²/2: close for long episodes, but the sum 1 + 2 + … + H is H(H+1)/2, not H²/2.",
+            compute=lambda e, h: e * h * h / 2),
+    Mistake("the sum starts one step too early or ends one step too soon: the steps are t = 1, …, H.",
+            compute=lambda e, h: e * h * (h - 1) / 2),
+    Mistake("that counts each step's chance of a slip, ε·H, not the chance of being lost by step t.",
+            compute=lambda e, h: e * h),
+    Mistake("that is the exact model cost J(ε, H), not the sum of the per-step bounds εt.",
+            compute=lambda e, h: float(expected_cliff_cost(e, h)) if e > 0 else None),
+]
+
+
+def check_summed_bound(summed_bound) -> None:
+    """Exercise 8.3b: Σ_{t=1}^{H} ε·t in closed form."""
+    cases = [Case(f"summed_bound({e}, {h})", (e, h)) for e, h in _SUM_CASES]
+    check_function("Exercise 8.3b", summed_bound, name="summed_bound", cases=cases, reference=_summed,
+                   mistakes=_SUM_MISTAKES, convert=as_number,
+                   otherwise="add up the per-step bound εt of part a) over the steps t = 1, …, H.",
+                   success="the per-step bounds add up to a quadratic in H, and since H + 1 ≤ 2H it is at "
+                           "most ε·H².")
+
+
+# ---------------------------------------------------------------------------
+# Question 8: the model applied to a new clone
+
+_QUESTION = "a105619b2230cc7d"
+_QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
+    "a": "εH = 0.1 is the expected number of slips, but a slip is not one bad step: the clone stays lost "
+         "for every step that is left.",
+    "b": "ε·H² is an upper bound. It charges every slip the whole episode, as if it happened at the very "
+         "first step; a slip at a random step leaves only about half of it.",
+    "c": "With εH = 0.1 about nine episodes in ten never slip at all (0.999^100 ≈ 0.9), so the clone is "
+         "far from lost from the start.",
+    "d": "While εH ≪ 1 the chance of being lost at step t is close to εt, and adding it up gives about "
+         "εH²/2 = 5 steps: a slip, when it comes, lands on average halfway through and costs the rest.",
+}
+
+
 def check_question(answer) -> None:
-    """Chapter 8 question: the cost from H = 50 to H = 200 at ε = 2 %."""
+    """Chapter 8 question: the expected cost of a clone with ε = 0.001 over H = 100 steps."""
     check_choice(answer, label="Chapter 8 question", answer=_QUESTION, feedback=_QUESTION_FEEDBACK)

@@ -171,31 +171,49 @@ def test_lab_check_rejects_predictions_posing_as_measurements():
 
 # --------------------------------------------------------------------------- ratio and questions
 
-def test_ratio_check_accepts_the_model_and_names_the_usual_mistakes(capsys):
-    model = l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50)
-    for ok in (model, round(model, 1), 8.04):
-        ch08.check_ratio(ok)
-    out = capsys.readouterr().out
-    assert "passed" in out
-    for wrong, word in ((16.0, "bound"), (4.0, "naive"), (1 / model, "Upside down"),
-                        (l5.expected_cliff_cost(0.02, 199) / l5.expected_cliff_cost(0.02, 49), "shifted")):
-        with pytest.raises(CheckFailed) as excinfo:
-            ch08.check_ratio(wrong)
-        assert word in _message(excinfo)
-        _assert_reveals_nothing(_message(excinfo), model)
-    with pytest.raises(CheckFailed):
-        ch08.check_ratio("8.1")
-    with pytest.raises(NotImplementedError):
-        ch08.check_ratio(None)
-
-
-def test_chapter_question_explains_once_right_and_hints_otherwise(capsys):
-    ch08.check_question(" C ")
+def test_prediction_explains_once_right_and_hints_otherwise(capsys):
+    ch08.check_prediction(" C ")
     assert "16" in capsys.readouterr().out
     for letter in "abd":
         with pytest.raises(CheckFailed) as excinfo:
-            ch08.check_question(letter)
+            ch08.check_prediction(letter)
         assert "(c)" not in _message(excinfo) and " c)" not in _message(excinfo)
+
+
+def test_step_argument_hints_without_naming_the_union_bound():
+    ch08.check_step_argument("c")
+    for letter in "abd":
+        with pytest.raises(CheckFailed) as excinfo:
+            ch08.check_step_argument(letter)
+        assert "union" not in _message(excinfo)
+    with pytest.raises(NotImplementedError):
+        ch08.check_step_argument(None)
+
+
+def test_summed_bound_check_accepts_any_correct_form_and_names_the_slips(capsys):
+    for good in (lambda e, h: e * h * (h + 1) / 2, lambda e, h: sum(e * t for t in range(1, h + 1)),
+                 lambda e, h: np.float64(e) * np.arange(1, h + 1).sum()):
+        ch08.check_summed_bound(good)
+    assert "passed" in capsys.readouterr().out
+    for wrong, word in ((lambda e, h: e * h * h, "ε·H²,"), (lambda e, h: e * h * h / 2, "H²/2"),
+                        (lambda e, h: e * h * (h - 1) / 2, "one step"), (lambda e, h: e * h, "ε·H,"),
+                        (lambda e, h: sum(1 - (1 - e) ** t for t in range(1, h + 1)), "exact")):
+        with pytest.raises(CheckFailed) as excinfo:
+            ch08.check_summed_bound(wrong)
+        assert word in _message(excinfo), _message(excinfo)
+        _assert_reveals_nothing(_message(excinfo), *(ch08._summed(e, h) for e, h in ch08._SUM_CASES))
+    with pytest.raises(CheckFailed) as excinfo:
+        ch08.check_summed_bound(lambda e, h: l5.compounding.union_bound(e, h))
+    assert "lecture5" in _message(excinfo)
+
+
+def test_chapter_question_explains_once_right_and_hints_otherwise(capsys):
+    ch08.check_question(" D ")
+    assert "halfway" in capsys.readouterr().out
+    for letter in "abc":
+        with pytest.raises(CheckFailed) as excinfo:
+            ch08.check_question(letter)
+        assert "halfway" not in _message(excinfo) and "= 5" not in _message(excinfo)
 
 
 _SELF_TEST = {  # grade_id: (check, right answer, wrong answers)
@@ -238,9 +256,9 @@ def test_every_self_test_item_has_a_check_and_a_grade_cell():
 
 def test_hashes_in_the_checks_are_of_the_right_answers():
     assert answer_hash(0.46, 2, salt="Self-test 1") == "e629ba3c6f4c5ea4"
-    assert answer_hash(round(l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50), 1), 1,
-                       salt="Exercise 8.3") in ch08._RATIO_OK
-    assert answer_hash("c", salt="Chapter 8 question") == ch08._QUESTION
+    assert answer_hash("c", salt="Prediction 8") == ch08._PREDICTION
+    assert answer_hash("c", salt="Exercise 8.3a") == ch08._STEP
+    assert answer_hash("d", salt="Chapter 8 question") == ch08._QUESTION
 
 
 # --------------------------------------------------------------------------- hidden tests, in process
@@ -293,13 +311,3 @@ def test_hidden_tests_catch_each_wrong_answer(stem, label):
 def test_hidden_tests_pass_other_correct_implementations():
     for kind in ("geometric", "loops"):
         assert _run("08_cliff_cost", {"ex-mc-cliff": _GOOD[kind]}) == set(), kind
-
-
-def test_model_ratio_is_revealed_only_after_the_exercise(capsys):
-    model = l5.expected_cliff_cost(0.02, 200) / l5.expected_cliff_cost(0.02, 50)
-    for not_yet in (None, 16.0, "8.1", 4):
-        ch08.reveal_model_ratio(not_yet)
-        out = capsys.readouterr().out
-        assert "once Exercise 8.3 is right" in out and f"{model:.1f}" not in out
-    ch08.reveal_model_ratio(model)
-    assert f"{model:.2f}x" in capsys.readouterr().out

@@ -23,6 +23,8 @@ _LAB_HEAD = ("epsilon, n_episodes, seed = 0.02, 1000, 8\n"
 _LAB_RUN = ("rng = np.random.default_rng(seed)\n"
             "pairs = [mc_cliff_cost(epsilon, h, n_episodes, rng) for h in horizons]\n")
 
+_SB = "def summed_bound(epsilon, horizon):\n"
+
 WRONG = {
     # Exercise 8.1, the Monte Carlo function
     "mc-naive-eps-H": {"ex-mc-cliff": _mc(update="        cost += rng.random(n_episodes) < epsilon\n")},
@@ -80,12 +82,24 @@ WRONG = {
         "means = np.array([m for m, _ in pairs])\n"
         "sems = np.array([s for _, s in pairs])\n")},
     # Exercise 8.3, the ratio
-    "ratio-the-bound": {"ex-ratio": "ratio_50_to_200 = l5.bc_bound(0.02, 200) / l5.bc_bound(0.02, 50)"},
-    "ratio-naive": {"ex-ratio": "ratio_50_to_200 = 200 / 50"},
-    "ratio-upside-down": {"ex-ratio": "ratio_50_to_200 = l5.expected_cliff_cost(0.02, 50) / l5.expected_cliff_cost(0.02, 200)"},
-    "ratio-off-by-one": {"ex-ratio": "ratio_50_to_200 = l5.expected_cliff_cost(0.02, 199) / l5.expected_cliff_cost(0.02, 49)"},
-    # The chapter question
-    "question-bound-everywhere": {"q-cliff": 'answer = "b"'},
-    "question-naive": {"q-cliff": 'answer = "a"'},
-    "question-lost-is-free": {"q-cliff": 'answer = "d"'},
+    # Prediction 8, before measuring
+    "prediction-naive": {"q-growth": 'answer_growth = "a"'},
+    "prediction-bound-everywhere": {"q-growth": 'answer_growth = "b"'},
+    "prediction-lost-is-free": {"q-growth": 'answer_growth = "d"'},
+    # Exercise 8.3a: the per-step inequality
+    "step-claims-equality": {"q-step": 'answer_step = "a"'},
+    "step-adds-eps-each-step": {"q-step": 'answer_step = "b"'},
+    "step-wrong-inequality": {"q-step": 'answer_step = "d"'},
+    # Exercise 8.3b: the summed bound
+    "sum-is-the-loose-bound": {"ex-summed-bound": _SB + "    return epsilon * horizon ** 2\n"},
+    "sum-half-square": {"ex-summed-bound": _SB + "    return epsilon * horizon ** 2 / 2\n"},
+    "sum-from-zero": {"ex-summed-bound": _SB + "    return sum(epsilon * t for t in range(horizon))\n"},
+    "sum-is-the-exact-cost": {"ex-summed-bound": _SB + "    import lecture5\n"
+                              "    return lecture5.expected_cliff_cost(epsilon, horizon)\n"},
+    "sum-calls-library": {"ex-summed-bound": _SB + "    import lecture5\n"
+                          "    return lecture5.compounding.union_bound(epsilon, horizon)\n"},
+    # Question 8
+    "question-naive-count": {"q-cliff": 'answer = "a"'},
+    "question-bound-is-reached": {"q-cliff": 'answer = "b"'},
+    "question-lost-from-start": {"q-cliff": 'answer = "c"'},
 }
