@@ -501,10 +501,16 @@ def handin(folder=None, name=None, *, chapters=None, timeout: float = 60, progre
     -------
     pathlib.Path
         The zip, in ``folder``. ``None`` when run inside a hand-in's or the grader's own
-        kernel (a chapter's ``l5.handin()`` cell does nothing there).
+        kernel, or without ``folder`` in a kernel that no Jupyter server started (nbval,
+        nbclient): a chapter's ``l5.handin()`` cell does nothing there.
     """
     if os.environ.get(RUNNING) or os.environ.get("NBGRADER_EXECUTION"):
         print("(l5.handin() does nothing while the notebooks are being checked or graded)")
+        return None
+    if folder is None and _in_kernel() and not os.environ.get("JPY_SESSION_NAME"):
+        # a kernel no Jupyter server started (nbval, nbclient, nbconvert): a chapter's own
+        # hand-in cell run by a test or a script must not pack the folder it runs in
+        print("(l5.handin() hands in only from JupyterLab or Jupyter Notebook; here it does nothing)")
         return None
     folder = _folder(folder)
     dest = folder / zip_name(_name(name))

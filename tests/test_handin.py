@@ -5,6 +5,7 @@ and that a hidden-test region is never run.
 
 from __future__ import annotations
 
+import copy
 import importlib
 import io
 import os
@@ -147,11 +148,16 @@ def test_in_a_notebook_it_offers_a_download_link_and_its_own_cell_does_nothing_i
               extra=[new_code_cell("import lecture5 as l5\nl5.handin(name='inner')")])  # the chapter's own cell
     driver = new_notebook(cells=[new_code_cell(
         "import lecture5 as l5\n"
-        "p = l5.handin(name='alice', chapters=['01_one.ipynb'], progress_bar=False)\nprint(p.name)")],
+        "p = l5.handin(name='alice', chapters=['01_one.ipynb'], progress_bar=False)\nprint(p and p.name)")],
         metadata=KERNEL)
     from nbclient import NotebookClient
 
-    env = {k: v for k, v in os.environ.items() if k not in ("NBGRADER_EXECUTION", H.RUNNING)}
+    env = {k: v for k, v in os.environ.items() if k not in ("NBGRADER_EXECUTION", H.RUNNING, "JPY_SESSION_NAME")}
+    headless = copy.deepcopy(driver)  # as nbval or a script runs it: no hand-in, no error
+    NotebookClient(headless, timeout=120, resources={"metadata": {"path": str(tmp_path)}}).execute(env=env)
+    assert "does nothing" in headless.cells[0].outputs[0]["text"]
+    assert not list(tmp_path.glob("*.zip"))
+    env["JPY_SESSION_NAME"] = str(tmp_path / "driver.ipynb")  # what jupyter_server sets for its kernels
     NotebookClient(driver, timeout=120, resources={"metadata": {"path": str(tmp_path)}}).execute(env=env)
     outputs = driver.cells[0].outputs
     html = [o["data"]["text/html"] for o in outputs if o.get("output_type") == "display_data"]
