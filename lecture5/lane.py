@@ -933,18 +933,15 @@ def _steer_many(policies, n):
                 out[rows] = fn(y[rows], th[rows])
             return out
         return steer
-    W = np.repeat(np.array([w if w is not None else np.zeros(3) for _, w, _ in kinds]), n, axis=0)
+    # the expert is a* = (−K_OFFSET, −K_HEADING, 0)·φ(s) − d(y): a linear row minus the road's yaw
+    # (the same floating-point operations as _expert, so the same values bit for bit)
+    lane_rule_w = np.array([-K_OFFSET, -K_HEADING, 0.0])
+    W = np.repeat(np.array([lane_rule_w if is_expert else w for _, w, is_expert in kinds]), n, axis=0)
     w0, w1, w2 = W[:, 0].copy(), W[:, 1].copy(), W[:, 2].copy()
-    experts = [slice(i * n, (i + 1) * n) for i, (_, _, is_expert) in enumerate(kinds) if is_expert]
-    if not experts:
+    experts = np.repeat([float(is_expert) for _, _, is_expert in kinds], n)
+    if not experts.any():
         return lambda y, th: w0 * y + w1 * th + w2
-
-    def steer(y, th):
-        out = w0 * y + w1 * th + w2
-        for rows in experts:
-            out[rows] = _expert(y[rows], th[rows])
-        return out
-    return steer
+    return lambda y, th: w0 * y + w1 * th + w2 - experts * _road_yaw(y)
 
 
 def rollout_many(policies, kicks, start=(0.0, 0.0)) -> tuple:

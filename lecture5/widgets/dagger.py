@@ -26,7 +26,7 @@ __all__ = ["dagger_widget", "MAX_ROUNDS", "WIDGET_HORIZONS", "WIDGET_EPISODES", 
 MAX_ROUNDS = DAGGER_ROUNDS
 #: Horizons and episodes of the widget's cost curves (fewer than the chapter's table, to stay fast).
 WIDGET_HORIZONS = (25, 50, 100, 200, 400)
-WIDGET_EPISODES = 200
+WIDGET_EPISODES = 100
 #: Seed of DAgger's own rollouts, as in :func:`lecture5.lane.compare_learners`.
 TRAIN_SEED = 100
 DPI = 80
