@@ -5,7 +5,8 @@ One module per idea, named like the domain module whose arrays it draws:
 trip, trajectories, partial sums), :mod:`~lecture5.plotting.evaluation` (values, Q grid,
 Monte Carlo convergence, backup bars), :mod:`~lecture5.plotting.lane` (the cliff walk),
 :mod:`~lecture5.plotting.cloning` (demonstrations and the clone),
-:mod:`~lecture5.plotting.compounding` (cost against horizon) and
+:mod:`~lecture5.plotting.compounding` (cost against horizon), :mod:`~lecture5.plotting.dagger`
+(chapter 10: DAgger's clone and every learner's cost against H) and
 :mod:`~lecture5.plotting.ladder` (the cheat sheet). :mod:`lecture5.plotting.style` holds the
 shared, colour-blind-safe palette (Okabe & Ito 2008). Each submodule is imported on first
 use, so ``l5.plotting.returns.draw_partial_sums`` works after ``import lecture5 as l5``.

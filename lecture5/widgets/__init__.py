@@ -4,7 +4,8 @@ A test can build one, set ``slider.value`` or call ``button.click()``, and read
 the figure's artists, all without a browser. One module per idea, named like the
 domain and plotting modules it wires: :mod:`~lecture5.widgets.mdp`,
 :mod:`~lecture5.widgets.returns`, :mod:`~lecture5.widgets.evaluation`,
-:mod:`~lecture5.widgets.lane` and :mod:`~lecture5.widgets.compounding`. Each is
+:mod:`~lecture5.widgets.lane`, :mod:`~lecture5.widgets.compounding` and
+:mod:`~lecture5.widgets.dagger`. Each is
 imported on first use (``l5.widgets.evaluation.backup_stepper_widget``).
 
 Every builder follows one protocol, :class:`Simulation` (in ``_common.py``): it
