@@ -19,7 +19,8 @@ import numpy as np
 
 from ._validate import lane_states
 
-__all__ = ["fit_bc", "predict", "lane_features", "LANE_FEATURES"]
+__all__ = ["fit_bc", "predict", "lane_features", "LANE_FEATURES", "CLONE_FAULTS", "faulty_clone_actions",
+           "mystery_clones"]
 
 #: Names of the lane-keeping features φ(s), in column order.
 LANE_FEATURES = ("offset", "heading", "bias")
@@ -101,3 +102,70 @@ def lane_features(states) -> np.ndarray:
     """
     S = lane_states(states)
     return np.column_stack([S, np.ones(S.shape[0])])
+
+
+# -- chapter 6's diagnosis figure: three clones, one of them fit right ---------------------
+
+#: The fits of chapter 6's diagnosis figure, by what is wrong with them: ``"none"`` (the
+#: least-squares clone on (offset, heading, 1)), ``"bias"`` (fit and predicted without the
+#: column of ones) and ``"swap"`` (fit right, but predicted with the offset and heading
+#: columns exchanged).
+CLONE_FAULTS = ("none", "bias", "swap")
+
+#: Which fit each panel of :func:`mystery_clones` shows (panels A, B, C): not the order above.
+_MYSTERY = ("swap", "none", "bias")
+
+
+def faulty_clone_actions(states, actions, fault: str) -> np.ndarray:
+    """The steering on ``states`` of a linear clone fit on ``(states, actions)`` with one ``fault``.
+
+    * ``"none"``: w = argmin ‖Φ w − a‖² with Φ = (offset, heading, 1), prediction Φ w;
+    * ``"bias"``: the same without the column of ones, so no constant steering is possible;
+    * ``"swap"``: the right w, but predicted as Φ' w with Φ' = (heading, offset, 1).
+
+    Parameters
+    ----------
+    states : array_like, shape (N, 2), columns (offset, heading)
+    actions : array_like, shape (N,)
+    fault : one of :data:`CLONE_FAULTS`
+
+    Returns
+    -------
+    ndarray, shape (N,)
+
+    Examples
+    --------
+    >>> S = np.array([[0.1, 0.0], [0.0, 0.1], [0.2, 0.1], [-0.1, 0.05]])
+    >>> a = S @ np.array([-0.4, -2.8]) - 0.3
+    >>> faulty_clone_actions(S, a, "none").round(6).tolist() == a.round(6).tolist()
+    True
+    >>> bool(np.allclose(faulty_clone_actions(S, a, "swap"), S[:, ::-1] @ [-0.4, -2.8] - 0.3))
+    True
+    """
+    if fault not in CLONE_FAULTS:
+        raise ValueError(f"fault must be one of {CLONE_FAULTS}; got {fault!r}")
+    Phi = lane_features(states)
+    if fault == "bias":
+        w = fit_bc(Phi[:, :2], actions)
+        return predict(Phi[:, :2], w)
+    w = fit_bc(Phi, actions)
+    return predict(Phi[:, [1, 0, 2]] if fault == "swap" else Phi, w)
+
+
+def mystery_clones(states, actions) -> tuple:
+    """The steering of three clones of chapter 6's diagnosis figure, panels A, B and C.
+
+    Each is :func:`faulty_clone_actions` with one of :data:`CLONE_FAULTS`; which one each
+    panel shows is for the student to work out from the figure.
+
+    Returns
+    -------
+    tuple of three ndarrays, shape (N,) each
+
+    Examples
+    --------
+    >>> S = np.array([[0.1, 0.0], [0.0, 0.1], [0.2, 0.1], [-0.1, 0.05]])
+    >>> [p.shape for p in mystery_clones(S, S @ [-0.4, -2.8] - 0.3)]
+    [(4,), (4,), (4,)]
+    """
+    return tuple(faulty_clone_actions(states, actions, fault) for fault in _MYSTERY)

@@ -9,7 +9,8 @@ import numpy as np
 
 from .style import COLORS
 
-__all__ = ["draw_demo_states", "draw_clone_vs_expert", "update_clone_vs_expert", "draw_policy_slice"]
+__all__ = ["draw_demo_states", "draw_clone_vs_expert", "update_clone_vs_expert", "draw_policy_slice",
+           "draw_clone_panels"]
 
 
 def _shade_band(ax, band, *, axis="x", label="demonstrated band"):
@@ -107,4 +108,39 @@ def draw_policy_slice(ax, offsets, expert_actions, clone_actions, band, *, extra
     ax.set_xlabel("lateral offset y from the lane centre (m)")
     ax.set_ylabel("steering at heading 0 (rad/s)")
     ax.legend(loc="upper right", fontsize=8, frameon=False)
+    return out
+
+
+def draw_clone_panels(axes, expert_actions, panels: dict):
+    """Clone-vs-expert scatters side by side, on common axes, one panel per clone.
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib Axes, one per entry of ``panels``
+    expert_actions : array_like, shape (N,)
+    panels : dict mapping a panel's name (its title) to the clone's actions, shape (N,)
+
+    Returns
+    -------
+    dict mapping each panel's name to ``{"points", "diagonal"}``.
+    """
+    a = np.asarray(expert_actions, dtype=float).ravel()
+    values = [np.asarray(v, dtype=float).ravel() for v in panels.values()]
+    if len(axes) != len(values):
+        raise ValueError(f"one axes per panel: got {len(axes)} axes and {len(values)} panels")
+    if any(v.shape != a.shape for v in values):
+        raise ValueError(f"every panel needs {a.size} actions, one per expert action")
+    lo, hi = _limits(np.concatenate([a, *values]))
+    out = {}
+    for ax, (name, b) in zip(axes, zip(panels, values)):
+        diagonal, = ax.plot([lo, hi], [lo, hi], color=COLORS["black"], lw=1, ls="--", label="y = x")
+        points = ax.scatter(a, b, s=6, color=COLORS["vermillion"], alpha=0.4, lw=0)
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_title(name, fontsize=10, loc="left")
+        ax.set_xlabel("expert's steering a* (rad/s)")
+        out[name] = {"points": points, "diagonal": diagonal}
+    axes[0].set_ylabel("clone's steering π(s) (rad/s)")
+    axes[0].legend(loc="upper left", fontsize=8, frameon=False)
     return out
