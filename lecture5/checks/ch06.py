@@ -12,11 +12,11 @@ from functools import partial
 import numpy as np
 
 from ..cloning import fit_bc, lane_features
-from ..lane import EXPERT_GAINS, demo_data, expert_action, off_lane_states
+from ..lane import demo_data, expert_action, off_lane_states
 from . import Case, Library, Mistake, as_array, as_number, check_choice, check_function, check_value, close, fail
-from . import require
+from . import answer_hash, normalize_choice, passed, require
 
-__all__ = ["check_fit_clone", "check_clone_actions", "check_rmse_off_band", "check_quiz"]
+__all__ = ["check_fit_clone", "check_clone_faults", "check_rmse_off_band", "check_quiz"]
 
 _close = partial(close, tol=1e-6)
 #: Exercise 6.1 is about numpy: any call into lecture5 fails it.
@@ -78,8 +78,8 @@ def check_fit_clone(fit_clone) -> None:
 
 
 # ---------------------------------------------------------------------------
-# Exercises 6.2 and 6.3 are judged on their own: a value that is right for the weights the student's
-# own fit_clone returns passes, so a wrong Exercise 6.1 does not cost these points a second time.
+# Exercise 6.3 is judged on its own: a value that is right for the weights the student's own
+# fit_clone returns passes, so a wrong Exercise 6.1 does not cost these points a second time.
 
 def _own_weights(fit_clone):
     """The weights the student's ``fit_clone`` returns on the demos, or None if there are not 3 of them.
@@ -127,34 +127,63 @@ def _either(w_ref, w_own, value_of):
     return [(lambda: value_of(w_ref), ""), (lambda: None if w_own is None else value_of(w_own), _OWN_NOTE)]
 
 
-def check_clone_actions(clone_actions, fit_clone=None) -> None:
-    """Exercise 6.2: ``clone_actions`` is φ(s_i) · w for every demonstrated state, with the fitted w.
+# ---------------------------------------------------------------------------
+# Exercise 6.2: panel_faults, which clone of the figure has which bug.
 
-    Given the student's ``fit_clone``, a result that is right for *its* weights passes too."""
+_PANELS = ("A", "B", "C")
+#: answer_hash of each panel's label, salted with the panel's own label.
+_FAULTS = {"A": "ed25f424f7539a6c", "B": "156086d3af675a14", "C": "fc6be30cded7d959"}
+_LOOKS = {  # what a clone with each label looks like in its panel
+    "none": "a clone fitted and used correctly copies the expert up to the hand wobble, which no function of "
+            "the state predicts: its points lie in a thin band along the diagonal",
+    "bias": "without the column of ones a clone cannot hold the expert's steady counter-steer against the "
+            "crosswind (the third expert weight): it steers 0 where the expert steers that constant, so every "
+            "point sits about the same distance off the diagonal, a thin cloud parallel to it",
+    "swap": "with the columns exchanged the heading's large weight multiplies the offset, and offsets are "
+            "many times larger than headings (see the figure of the demonstrated states): the clone steers "
+            "far harder than the expert ever does, and its points scatter high above and far below the diagonal",
+}
+
+
+def _panel_label(label, panel):
+    return f"{label} panel {panel}"
+
+
+def _fault_text(panel, fault, right):
+    if right:
+        return f"panel {panel} is '{fault}': {_LOOKS[fault]}."
+    return f"panel {panel} is not '{fault}': {_LOOKS[fault]}. Is that what panel {panel} shows?"
+
+
+def check_clone_faults(panel_faults) -> None:
+    """Exercise 6.2: ``panel_faults`` maps each panel of the figure to its bug ("bias", "swap" or "none").
+
+    Each panel's label is checked against its own salted hash; the feedback says, for a wrong
+    label, what a clone with that label would look like, never which panel shows it."""
     label = "Exercise 6.2"
-    _require_or_explain(clone_actions, label, fit_clone)
-    demos = demo_data()
-    Phi = _phi(demos.states)
-    w_ref, w_own = _weights_to_judge(fit_clone)
-    answers = [(value, ("These are your clone's actions on the demonstrated states. " + note).strip())
-               for value, note in _either(w_ref, w_own, lambda w: Phi @ w)]
-    n = len(demos)
-    check_value(label, clone_actions, convert=as_array, answers=answers, compare=_close, otherwise=(
-        "Fit w = fit_clone(demos.states, demos.actions), build Φ with columns (offset, heading, 1), and "
-        "multiply: clone_actions = Φ @ w."), mistakes=[
-        Mistake(lambda out: f"clone_actions has shape {out.shape}; make it a flat array, one value per state.",
-                test=lambda out: out.shape != (n,) and out.size == n),
-        Mistake(lambda out: f"clone_actions holds {out.size} numbers, but there are {n} demonstrated states: "
-                            "predict one steering value for each of them.", test=lambda out: out.shape != (n,)),
-        Mistake("Those are the expert's recorded actions (the labels); compute what your clone would do, Φ w "
-                "with your fitted w.", lambda: demos.actions),
-        Mistake("You used the expert's true gains. Behavior cloning does not know them: use the weights w your "
-                "fit_clone found.", lambda: Phi @ EXPERT_GAINS),
-        Mistake("Wrong sign: the clone's steering is Φ w, not −Φ w.",
-                test=lambda out: any(_close(out, -v()) for v, _ in answers if v() is not None)),
-        Mistake("This clone has no bias term: fit and predict with the three features (offset, heading, 1).",
-                lambda: demos.states @ np.linalg.lstsq(demos.states, demos.actions, rcond=None)[0]),
-    ])
+    require(panel_faults, label)
+    if type(panel_faults) is not dict:
+        fail(label, 'panel_faults must be a dict such as {"A": ..., "B": ..., "C": ...}, got '
+                    f"{type(panel_faults).__name__}.")
+    got = {}
+    for key, value in panel_faults.items():
+        if type(key) is not str or type(value) is not str:
+            fail(label, 'the panels ("A", "B", "C") and their labels ("bias", "swap", "none") are strings.')
+        got[key.strip().upper()] = normalize_choice(value)
+    if sorted(got) != list(_PANELS) or len(panel_faults) != len(_PANELS):
+        fail(label, f"panel_faults needs exactly the keys \"A\", \"B\" and \"C\"; got {sorted(panel_faults)}.")
+    for panel, fault in got.items():
+        if fault not in _LOOKS:
+            fail(label, f"panel {panel}: {panel_faults[panel]!r} is not a label; use \"bias\", \"swap\" or \"none\".")
+    if len(set(got.values())) != len(_PANELS):
+        fail(label, "each label belongs to exactly one panel: one clone is right, one has no bias, one is swapped.")
+    right = {p: answer_hash(got[p], salt=_panel_label(label, p)) == _FAULTS[p] for p in _PANELS}
+    texts = [_fault_text(p, got[p], right[p]) for p in _PANELS]
+    if all(right.values()):
+        passed(label, " ".join(t[0].upper() + t[1:] for t in texts))
+        return
+    fail(label, " ".join(t[0].upper() + t[1:] for p, t in zip(_PANELS, texts) if not right[p])
+         + f" ({sum(right.values())} of 3 panels right.)")
 
 
 def _rms(x):

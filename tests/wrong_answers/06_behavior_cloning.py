@@ -5,9 +5,6 @@ _DEF = ('def fit_clone(states, actions):\n'
         '    actions = np.asarray(actions, dtype=float)\n')
 _PHI = '    Phi = np.column_stack([states[:, 0], states[:, 1], np.ones(len(states))])\n'
 
-_CLONE = ('w = fit_clone(demos.states, demos.actions)\n'
-          'Phi = np.column_stack([demos.states, np.ones(len(demos.states))])\n')
-
 _RMSE = 'Phi_test = np.column_stack([test_states, np.ones(len(test_states))])\n'
 
 WRONG = {
@@ -34,14 +31,12 @@ WRONG = {
     "fit-calls-lane-features": {"ex-fit-clone": _DEF + "    Phi = l5.lane_features(states)\n"
                                                         "    w, *_ = np.linalg.lstsq(Phi, actions, rcond=None)\n"
                                                         "    return w\n"},
-    # Exercise 6.2: clone_actions on the demonstrated states
-    "actions-are-the-labels": {"ex-clone-actions": _CLONE + "clone_actions = demos.actions.copy()\n"},
-    "actions-with-expert-gains": {"ex-clone-actions": _CLONE + "clone_actions = Phi @ l5.lane.EXPERT_GAINS\n"},
-    "actions-without-bias": {"ex-clone-actions": _CLONE + "w2, *_ = np.linalg.lstsq(demos.states, demos.actions, rcond=None)\n"
-                                                           "clone_actions = demos.states @ w2\n"},
-    "actions-wrong-sign": {"ex-clone-actions": _CLONE + "clone_actions = -(Phi @ w)\n"},
-    "actions-with-rounded-weights": {"ex-clone-actions": _CLONE + "clone_actions = Phi @ np.round(w, 1)\n"},
-    "actions-column-vector": {"ex-clone-actions": _CLONE + "clone_actions = (Phi @ w)[:, None][:5]\n"},
+    # Exercise 6.2: which clone of the figure has which bug
+    "faults-in-the-order-of-the-list": {"q-clone-faults": 'panel_faults = {"A": "bias", "B": "swap", "C": "none"}\n'},
+    "faults-bias-and-swap-exchanged": {"q-clone-faults": 'panel_faults = {"A": "bias", "B": "none", "C": "swap"}\n'},
+    "faults-correct-one-misread": {"q-clone-faults": 'panel_faults = {"A": "swap", "B": "bias", "C": "none"}\n'},
+    "faults-label-used-twice": {"q-clone-faults": 'panel_faults = {"A": "swap", "B": "none", "C": "swap"}\n'},
+    "faults-as-a-list": {"q-clone-faults": 'panel_faults = ["swap", "none", "bias"]\n'},
     # Exercise 6.3: the held-out RMSE
     "rmse-on-the-demo-states": {"q-rmse-off-band": "rmse_off_band = float(np.sqrt(np.mean((clone_actions - demos.actions) ** 2)))\n"},
     "rmse-without-sqrt": {"q-rmse-off-band": _RMSE + "rmse_off_band = float(np.mean((Phi_test @ w - expert_on_test) ** 2))\n"},
@@ -50,9 +45,9 @@ WRONG = {
                                                           "(Phi_test @ l5.lane.EXPERT_GAINS - expert_on_test) ** 2)))\n"},
     "rmse-typed-from-demo-scale": {"q-rmse-off-band": "rmse_off_band = 0.01\n"},
     # A wrong 6.1 together with a wrong 6.2 or 6.3: each cell loses its own points
-    "fit-wrong-sign-and-actions-are-the-labels": {
+    "fit-wrong-sign-and-faults-exchanged": {
         "ex-fit-clone": _DEF + _PHI + "    w, *_ = np.linalg.lstsq(Phi, -actions, rcond=None)\n    return w\n",
-        "ex-clone-actions": _CLONE + "clone_actions = demos.actions.copy()\n"},
+        "q-clone-faults": 'panel_faults = {"A": "bias", "B": "none", "C": "swap"}\n'},
     "fit-bias-first-and-rmse-without-sqrt": {
         "ex-fit-clone": _DEF + "    Phi = np.column_stack([np.ones(len(states)), states])\n"
                                "    w, *_ = np.linalg.lstsq(Phi, actions, rcond=None)\n    return w\n",
