@@ -6,15 +6,13 @@ naming the likely mistake. No message contains an expected value.
 
 from __future__ import annotations
 
-import math
-from functools import partial
-
 import numpy as np
 
-from ..lane import fraction_outside, make_world, run_episode
-from . import Case, Library, Mistake, as_number, check_choice, check_function, check_value
+from ..cloning import lane_features
+from ..lane import fraction_outside, kick_schedule, lane_step, make_world, rollout_offsets, run_episode
+from . import Mistake, as_number, check_choice, check_value
 
-__all__ = ["check_fraction_outside", "check_mean_fraction", "check_quiz",
+__all__ = ["check_prediction", "check_mean_fraction", "check_quiz",
            "MEAN_FRACTION_EPSILON", "MEAN_FRACTION_SEEDS"]
 
 #: Exercise 7.2 averages over the seeds 0..MEAN_FRACTION_SEEDS−1 at this ε.
@@ -22,44 +20,28 @@ MEAN_FRACTION_EPSILON = 0.1
 MEAN_FRACTION_SEEDS = 50
 
 # ---------------------------------------------------------------------------
-# Exercise 7.1: fraction_outside_band(offsets, low, high).
+# Exercise 7.1: a prediction of Exercise 7.2's measurement, before it is made.
 
-_CASES = [
-    ([0.0, 0.1, 0.2, 0.3], -0.5, 0.5),
-    ([0.0, 0.6, -0.7, 0.2, 2.1], -0.5, 0.5),
-    ([-0.45, 0.3, 0.41, -0.46, 0.0, 0.35, -0.42], -0.45, 0.4),   # asymmetric band, a value on an edge
-    ([1.0, 1.5, -2.0], -0.5, 0.5),
-]
-
-
-def _fraction(values, low, high):
-    return sum(1 for y in values if y < low or y > high) / len(values)
-
-
-_FRACTION_MISTAKES = [
-    Mistake("You returned the fraction *inside* the band; the question asks for outside.",
-            lambda y, lo, hi: 1.0 - _fraction(y, lo, hi)),
-    Mistake("That is a count of steps: divide by the number of steps to get a fraction.",
-            lambda y, lo, hi: _fraction(y, lo, hi) * len(y) if len(y) > 1 else None),
-    Mistake("That looks like a percentage; return a fraction between 0 and 1.",
-            lambda y, lo, hi: 100.0 * _fraction(y, lo, hi)),
-    Mistake("The band need not be symmetric about 0: compare each offset with low and with high separately, "
-            "not |offset| with high.", lambda y, lo, hi: _fraction([abs(v) for v in y], -math.inf, hi)),
-    Mistake("An offset exactly on an edge of the band counts as inside: use < low and > high.",
-            lambda y, lo, hi: sum(1 for v in y if v <= lo or v >= hi) / len(y)),
-]
+_PREDICTION = "12081177f0a13e9f"  # answer_hash of the right letter
+_PREDICTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
+    "a": "Inside the band the clone does steer like the expert, but the kicks do not keep it there: once a "
+         "few of them push it past the lane edge, the expert cancels the shoulder's outward pull and the "
+         "clone does not. Follow the vermilion path in Simulation 5 after it leaves the band.",
+    "b": "Steering back needs what the clone never saw: beyond the lane edge the shoulder pulls outward "
+         "harder than the straight-line clone steers back (chapter 6's last figure). In Simulation 5, how "
+         "often does the vermilion dot return once it is well past the edge?",
+    "c": "A few kicks to the same side take the clone past the lane edge, usually long before step 200; "
+         "there it under-steers against the shoulder, slides to the edge of the road and stays outside "
+         "for the rest of the drive. The time before the first exit is short, the time after it long.",
+    "d": "One kick lasts one step and is absorbed inside the band, by the clone as by the expert. Try "
+         "ε = 0.1 in Simulation 5 on a few seeds: for how many steps does the clone usually stay in the "
+         "band before it first leaves?",
+}
 
 
-def check_fraction_outside(fraction_outside_band) -> None:
-    """Exercise 7.1: the fraction of offsets strictly below ``low`` or strictly above ``high``."""
-    check_function(
-        "Exercise 7.1", fraction_outside_band, name="fraction_outside_band",
-        cases=[Case("fraction_outside_band", (np.array(v), lo, hi), prefix="") for v, lo, hi in _CASES],
-        reference=_fraction, mistakes=_FRACTION_MISTAKES,
-        convert=partial(as_number, meaning="the fraction of all steps that are outside the band"),
-        otherwise="Count the offsets below low or above high, and divide by the number of offsets.",
-        library=Library(advice="write it with numpy only, that is the exercise."),
-        success="Your function measures the time spent outside the band.")
+def check_prediction(answer) -> None:
+    """Exercise 7.1: a prediction of the clone's mean fraction of steps outside the band at ε = 0.1."""
+    check_choice(answer, label="Exercise 7.1", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
 
 
 # ---------------------------------------------------------------------------
@@ -74,6 +56,20 @@ def _fractions(policy, start=1):
     return np.array(out)
 
 
+def _teammate_fractions():
+    """What the notebook's ``teammate_fraction`` measures: the clone steered, at every step, from the
+    expert's state of that step (one step of the clone from d_π*, never its own drive)."""
+    world = make_world(0)
+    out = []
+    for seed in range(MEAN_FRACTION_SEEDS):
+        kicks = kick_schedule(MEAN_FRACTION_EPSILON, rng=np.random.default_rng(seed))
+        ys, ths = rollout_offsets("expert", kicks)
+        S = np.column_stack([ys[:-1], ths[:-1]])
+        nxt = lane_step(S, lane_features(S) @ world.w_clone + kicks)
+        out.append(fraction_outside(nxt[:, 0], world.band))
+    return np.array(out)
+
+
 def _near(x, y, tol=1e-6):
     return abs(x - y) <= tol
 
@@ -84,8 +80,14 @@ def check_mean_fraction(value) -> None:
     mean = float(clone.mean())
     check_value(
         "Exercise 7.2", value, convert=as_number, compare=_near,
-        answers=[(lambda: mean, "Most of the clone's time is spent off the demonstrated band once ε is 0.1.")],
+        answers=[(lambda: mean, "Driving on its own states (d_πθ), the clone spends most of its time off the "
+                                "demonstrated band at ε = 0.1, far more than the teammate's loop, which only "
+                                "ever asked it about the expert's states (d_π*), suggested.")],
         mistakes=[
+            Mistake("That is the teammate's number, and it is close to what the expert itself scores under "
+                    "these kicks. In their loop, which state does the clone steer from at each step, and "
+                    "whose actions produced that state?",
+                    lambda: float(_teammate_fractions().mean())),
             Mistake("That is the clone trained on demonstrations with recoveries; this exercise is about "
                     "world.w_clone, the clone fit on clean demos (policy='clone').",
                     lambda: float(_fractions("recovery").mean())),
@@ -99,8 +101,8 @@ def check_mean_fraction(value) -> None:
                     test=lambda x: _near(x, 100.0 * mean, 1e-4)),
             Mistake("That is the fraction inside the band.", lambda: 1.0 - mean),
         ],
-        otherwise=f"Loop over seed = 0..{MEAN_FRACTION_SEEDS - 1}, run the clone at ε = {MEAN_FRACTION_EPSILON} "
-                  "with l5.lane.run_episode, apply your function to offsets[1:], and average.")
+        otherwise=f"Fix teammate_fraction so that the clone steers from its own state, run it for seed = "
+                  f"0..{MEAN_FRACTION_SEEDS - 1} at ε = {MEAN_FRACTION_EPSILON}, and average the fractions.")
 
 
 # ---------------------------------------------------------------------------
@@ -108,17 +110,18 @@ def check_mean_fraction(value) -> None:
 
 _QUIZ = "30d09b59f1cdba0c"  # answer_hash of the right letter
 _QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
-    "a": "A perfect expert makes it worse, not better: its demonstrations never leave the band, so the "
-         "clone sees no recoveries. The broken assumption is about where the data come from.",
+    "a": "Correlation alone does no harm here: the demonstrations are whole drives too, as correlated as the "
+         "clone's own, and least squares still recovered the expert's rule from them in chapter 6. What "
+         "differs between training and test is which states are visited, not how they follow each other.",
     "b": "A richer model would fit the expert better where there are data, but off the band there are no "
          "data to fit; the same failure happens with any function class.",
     "c": "The lane world is Markov: the next state depends only on the current state and action. The "
          "assumption that breaks belongs to supervised learning, not to the MDP.",
-    "d": "Supervised learning promises good test error when test inputs are drawn independently from the "
-         "same distribution as the training inputs. In BC the training states come from the expert, but at "
-         "test time the clone's own actions choose the next state: states are neither independent (each "
-         "depends on the last action) nor drawn from the expert's distribution, and every mistake shifts "
-         "them further away.",
+    "d": "Supervised learning's guarantee (given enough data and a suitable model class) needs the test "
+         "inputs to come from the distribution the model was fit on. BC fits on the expert's state "
+         "distribution d_π*, but at test time the clone's own actions choose its next states, so it is "
+         "tested on its own distribution d_πθ; every slip it does not correct moves d_πθ further from d_π*, "
+         "into states the data never covered.",
 }
 
 

@@ -62,7 +62,7 @@ def _fails_with(fn, *args, hint, secrets=()):
 
 def test_right_answers_pass(reference, capsys):
     ch06.check_fit_clone(good_fit)
-    ch06.check_clone_actions(reference["clone_actions"])
+    ch06.check_clone_faults(RIGHT_FAULTS)
     ch06.check_rmse_off_band(reference["rmse"])
     ch06.check_quiz("a")
     ch06.check_quiz(" (A) ")
@@ -72,9 +72,9 @@ def test_right_answers_pass(reference, capsys):
 def test_unanswered_raise_not_implemented():
     def stub(*args):
         raise NotImplementedError()
-    for check, value in ((ch06.check_fit_clone, stub), (ch06.check_clone_actions, None),
+    for check, value in ((ch06.check_fit_clone, stub), (ch06.check_clone_faults, None),
                          (ch06.check_rmse_off_band, None), (ch06.check_quiz, None),
-                         (ch07.check_fraction_outside, stub), (ch07.check_mean_fraction, None),
+                         (ch07.check_prediction, None), (ch07.check_mean_fraction, None),
                          (ch07.check_quiz, None)):
         with pytest.raises(NotImplementedError):
             check(value)
@@ -95,18 +95,39 @@ def test_fit_clone_mistakes_get_their_hint(fit, hint, reference):
     _fails_with(ch06.check_fit_clone, fit, hint=hint, secrets=reference["w"])
 
 
-@pytest.mark.parametrize("make, hint", [
-    (lambda d, ref: d.actions.copy(), "recorded actions"),
-    (lambda d, ref: _phi(d.states) @ l5.lane.EXPERT_GAINS, "true gains"),
-    (lambda d, ref: -ref, "Wrong sign"),
-    (lambda d, ref: d.states @ np.linalg.lstsq(d.states, d.actions, rcond=None)[0], "no bias"),
-    (lambda d, ref: ref[:10], "1200 demonstrated"),
-    (lambda d, ref: ref[:, None], "flat array"),
-    (lambda d, ref: ref + 0.05, "Φ @ w"),
+RIGHT_FAULTS = {"A": "swap", "B": "none", "C": "bias"}
+
+
+@pytest.mark.parametrize("answer, hint", [
+    ({"A": "bias", "B": "none", "C": "swap"}, r"Panel A is not 'bias'.*Panel C is not 'swap'.*1 of 3"),
+    ({"A": "none", "B": "bias", "C": "swap"}, r"Panel A is not 'none'.*0 of 3"),
+    ({"A": "swap", "B": "none", "C": "swap"}, "exactly one panel"),
+    ({"A": "swap", "B": "none"}, "exactly the keys"),
+    ({"A": "swap", "B": "none", "C": "offset"}, "not a label"),
+    ({"A": "swap", "B": None, "C": "bias"}, "are strings"),
+    (["swap", "none", "bias"], "must be a dict"),
 ])
-def test_clone_actions_mistakes_get_their_hint(make, hint, demos, reference):
-    bad = make(demos, reference["clone_actions"])
-    _fails_with(ch06.check_clone_actions, bad, hint=hint, secrets=reference["clone_actions"][:3])
+def test_clone_faults_mistakes_get_their_hint(answer, hint):
+    msg = _fails_with(ch06.check_clone_faults, answer, hint=hint)
+    # a hint says what a wrong label looks like, never which panel shows it
+    for panel, fault in RIGHT_FAULTS.items():
+        assert f"panel {panel} is '{fault}'" not in msg.lower()
+
+
+def test_clone_faults_accept_what_the_hidden_test_accepts(capsys):
+    ch06.check_clone_faults({" a ": "SWAP", "b": " none", "C": "(bias)"})
+    assert "passed" in capsys.readouterr().out
+
+
+def test_the_figure_shows_each_fault_once_and_the_answer_key_matches_it(demos):
+    panels = l5.cloning.mystery_clones(demos.states, demos.actions)
+    shown = []
+    for actions in panels:
+        shown.append([f for f in l5.cloning.CLONE_FAULTS
+                      if np.allclose(actions, l5.cloning.faulty_clone_actions(demos.states, demos.actions, f))])
+    assert [s[0] for s in shown] == [RIGHT_FAULTS[p] for p in "ABC"]
+    from lecture5.checks import answer_hash
+    assert ch06._FAULTS == {p: answer_hash(f, salt=f"Exercise 6.2 panel {p}") for p, f in RIGHT_FAULTS.items()}
 
 
 @pytest.mark.parametrize("which, hint", [
@@ -131,29 +152,27 @@ def test_quiz6_wrong_letters_hint_without_naming_the_answer(letter):
 
 # --- chapter 7 --------------------------------------------------------------------------------
 
-def good_fraction(offsets, low, high):
-    y = np.asarray(offsets, dtype=float)
-    return float(np.mean((y < low) | (y > high)))
-
-
 def test_chapter7_right_answers_pass(reference, capsys):
-    ch07.check_fraction_outside(good_fraction)
+    ch07.check_prediction("c")
     ch07.check_mean_fraction(reference["mean_fraction"])
     ch07.check_quiz("d")
     assert capsys.readouterr().out.count("passed") == 3
 
 
-@pytest.mark.parametrize("fn, hint", [
-    (lambda y, lo, hi: 1 - good_fraction(y, lo, hi), "inside"),
-    (lambda y, lo, hi: good_fraction(y, lo, hi) * len(y), "count"),
-    (lambda y, lo, hi: 100 * good_fraction(y, lo, hi), "percentage"),
-    (lambda y, lo, hi: float(np.mean(np.abs(np.asarray(y)) > hi)), "symmetric"),
-    (lambda y, lo, hi: float(np.mean((np.asarray(y) <= lo) | (np.asarray(y) >= hi))), "edge"),
-    (lambda y, lo, hi: (np.asarray(y) < lo) | (np.asarray(y) > hi), "one number"),
-    (lambda y, lo, hi: l5.lane.fraction_outside(y, (lo, hi)), "lecture5's own code"),
-])
-def test_fraction_mistakes_get_their_hint(fn, hint):
-    _fails_with(ch07.check_fraction_outside, fn, hint=hint)
+@pytest.mark.parametrize("letter", ["a", "b", "d"])
+def test_prediction_wrong_letters_hint_without_naming_the_answer(letter):
+    msg = _fails_with(ch07.check_prediction, letter, hint=re.escape(ch07._PREDICTION_FEEDBACK[letter]))
+    assert "0.7" not in msg and "(c)" not in msg.lower()
+
+
+def _teammate(world, epsilon, seed):
+    kicks = l5.lane.kick_schedule(epsilon, rng=np.random.default_rng(seed))
+    ey, eth = l5.lane.rollout_offsets("expert", kicks)
+    out = []
+    for t in range(len(kicks)):
+        (y, th), = l5.lane.lane_step([[ey[t], eth[t]]], world.w_clone @ [ey[t], eth[t], 1.0] + kicks[t])
+        out.append(y)
+    return l5.lane.fraction_outside(out, world.band)
 
 
 def test_mean_fraction_mistakes_get_their_hint(reference):
@@ -164,11 +183,13 @@ def test_mean_fraction_mistakes_get_their_hint(reference):
                        for s in range(50)])
     one = l5.lane.run_episode(world, 0.1, seed=0).fraction_outside
     secret = [reference["mean_fraction"]]
+    teammate = np.mean([_teammate(world, 0.1, s) for s in range(50)])
+    _fails_with(ch07.check_mean_fraction, teammate, hint="teammate's number", secrets=secret)
     _fails_with(ch07.check_mean_fraction, rec, hint="recoveries", secrets=secret)
     _fails_with(ch07.check_mean_fraction, with_s0, hint="s_0", secrets=secret)
     _fails_with(ch07.check_mean_fraction, one, hint="single episode", secrets=secret)
     _fails_with(ch07.check_mean_fraction, 100 * reference["mean_fraction"], hint="percentage", secrets=secret)
-    _fails_with(ch07.check_mean_fraction, 0.5, hint="Loop over", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, 0.5, hint="Fix teammate_fraction", secrets=secret)
 
 
 @pytest.mark.parametrize("letter", ["a", "b", "c"])
@@ -181,6 +202,7 @@ def test_quiz_hashes_are_the_right_letters():
     from lecture5.checks import answer_hash
     assert ch06._QUIZ == answer_hash("a", salt="Chapter 6 question")
     assert ch07._QUIZ == answer_hash("d", salt="Chapter 7 question")
+    assert ch07._PREDICTION == answer_hash("c", salt="Exercise 7.1")
 
 
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
@@ -272,8 +294,8 @@ def test_a_wrong_fit_clone_and_a_wrong_answer_lose_both(monkeypatch):
     stem = "06_behavior_cloning"
     full, _ = _hidden_scores(stem, whole_cell=True)
     wrong = CG.wrong_answers(stem)
-    scores, _ = _hidden_scores(stem, wrong["fit-wrong-sign-and-actions-are-the-labels"], whole_cell=True)
-    assert scores == {**full, "test-fit-clone": 0, "test-clone-actions": 0}
+    scores, _ = _hidden_scores(stem, wrong["fit-wrong-sign-and-faults-exchanged"], whole_cell=True)
+    assert scores == {**full, "test-fit-clone": 0, "test-clone-faults": 0}
     scores, _ = _hidden_scores(stem, wrong["fit-bias-first-and-rmse-without-sqrt"], whole_cell=True)
     assert scores == {**full, "test-fit-clone": 0, "test-rmse-off-band": 0}
 
@@ -282,39 +304,33 @@ def _wrong_sign_fit(S, a):
     return -good_fit(S, a)
 
 
-def test_checks_6_2_and_6_3_accept_the_students_own_weights(demos, reference, capsys):
+def test_check_6_3_accepts_the_students_own_weights(demos, reference, capsys):
     w = _wrong_sign_fit(demos.states, demos.actions)
     T = l5.lane.off_lane_states()
-    own_actions = _phi(demos.states) @ w
     own_rmse = float(np.sqrt(np.mean((_phi(T) @ w - l5.expert_action(T)) ** 2)))
     assert abs(own_rmse - reference["rmse"]) > 0.1   # the wrong fit really changes the answer
-    ch06.check_clone_actions(own_actions, _wrong_sign_fit)
     ch06.check_rmse_off_band(own_rmse, _wrong_sign_fit)
     out = capsys.readouterr().out
-    assert out.count("passed") == 2 and out.count("Exercise 6.1") == 2   # and they are told why
-    # the right values still pass, with or without the student's function
-    ch06.check_clone_actions(reference["clone_actions"], _wrong_sign_fit)
+    assert out.count("passed") == 1 and out.count("Exercise 6.1") == 1   # and they are told why
+    # the right value still passes, with or without the student's function
     ch06.check_rmse_off_band(reference["rmse"], good_fit)
+    ch06.check_rmse_off_band(reference["rmse"], _wrong_sign_fit)
     # without the function, only the least-squares answer passes
-    _fails_with(ch06.check_clone_actions, own_actions, hint="sign")
     _fails_with(ch06.check_rmse_off_band, own_rmse, hint="sqrt")
-    # mistakes of 6.2 and 6.3 themselves are still caught on the student's own weights
-    _fails_with(ch06.check_clone_actions, demos.actions.copy(), _wrong_sign_fit, hint="recorded actions")
-    _fails_with(ch06.check_clone_actions, _phi(demos.states) @ np.round(w, 1), _wrong_sign_fit, hint="Φ @ w")
+    # mistakes of 6.3 itself are still caught on the student's own weights
     own_mse = float(np.mean((_phi(T) @ w - l5.expert_action(T)) ** 2))
     _fails_with(ch06.check_rmse_off_band, own_mse, _wrong_sign_fit, hint="square root",
                 secrets=[reference["rmse"]])
 
 
-def test_checks_6_2_and_6_3_explain_an_answer_missing_because_of_6_1():
+def test_check_6_3_explains_an_answer_missing_because_of_6_1():
     def tuple_fit(S, a):
         return np.linalg.lstsq(_phi(S), a, rcond=None)
 
     def stub(S, a):
         raise NotImplementedError()
-    for check in (ch06.check_clone_actions, ch06.check_rmse_off_band):
-        _fails_with(check, None, tuple_fit, hint="Exercise 6.1 pass first")
-        with pytest.raises(NotImplementedError):
-            check(None, stub)
-        with pytest.raises(NotImplementedError):
-            check(None, good_fit)
+    _fails_with(ch06.check_rmse_off_band, None, tuple_fit, hint="Exercise 6.1 pass first")
+    with pytest.raises(NotImplementedError):
+        ch06.check_rmse_off_band(None, stub)
+    with pytest.raises(NotImplementedError):
+        ch06.check_rmse_off_band(None, good_fit)

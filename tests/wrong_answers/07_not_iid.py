@@ -1,40 +1,43 @@
 """Plausible wrong answers for 07_not_iid; each must score less than full marks."""
 
-_DEF = ('def fraction_outside_band(offsets, low, high):\n'
-        '    offsets = np.asarray(offsets, dtype=float)\n')
+# Exercise 7.2 fixes the teammate's loop; these are loops that are still wrong, or measure something else.
+_HEAD = ("def fixed_fraction(world, epsilon, seed, w=None):\n"
+         "    w = world.w_clone if w is None else w\n"
+         "    kicks = l5.lane.kick_schedule(epsilon, rng=np.random.default_rng(seed))\n"
+         "    expert_y, expert_th = l5.lane.rollout_offsets('expert', kicks)\n"
+         "    y, th = 0.0, 0.0\n"
+         "    offsets = [y]\n"
+         "    for t in range(len(kicks)):\n")
+_STEP = ("        steer = w @ [y, th, 1.0] + kicks[t]\n"
+         "        (y, th), = l5.lane.lane_step([[y, th]], steer)\n"
+         "        offsets.append(y)\n")
 
 
-def _mean(body):
-    return ("fractions = []\n"
-            "for seed in range(50):\n"
-            f"{body}"
-            "mean_fraction_outside = float(np.mean(fractions))\n")
+def _mean(loop, tail="    return l5.lane.fraction_outside(offsets[1:], world.band)\n", call="fixed_fraction(world, 0.1, seed)"):
+    return (_HEAD + loop + tail
+            + f"mean_fraction_outside = float(np.mean([{call} for seed in range(50)]))\n")
 
 
 WRONG = {
-    # Exercise 7.1: fraction_outside_band
-    "fraction-inside": {"ex-fraction-outside": _DEF + "    return float(np.mean((offsets >= low) & (offsets <= high)))\n"},
-    "count-not-fraction": {"ex-fraction-outside": _DEF + "    return int(np.sum((offsets < low) | (offsets > high)))\n"},
-    "symmetric-band": {"ex-fraction-outside": _DEF + "    return float(np.mean(np.abs(offsets) > high))\n"},
-    "edges-count-outside": {"ex-fraction-outside": _DEF + "    return float(np.mean((offsets <= low) | (offsets >= high)))\n"},
-    "percentage": {"ex-fraction-outside": _DEF + "    return 100.0 * float(np.mean((offsets < low) | (offsets > high)))\n"},
-    "only-above-high": {"ex-fraction-outside": _DEF + "    return float(np.mean(offsets > high))\n"},
-    "calls-the-library": {"ex-fraction-outside": _DEF + "    return l5.lane.fraction_outside(offsets, (low, high))\n"},
-    # Exercise 7.2: the mean over 50 seeds
-    "mean-of-recovery-clone": {"q-mean-fraction": _mean(
-        "    ep = l5.lane.run_episode(world, 0.1, seed=seed, policy='recovery')\n"
-        "    fractions.append(fraction_outside_band(ep.offsets[1:], low, high))\n")},
-    "mean-including-start-state": {"q-mean-fraction": _mean(
-        "    ep = l5.lane.run_episode(world, 0.1, seed=seed)\n"
-        "    fractions.append(fraction_outside_band(ep.offsets, low, high))\n")},
-    "single-episode": {"q-mean-fraction": "ep = l5.lane.run_episode(world, 0.1, seed=0)\n"
-                                          "mean_fraction_outside = fraction_outside_band(ep.offsets[1:], low, high)\n"},
-    "mean-at-wrong-epsilon": {"q-mean-fraction": _mean(
-        "    ep = l5.lane.run_episode(world, 0.05, seed=seed)\n"
-        "    fractions.append(fraction_outside_band(ep.offsets[1:], low, high))\n")},
-    "mean-of-expert": {"q-mean-fraction": _mean(
-        "    ep = l5.lane.run_episode(world, 0.1, seed=seed, policy='expert')\n"
-        "    fractions.append(fraction_outside_band(ep.offsets[1:], low, high))\n")},
+    # Exercise 7.1: the prediction
+    "predict-like-the-expert": {"q-predict-outside": 'answer_prediction = "a"'},
+    "predict-it-comes-back": {"q-predict-outside": 'answer_prediction = "b"'},
+    "predict-out-at-once": {"q-predict-outside": 'answer_prediction = "d"'},
+    # Exercise 7.2: the teammate's loop, fixed or not
+    "teammate-loop-unchanged": {"q-mean-fraction": _mean("        y, th = expert_y[t], expert_th[t]\n" + _STEP)},
+    "steers-from-expert-state-moves-own-car": {"q-mean-fraction": _mean(
+        "        steer = w @ [expert_y[t], expert_th[t], 1.0] + kicks[t]\n"
+        "        (y, th), = l5.lane.lane_step([[y, th]], steer)\n"
+        "        offsets.append(y)\n")},
+    "fixed-but-measures-the-expert": {"q-mean-fraction": _mean(
+        "        offsets.append(expert_y[t + 1])\n")},
+    "fixed-but-recovery-clone": {"q-mean-fraction": _mean(_STEP, call="fixed_fraction(world, 0.1, seed, world.w_recovery)")},
+    "fixed-but-includes-start-state": {"q-mean-fraction": _mean(
+        _STEP, tail="    return l5.lane.fraction_outside(offsets, world.band)\n")},
+    "fixed-but-one-episode": {"q-mean-fraction": _HEAD + _STEP
+                              + "    return l5.lane.fraction_outside(offsets[1:], world.band)\n"
+                              + "mean_fraction_outside = fixed_fraction(world, 0.1, 0)\n"},
+    "fixed-but-wrong-epsilon": {"q-mean-fraction": _mean(_STEP, call="fixed_fraction(world, 0.05, seed)")},
     # Chapter question
     "quiz-a": {"q-ch7": 'answer = "a"'},
     "quiz-b": {"q-ch7": 'answer = "b"'},
