@@ -46,98 +46,115 @@ def check_chain_value(V_A) -> None:
 
 
 def check_iid(choice) -> None:
-    """Self-test 2: which assumption of supervised learning behavior cloning breaks."""
+    """Self-test 2: a cart-pushing clone that is excellent on held-out frames and fails on the floor."""
     check_choice(
-        choice, label="Self-test 2", answer="78677f1830b86ccb",
+        choice, label="Self-test 2", answer="6701885159ff4705",
         feedback={
-            "a": "Noisy labels hurt any regression, but BC fails even with a perfect expert. Think about which "
-                 "states the clone is tested on.",
-            "b": "Supervised learning promises good test error when test inputs come from the training "
-                 "distribution. A clone's own actions choose the states it sees next, so after a slip its "
-                 "inputs come from a distribution the expert's demonstrations never covered.",
-            "c": "Even a model that can represent the expert exactly drifts once it makes one small error. "
-                 "Where do its test inputs come from?",
-            "d": "The loss can be perfectly convex (least squares is). The problem is not the optimisation.",
+            "a": "Held-out frames are a sample of the expert's own state distribution, so a small error there "
+                 "says nothing about the states the clone reaches itself. Once it drives, its small slips "
+                 "carry it to states the demonstrations never covered: the training and test distributions "
+                 "are no longer the same.",
+            "b": "Neighbouring frames are correlated, but held-out frames of more independent drives would "
+                 "still come from the expert's distribution. Where does the clone's own test data come from?",
+            "c": "More demonstrations of the same kind fill in the expert's states ever more densely, but the "
+                 "clone still drifts to states that no such demonstration visits.",
+            "d": "Squared error is a fine loss for steering; the failure shows up on states where the clone "
+                 "was never trained, whatever the loss.",
         })
 
 
 def check_markov(choice) -> None:
-    """Self-test 3: what the Markov property says."""
+    """Self-test 3: is a drone's position alone a Markov state?"""
     check_choice(
-        choice, label="Self-test 3", answer="f777e739c8096e4d",
+        choice, label="Self-test 3", answer="64b75b5f5a55ecca",
         feedback={
-            "a": "p(s′ | s, a) depends on the present state and action only. That is why a state can be a "
-                 "sufficient summary, and why a value V(s) can be defined per state at all.",
-            "b": "That is stationarity, a separate assumption: the rules do not change with t. The Markov "
-                 "property limits which past states the next one may depend on.",
-            "c": "Under the Markov property the next state may still be random; the property limits what its "
-                 "distribution may depend on, not whether there is chance.",
-            "d": "That is the opposite: under the Markov property the history adds nothing once you know the "
-                 "current state.",
+            "a": "Determinism is not the question: even a deterministic world is not Markov in a state that "
+                 "leaves out something the next step depends on. What else decides where it goes next?",
+            "b": "The same position is reached while climbing and while falling, and the next position "
+                 "depends on the velocity, which the position does not contain. The history then carries "
+                 "information the state lacks; adding the velocity to the state restores the property.",
+            "c": "That is stationarity, a separate property: the rules do not change with time. The Markov "
+                 "property asks whether the state alone predicts the next one as well as the history does.",
+            "d": "A noisy sensor turns an MDP into a POMDP, but here the position is known exactly. Could two "
+                 "visits to the same position still continue differently?",
         })
 
 
 def check_gamma(choice) -> None:
-    """Self-test 4: what γ < 1 buys in an infinite-horizon problem."""
+    """Self-test 4: γ = 1 in a continuing task."""
     check_choice(
-        choice, label="Self-test 4", answer="59d06c854c9efae4",
+        choice, label="Self-test 4", answer="d29562da9a28f421",
         feedback={
-            "a": "γ does not make the best policy deterministic; it weights rewards over time.",
-            "b": "You still need the transitions p to compute values; γ only weights the future.",
-            "c": "With |r| ≤ r_max, the discounted sum is at most r_max (1 + γ + γ² + …) = r_max / (1 − γ), so "
-                 "every policy has a finite return and two policies can be compared.",
-            "d": "It is the other way round: γ^t shrinks with t, so later rewards count less.",
+            "a": "A continuing task never ends, so with γ = 1 the return of any policy that keeps cleaning now "
+                 "and then is an endless sum of +1s, and every such policy scores +∞: the return no longer "
+                 "tells them apart. γ < 1 bounds every return by r_max / (1 − γ); γ = 1 is safe only in "
+                 "episodic tasks that end with probability 1.",
+            "b": "γ = 1 weights every step the same, near or far: the robot becomes as far-sighted as it can "
+                 "be. What happens to an endless sum of rewards of +1?",
+            "c": "Bounded rewards keep each step finite, not the sum over a task that never ends. Add up +1 "
+                 "forever.",
+            "d": "The Bellman equation still holds at γ = 1 as an equation; the trouble is whether its values "
+                 "are finite numbers at all.",
         })
 
 
 def check_bound_ratio(factor) -> None:
-    """Self-test 5: growth of the ε·H² bound when the horizon triples."""
+    """Self-test 5: the ε·H² bound of clone A (ε = 0.01, H = 40) over that of clone B (ε = 0.04, H = 10)."""
     check_number(
-        factor, label="Self-test 5", answer="d6fe2a15e53fda33", decimals=2,
-        hints={"5450e1be9b67564e": "That is how ε·H grows, the naive count of mistakes. The bound has H squared.",
-               "d49ee0693866290d": "That would be H cubed. The bound is ε·H².",
-               "fb8a235b28755163": "You doubled the factor instead of squaring it: in (3H)² the 3 is squared as well.",
-               "a8e10320f1d65aff": "Upside down: the longer horizon has the larger bound."},
-        otherwise="Write the bound at horizon 3H and divide by the bound at H; ε cancels.",
-        explanation="ε·(3H)² / (ε·H²) = 9, and while εH ≪ 1 the model's cost follows this quadratic growth.")
+        factor, label="Self-test 5", answer="f6d415e02bc0b447", decimals=2,
+        hints={"e1bd384fe5c50fcc": "Both clones make the same number of mistakes per episode, εH, but the "
+                                   "bound is ε·H²: a mistake costs more in a longer episode.",
+               "f5d0e3a9643b8fd8": "That is the ratio of H² alone; the two clones do not have the same ε.",
+               "982bde05efb028de": "Upside down: divide A's bound by B's."},
+        otherwise="Compute ε·H² for each clone and divide A's by B's.",
+        explanation="A: 0.01 · 40² = 16; B: 0.04 · 10² = 4. At the same εH, the longer episode has the larger "
+                    "bound: each of its slips has more steps left to cost.")
 
 
 def check_return_bound(bound) -> None:
-    """Self-test 6: the largest possible |G| for rewards in [−1, 1] at γ = 0.95."""
+    """Self-test 6: the largest possible |G| for rewards in [−1, 2] at γ = 0.8."""
     check_number(
-        bound, label="Self-test 6", answer="e3b892355a3b04f9", decimals=2,
-        hints={"14582ac149259f0d": "That is γ / (1 − γ): the sum starts at t = 0, where the weight is γ⁰ = 1.",
-               "70c45be4a82cc54b": "That is 1 − γ. The bound divides by it.",
-               "da08aa3b7cb3ed87": "That is a single reward. Add up all the discounted rewards, forever.",
-               "846fa0b8226abdc3": "That is the bound for γ = 0.9. Here γ = 0.95."},
-        otherwise="Every |r_t| ≤ 1, so |G| ≤ Σ_t γ^t. Sum that geometric series.",
-        explanation="Σ_t γ^t = 1 / (1 − γ): a reward of 1 at every step forever is worth 20 of them at once.")
+        bound, label="Self-test 6", answer="846fa0b8226abdc3", decimals=2,
+        hints={"6ed38e1497be9f07": "That bound is for rewards of size at most 1. Here the largest reward "
+                                   "is 2 in size.",
+               "f9f3fc055c7a6cc3": "The sum starts at t = 0, where the weight is γ⁰ = 1, not γ.",
+               "ecf8427424d73096": "The bound uses the largest reward in size, not the width of the interval.",
+               "d47f7e2eeddc7751": "That is a single reward. Add up all the discounted rewards, forever.",
+               "88212b672adafe85": "Multiply by (1 − γ)? The geometric series divides by it."},
+        otherwise="Every |r_t| ≤ r_max, so |G| ≤ r_max · Σ_t γ^t. Find r_max and sum the geometric series.",
+        explanation="r_max = 2 and Σ_t γ^t = 1 / (1 − γ) = 5: a return can never exceed ten times the "
+                    "largest reward, the most a robot can collect by taking it at every step.")
 
 
 def check_bc_vs_rl(choice) -> None:
-    """Self-test 7: what behavior cloning never uses."""
+    """Self-test 7: expert recordings, no reward and no simulator: which method of the lecture applies."""
     check_choice(
-        choice, label="Self-test 7", answer="09ac960a9be85f7e",
+        choice, label="Self-test 7", answer="daa4a95e87704d7b",
         feedback={
-            "a": "The expert's actions are BC's labels: it uses nothing else as a target.",
-            "b": "The demonstrated states are BC's inputs.",
-            "c": "BC minimizes a loss, for example the squared error between its actions and the expert's.",
-            "d": "BC is supervised learning on (state, action) pairs. It never sees r(s, a), so it cannot tell "
-                 "a harmless imitation error from a disastrous one — only RL, which optimises the return, can.",
+            "a": "Policy evaluation computes V^π from a model: it needs p(s′ | s, a) and r(s, a), and the team "
+                 "has neither.",
+            "b": "Behavior cloning needs only (state, action) pairs: it regresses the expert's actions on the "
+                 "expert's states and never sees a reward. It learns to copy, though, not to improve, and it "
+                 "will drift once it meets states the recordings do not cover.",
+            "c": "A Monte Carlo estimate averages returns, and a return is a sum of rewards, which the team "
+                 "does not have.",
+            "d": "One method of this lecture needs no reward at all. Which one learns from the recordings "
+                 "alone?",
         })
 
 
 def check_dagger(choice) -> None:
-    """Self-test 8: what DAgger changes."""
+    """Self-test 8: where 1000 more expert labels help most against compounding error."""
     check_choice(
         choice, label="Self-test 8", answer="a4c0d2ddfdbf4d02",
         feedback={
-            "a": "DAgger runs the clone, has the expert label the states the clone actually reaches, and "
-                 "retrains on the growing data set. The training distribution then follows the clone, which is "
-                 "exactly the assumption BC broke.",
-            "b": "A bigger model fits the expert's states better, but the clone still meets states the "
-                 "demonstrations never contained.",
-            "c": "Fewer mistakes per step help, but each slip still leaves the clone lost: the cost still grows"
-                 " like ε·H² for small εH.",
-            "d": "Short episodes hide the problem; the task decides H, not the learner.",
+            "a": "Let the clone drive, have the expert label the states the clone actually reaches, and retrain "
+                 "on all the data: the labels then land where the clone's errors take it, so the training "
+                 "distribution follows the clone. That is DAgger, the first remedy of Lecture 6.",
+            "b": "More drives of the expert add states from the expert's own distribution, the one the clone "
+                 "already fits well. Where does the clone get lost?",
+            "c": "The hand wobble is not what makes the clone drift: even noiseless labels on the expert's "
+                 "states leave the clone untrained where its slips take it.",
+            "d": "Random states far from the road are states the clone seldom reaches, so most labels are "
+                 "spent where they change nothing. Which states does the clone really visit?",
         })

@@ -218,12 +218,12 @@ def test_chapter_question_explains_once_right_and_hints_otherwise(capsys):
 
 _SELF_TEST = {  # grade_id: (check, right answer, wrong answers)
     "st-chain": (ch09.check_chain_value, 0.46, [0.7, 0.8, 0.64, 0.56, 0.40, 1.0, -0.3, 0.5]),
-    "st-iid": (ch09.check_iid, "b", ["a", "c", "d"]),
-    "st-markov": (ch09.check_markov, "a", ["b", "c", "d"]),
-    "st-gamma": (ch09.check_gamma, "c", ["a", "b", "d"]),
-    "st-bound": (ch09.check_bound_ratio, 9, [3, 27, 6, 1 / 9, 12]),
-    "st-return-bound": (ch09.check_return_bound, 20, [19, 0.05, 1, 10, 21]),
-    "st-bc-rl": (ch09.check_bc_vs_rl, "d", ["a", "b", "c"]),
+    "st-iid": (ch09.check_iid, "a", ["b", "c", "d"]),
+    "st-markov": (ch09.check_markov, "b", ["a", "c", "d"]),
+    "st-gamma": (ch09.check_gamma, "a", ["b", "c", "d"]),
+    "st-bound": (ch09.check_bound_ratio, 4, [1, 16, 0.25, 2, 8]),
+    "st-return-bound": (ch09.check_return_bound, 10, [5, 8, 15, 2, 0.4, 20]),
+    "st-bc-rl": (ch09.check_bc_vs_rl, "b", ["a", "c", "d"]),
     "st-dagger": (ch09.check_dagger, "a", ["b", "c", "d"]),
 }
 
@@ -256,6 +256,8 @@ def test_every_self_test_item_has_a_check_and_a_grade_cell():
 
 def test_hashes_in_the_checks_are_of_the_right_answers():
     assert answer_hash(0.46, 2, salt="Self-test 1") == "e629ba3c6f4c5ea4"
+    assert answer_hash(4, 2, salt="Self-test 5") == "f6d415e02bc0b447"
+    assert answer_hash(10, 2, salt="Self-test 6") == "846fa0b8226abdc3"
     assert answer_hash("c", salt="Prediction 8") == ch08._PREDICTION
     assert answer_hash("c", salt="Exercise 8.3a") == ch08._STEP
     assert answer_hash("d", salt="Chapter 8 question") == ch08._QUESTION

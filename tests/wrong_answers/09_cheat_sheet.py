@@ -6,28 +6,31 @@ WRONG = {
     "chain-undiscounted": {"st-chain": "V_A = 0.8"},
     "chain-drops-step-costs": {"st-chain": "V_A = 0.64"},
     "chain-arrival-also-costs": {"st-chain": "V_A = 0.40"},
-    # Self-test 2: the broken assumption
-    "iid-noisy-labels": {"st-iid": 'answer_iid = "a"'},
-    "iid-model-class": {"st-iid": 'answer_iid = "c"'},
-    # Self-test 3: Markov property
-    "markov-whole-history": {"st-markov": 'answer_markov = "d"'},
-    "markov-deterministic-policy": {"st-markov": 'answer_markov = "c"'},
-    # Self-test 4: what gamma < 1 buys
-    "gamma-later-counts-more": {"st-gamma": 'answer_gamma = "d"'},
-    "gamma-no-transitions": {"st-gamma": 'answer_gamma = "b"'},
-    # Self-test 5: growth of the bound when H triples
-    "bound-linear": {"st-bound": "bound_factor = 3"},
-    "bound-cubed": {"st-bound": "bound_factor = 27"},
-    "bound-doubled-not-squared": {"st-bound": "bound_factor = 6"},
-    # Self-test 6: r_max / (1 - gamma)
-    "return-bound-from-t1": {"st-return-bound": "G_max = 0.95 / (1 - 0.95)"},
-    "return-bound-one-minus-gamma": {"st-return-bound": "G_max = 1 - 0.95"},
-    "return-bound-gamma-0.9": {"st-return-bound": "G_max = 1 / (1 - 0.9)"},
-    # Self-test 7: what BC never uses
-    "bc-uses-no-loss": {"st-bc-rl": 'answer_bc = "c"'},
-    "bc-no-actions": {"st-bc-rl": 'answer_bc = "a"'},
-    # Self-test 8: DAgger
-    "dagger-bigger-network": {"st-dagger": 'answer_dagger = "b"'},
-    "dagger-shorter-episodes": {"st-dagger": 'answer_dagger = "d"'},
+    # Self-test 2: the cart-pushing clone
+    "iid-blames-correlation": {"st-iid": 'answer_iid = "b"'},
+    "iid-more-of-the-same-data": {"st-iid": 'answer_iid = "c"'},
+    "iid-blames-the-loss": {"st-iid": 'answer_iid = "d"'},
+    # Self-test 3: position without velocity
+    "markov-deterministic-is-enough": {"st-markov": 'answer_markov = "a"'},
+    "markov-is-stationarity": {"st-markov": 'answer_markov = "c"'},
+    "markov-sensor-noise": {"st-markov": 'answer_markov = "d"'},
+    # Self-test 4: gamma = 1 in a continuing task
+    "gamma-one-short-sighted": {"st-gamma": 'answer_gamma = "b"'},
+    "gamma-one-bounded-rewards-suffice": {"st-gamma": 'answer_gamma = "c"'},
+    # Self-test 5: bound of clone A over clone B
+    "bound-same-eps-h": {"st-bound": "bound_factor = 1"},
+    "bound-horizons-only": {"st-bound": "bound_factor = 40 ** 2 / 10 ** 2"},
+    "bound-upside-down": {"st-bound": "bound_factor = (0.04 * 10 ** 2) / (0.01 * 40 ** 2)"},
+    # Self-test 6: r_max / (1 - gamma) with rewards in [-1, 2]
+    "return-bound-unit-rewards": {"st-return-bound": "G_max = 1 / (1 - 0.8)"},
+    "return-bound-from-t1": {"st-return-bound": "G_max = 0.8 * 2 / (1 - 0.8)"},
+    "return-bound-interval-width": {"st-return-bound": "G_max = 3 / (1 - 0.8)"},
+    # Self-test 7: recordings, no reward, no simulator
+    "no-reward-policy-evaluation": {"st-bc-rl": 'answer_bc = "a"'},
+    "no-reward-monte-carlo": {"st-bc-rl": 'answer_bc = "c"'},
+    "no-reward-nothing-works": {"st-bc-rl": 'answer_bc = "d"'},
+    # Self-test 8: where the extra labels go
+    "labels-more-expert-drives": {"st-dagger": 'answer_dagger = "b"'},
+    "labels-random-far-states": {"st-dagger": 'answer_dagger = "d"'},
     "dagger-answer-as-list": {"st-dagger": 'answer_dagger = ["a"]'},
 }
