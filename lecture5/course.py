@@ -104,7 +104,7 @@ def release(only=None) -> list[Path]:
         written = []
         for path in paths:
             dest = NOTEBOOKS / path.name
-            write(load(released / path.name), dest)
+            write(tag_expected_errors(load(released / path.name)), dest)
             written.append(dest)
     if not only:
         keep = {p.name for p in paths}
@@ -140,7 +140,7 @@ def _stale(paths: list[Path]) -> list[str]:
             problems.append(f"notebooks/{name} has no master in {SOURCE.relative_to(ROOT)}")
         for path in paths:
             student = NOTEBOOKS / path.name
-            if student.exists() and load(student) != load(released / path.name):
+            if student.exists() and load(student) != tag_expected_errors(load(released / path.name)):
                 problems.append(f"notebooks/{path.name} is stale or hand-edited: run `make student`")
     return problems
 
