@@ -208,3 +208,18 @@ def test_start_tile_redraws_in_place_without_a_full_render(monkeypatch):
     png = box.image.value
     box.start_slider.value = 2
     assert not draws and box.image.value != png and not box.output.outputs
+
+
+def test_hallway_at_two_decimals_never_writes_chapter_3s_answer():
+    """Chapter 0 shows its scores to 2 decimals: from tile 1 at γ = 0.9 the trip is worth
+    G = 0.458 (Exercise 3.1's hand answer); the simulation shows 0.46 and not the answer."""
+    box = hallway_widget(gamma=0.5, start=0, decimals=2)
+    box.start_slider.value = 1
+    box.gamma_slider.value = 0.9
+    answer = l5.returns.go_return(0.9, 1)
+    assert f"{answer:.3f}" == "0.458"
+    texts = [box.verdict.value, box.artists["bars"]["total"].get_text(),
+             box.artists["hallway"]["verdict"].get_text()]
+    assert all("0.458" not in t for t in texts), texts
+    assert any(f"{answer:+.2f}" in t for t in texts), texts
+    assert f"{answer:+.3f}" in hallway_widget(gamma=0.9, start=1).artists["bars"]["total"].get_text()
