@@ -57,7 +57,7 @@ RUNNING = "LECTURE5_HANDIN_RUNNING"
 #: User names that say nothing about who the student is (Binder's, a container's).
 _ANONYMOUS = {"jovyan", "root", "user", "student", "runner", "nobody", "ubuntu", "admin"}
 _SAFE = re.compile(r"[^A-Za-z0-9._@+-]+")
-_HEADING = re.compile(r"\*\*((?:Exercise|Question|Self-test)\b[^*]*?)\.?\*\*")
+_HEADING = re.compile(r"\*\*((?:Exercise|Question|Prediction|Self-test)\s[^*(]*\(\d+ points?\))")
 
 
 def zip_name(name: str) -> str:
@@ -445,8 +445,8 @@ def _name(name) -> str:
         if not str(name).strip():
             raise ValueError("handin: name is empty; give your LMS login, e.g. handin(name='jdoe')")
         return str(name)
-    guess = None if _on_binder() else (os.environ.get("JUPYTERHUB_USER") or getpass.getuser())
-    if not guess or guess.lower() in _ANONYMOUS:
+    guess = _guess_name()
+    if not guess:
         raise ValueError("handin needs your name: call l5.handin(name='your LMS login') "
                          "(or python3 run.py handin --name YOUR_LOGIN); it goes into the zip's name")
     return guess
@@ -502,7 +502,10 @@ def handin(folder=None, name=None, *, chapters=None, timeout: float = 60, progre
     pathlib.Path
         The zip, in ``folder``. ``None`` when run inside a hand-in's or the grader's own
         kernel, or without ``folder`` in a kernel that no Jupyter server started (nbval,
-        nbclient): a chapter's ``l5.handin()`` cell does nothing there.
+        nbclient): a chapter's ``l5.handin()`` cell does nothing there. ``None`` also
+        when called without ``name`` in a notebook: it then shows a form (the login,
+        prefilled where it can be guessed, and a button) and hands in when the button
+        is pressed, so that *Run All* never starts a hand-in by itself.
     """
     if os.environ.get(RUNNING) or os.environ.get("NBGRADER_EXECUTION"):
         print("(l5.handin() does nothing while the notebooks are being checked or graded)")
@@ -513,6 +516,55 @@ def handin(folder=None, name=None, *, chapters=None, timeout: float = 60, progre
         print("(l5.handin() hands in only from JupyterLab or Jupyter Notebook; here it does nothing)")
         return None
     folder = _folder(folder)
+    if name is None and _in_kernel():
+        _form(folder, chapters=chapters, timeout=timeout, progress_bar=progress_bar)
+        return None
+    return _handin(folder, name, chapters=chapters, timeout=timeout, progress_bar=progress_bar)
+
+
+def _guess_name() -> str:
+    guess = None if _on_binder() else (os.environ.get("JUPYTERHUB_USER") or getpass.getuser())
+    return "" if not guess or guess.lower() in _ANONYMOUS else guess
+
+
+def _form(folder: Path, **options):
+    """The notebook's hand-in form: a login field and a button that runs the hand-in below it.
+
+    Displays it and returns the ``VBox``, with ``login``, ``button`` and ``output``."""
+    import ipywidgets as widgets
+    from IPython.display import display
+
+    login = widgets.Text(value=_guess_name(), placeholder="your LMS login", description="LMS login",
+                         style={"description_width": "initial"})
+    button = widgets.Button(description="Check and pack my notebooks", icon="archive",
+                            layout=widgets.Layout(width="auto"))
+    output = widgets.Output()
+
+    def on_click(_):
+        output.clear_output()
+        with output:
+            if not login.value.strip():
+                print("Type your LMS login first: it goes into the zip's name.")
+                return
+            button.disabled = True
+            try:
+                _handin(folder, login.value.strip(), **options)
+            except Exception as exc:   # a clear message in the form, never a lost click
+                print(f"hand-in failed: {exc}")
+            finally:
+                button.disabled = False
+
+    button.on_click(on_click)
+    button.add_class("lecture5-handin-button")
+    login.add_class("lecture5-handin-login")
+    box = widgets.VBox([widgets.HBox([login, button]), output])
+    box.login, box.button, box.output = login, button, output
+    print(SAVE_FIRST)
+    display(box)
+    return box
+
+
+def _handin(folder: Path, name, *, chapters=None, timeout: float = 60, progress_bar: bool = True) -> Path:
     dest = folder / zip_name(_name(name))
     print(SAVE_FIRST, flush=True)
     progress = check_progress(folder, chapters=chapters, timeout=timeout, progress_bar=progress_bar)

@@ -175,3 +175,26 @@ def test_run_py_handin_from_a_terminal(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "lecture5.handin", str(tmp_path / "nope"), "--name", "b"],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and "is not a folder" in proc.stderr
+
+
+def test_in_a_notebook_without_a_name_it_shows_a_form_and_hands_in_on_the_button(tmp_path, monkeypatch, capsys):
+    """Run All on the last chapter never starts a hand-in: the cell shows a login field and a
+    button; an empty login gets a message, a typed one hands in the folder under that name."""
+    _notebook(tmp_path / "01_one.ipynb", ["x1 = 1"])
+    monkeypatch.setattr(H, "_in_kernel", lambda: True)
+    monkeypatch.setattr(H, "_offer_download", lambda path: print(f"link to {path.name}"))
+    monkeypatch.setenv("BINDER_LAUNCH_HOST", "https://mybinder.org/")   # no login to guess
+    shown, real_form = [], H._form
+    monkeypatch.setattr(H, "_form", lambda folder, **kw: shown.append(real_form(folder, **kw)))
+    assert l5.handin(tmp_path, chapters=["01_one.ipynb"], progress_bar=False) is None
+    (box,) = shown
+    assert not list(tmp_path.glob("*.zip")), "the form handed in before the button was pressed"
+    assert box.login.value == "" and "Save every notebook first" in capsys.readouterr().out
+    box.button.click()
+    assert not list(tmp_path.glob("*.zip"))
+    assert "Type your LMS login first" in capsys.readouterr().out
+    box.login.value = "jdoe"
+    box.button.click()
+    assert [p.name for p in tmp_path.glob("*.zip")] == ["lecture5-handin-jdoe.zip"]
+    assert "link to lecture5-handin-jdoe.zip" in capsys.readouterr().out
+    assert not box.button.disabled

@@ -27,8 +27,9 @@ from lecture5 import course, notebook  # noqa: E402
 
 STEM = "05_bellman"
 TEST_OF = {"q-vb": "test-vb", "q-va": "test-va", "ex-backup": "test-backup",
-           "ex-policy-eval": "test-policy-eval", "q-ch5": "test-q-ch5"}
-FULL = {"test-vb": 1.0, "test-va": 1.0, "test-backup": 2.0, "test-policy-eval": 2.0, "test-q-ch5": 1.0}
+           "ex-policy-eval": "test-policy-eval", "q-sweeps": "test-q-sweeps", "q-ch5": "test-q-ch5"}
+FULL = {"test-vb": 1.0, "test-va": 1.0, "test-backup": 2.0, "test-policy-eval": 2.0, "test-q-sweeps": 1.0,
+        "test-q-ch5": 1.0}
 
 WRONG_VB = "V_B = 0.9"
 WRONG_VA = "V_A = 0.9"
