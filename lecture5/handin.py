@@ -38,6 +38,7 @@ import re
 import sys
 import tempfile
 import time
+import unicodedata
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -60,22 +61,37 @@ _SAFE = re.compile(r"[^A-Za-z0-9._@+-]+")
 _HEADING = re.compile(r"\*\*((?:Exercise|Question|Prediction|Self-test)\s[^*(]*\(\d+ points?\))")
 
 
+def safe_name(raw: str) -> str:
+    """A student's name or id as the course writes it into file and folder names: accents
+    dropped (ë → e), other characters than ASCII letters, digits and ``._@+-`` turned into
+    ``-``; the grader names students by the same rule.
+
+    Examples
+    --------
+    >>> safe_name(" Zoë O'Brien "), safe_name("Doe, Jane"), safe_name("bob.smith@uni")
+    ('Zoe-O-Brien', 'Doe-Jane', 'bob.smith@uni')
+    >>> safe_name("  ")
+    ''
+    """
+    plain = "".join(c for c in unicodedata.normalize("NFKD", str(raw)) if not unicodedata.combining(c))
+    return _SAFE.sub("-", plain.strip()).strip("-.")
+
+
 def zip_name(name: str) -> str:
-    """The hand-in file name for ``name``: characters other than letters, digits and ``._@+-``
-    become ``-`` (the grader's rule for student ids).
+    """The hand-in file name for ``name``, written by :func:`safe_name`.
 
     Examples
     --------
     >>> zip_name("jdoe")
     'lecture5-handin-jdoe.zip'
     >>> zip_name(" Zoë O'Brien ")
-    'lecture5-handin-Zo-O-Brien.zip'
+    'lecture5-handin-Zoe-O-Brien.zip'
     >>> zip_name("  ")
     Traceback (most recent call last):
     ...
     ValueError: a hand-in name needs at least one letter or digit, got '  '
     """
-    safe = _SAFE.sub("-", str(name).strip()).strip("-.")
+    safe = safe_name(name)
     if not safe:
         raise ValueError(f"a hand-in name needs at least one letter or digit, got {name!r}")
     return f"{ZIP_PREFIX}{safe}.zip"

@@ -122,7 +122,7 @@ def test_renamed_missing_and_extra_copies_are_named(tmp_path):
 def test_names_the_zip_and_refuses_anonymous_ones(tmp_path, monkeypatch):
     _notebook(tmp_path / "01_one.ipynb", ["x1 = 1"])
     zip_path, _ = _quiet(l5.handin, tmp_path, name="Zoë O'Brien", chapters=["01_one.ipynb"], progress_bar=False)
-    assert zip_path.name == "lecture5-handin-Zo-O-Brien.zip" and H.handin_student(zip_path.name) == "Zo-O-Brien"
+    assert zip_path.name == "lecture5-handin-Zoe-O-Brien.zip" and H.handin_student(zip_path.name) == "Zoe-O-Brien"
     monkeypatch.setenv("BINDER_LAUNCH_HOST", "https://mybinder.org/")
     with pytest.raises(ValueError, match="handin needs your name"):
         _quiet(l5.handin, tmp_path, chapters=["01_one.ipynb"])

@@ -30,7 +30,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..handin import handin_student
+from ..handin import handin_student, safe_name
 from ..notebook import cells
 
 __all__ = ["DEFAULT_REGEXP", "Submission", "NotebookPlan", "gather", "plan_student",
@@ -40,7 +40,6 @@ __all__ = ["DEFAULT_REGEXP", "Submission", "NotebookPlan", "gather", "plan_stude
 DEFAULT_REGEXP = r"^(?:.*/)?(?P<student_id>[^/_]+)_(?P<file_id>[^/]+)$"
 
 _SKIP = re.compile(r"(^|/)(\.ipynb_checkpoints|__MACOSX|\.)")
-_SAFE = re.compile(r"[^A-Za-z0-9._@+-]+")
 
 
 class IntakeError(ValueError):
@@ -54,10 +53,10 @@ def safe_student_id(raw: str) -> str:
     --------
     >>> safe_student_id("Doe, Jane")
     'Doe-Jane'
-    >>> safe_student_id("bob.smith@uni")
-    'bob.smith@uni'
+    >>> safe_student_id("bob.smith@uni"), safe_student_id("Zoë")
+    ('bob.smith@uni', 'Zoe')
     """
-    sid = _SAFE.sub("-", raw.strip()).strip("-.")
+    sid = safe_name(raw)
     if not sid:
         raise IntakeError(f"cannot make a student id of {raw!r}")
     return sid
