@@ -17,12 +17,17 @@ import copy
 import functools
 import json
 import re
+import sys
+from pathlib import Path
 
 import nbformat
 import pytest
 from nbclient import NotebookClient
 
 from lecture5 import course, notebook
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from released import DRAWN as _DRAWN, executed_student  # noqa: E402
 
 MASTERS = course.masters()
 pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")
@@ -35,17 +40,11 @@ def _assigned(source: str) -> list[str]:
     """The answer names of an answer cell: what it binds at top level outside its solution
     region, as the blank notebook does (``G_by_hand = None``); a function exercise has none."""
     code = notebook.python_source(source)
-    inside, visible = False, set()
-    for number, line in enumerate(code.splitlines(), start=1):
-        if "BEGIN SOLUTION" in line:
-            inside = True
-        elif "END SOLUTION" in line:
-            inside = False
-        elif not inside:
-            visible.add(number)
+    lines = code.splitlines()
+    visible = set(notebook.visible_lines(source))
     names = []
     for node in ast.parse(code).body:
-        if node.lineno not in visible:
+        if lines[node.lineno - 1] not in visible:
             continue
         targets = node.targets if isinstance(node, ast.Assign) else (
             [node.target] if isinstance(node, (ast.AnnAssign, ast.AugAssign)) else [])
@@ -99,37 +98,6 @@ def graded_answers(stem: str) -> dict[str, list[float]]:
             values = json.loads(line[len(_PROBE):])
             found[probes[id(cell)]] = [v for vs in values.values() for v in vs]
     return found
-
-
-_DRAWN = "__l5_drawn__"
-
-# Figures are images, so the text matplotlib draws into them (titles, labels, the simulations'
-# read-outs) is recorded as it is drawn and printed after each cell, into that cell's output.
-_RECORD_DRAWN_TEXT = f"""
-import matplotlib.text as _mtext
-_l5_drawn, _l5_draw = [], _mtext.Text.draw
-def _l5_recording_draw(self, renderer, *args, **kwargs):
-    if self.get_visible() and self.get_text():
-        _l5_drawn.append(self.get_text())
-    return _l5_draw(self, renderer, *args, **kwargs)
-_mtext.Text.draw = _l5_recording_draw
-def _l5_report(result):
-    if _l5_drawn:
-        print("{_DRAWN}" + " | ".join(_l5_drawn))
-        _l5_drawn.clear()
-get_ipython().events.register("post_run_cell", _l5_report)
-"""
-
-
-@functools.cache
-def executed_student(stem: str):
-    nb = nbformat.read(course.NOTEBOOKS / f"{stem}.ipynb", as_version=4)
-    nb.cells.insert(0, nbformat.v4.new_code_cell(_RECORD_DRAWN_TEXT))
-    NotebookClient(nb, timeout=120, allow_errors=True, kernel_name="python3", store_widget_state=True,
-                   resources={"metadata": {"path": str(course.NOTEBOOKS)}}).execute()
-    assert not [o for o in nb.cells[0].outputs if o.output_type == "error"], "the text recorder failed"
-    nb.cells.pop(0)
-    return nb
 
 
 def _strings(obj):
@@ -204,7 +172,7 @@ def has_three_digits(value: float) -> bool:
     return significant(f"{abs(value):.6g}".rstrip("0").rstrip(".")) >= 3
 
 
-def _answers_before(stems, upto: str):
+def _answers_from(stems, upto: str):
     """(stem, grade_id, numbers) of every graded answer of chapter ``upto`` and the later ones."""
     for stem in stems[stems.index(upto):]:
         for grade_id, values in graded_answers(stem).items():
@@ -219,7 +187,7 @@ def early_answers(nb, stem: str, stems: list[str]) -> list[str]:
     ids = [notebook.Cell(c).grade_id for c in nb.cells]
     widgets = widget_text(nb)
     problems = []
-    for later, grade_id, values in _answers_before(stems, stem):
+    for later, grade_id, values in _answers_from(stems, stem):
         # the cells a student has seen: all of an earlier chapter, the cells above the exercise in its own
         end = ids.index(grade_id) if later == stem else len(nb.cells)
         seen = [(i, seen_text(c)) for i, c in enumerate(nb.cells[:end])]

@@ -6,11 +6,15 @@ the checks nbval cannot make.
 
 from __future__ import annotations
 
-import nbformat
+import sys
+from pathlib import Path
+
 import pytest
-from nbclient import NotebookClient
 
 from lecture5 import course, notebook
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from released import executed_student  # noqa: E402
 
 MASTERS = course.masters()
 pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")
@@ -30,9 +34,7 @@ def _role(cell):
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
 def test_student_notebook_runs_with_stubs_as_only_errors(path):
     """Top to bottom, the blank student notebook fails only where an answer is missing."""
-    nb = nbformat.read(course.NOTEBOOKS / path.name, as_version=4)
-    NotebookClient(nb, timeout=60, allow_errors=True, kernel_name="python3",
-                   resources={"metadata": {"path": str(course.NOTEBOOKS)}}).execute()
+    nb = executed_student(path.stem)
     for i, cell in enumerate(nb.cells):
         if cell.cell_type != "code":
             continue
