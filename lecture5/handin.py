@@ -564,7 +564,7 @@ def _form(folder: Path, **options):
                 return
             button.disabled = True
             try:
-                _handin(folder, login.value.strip(), **options)
+                _handin(folder, login.value.strip(), remind=False, **options)   # the form said it
             except Exception as exc:   # a clear message in the form, never a lost click
                 print(f"hand-in failed: {exc}")
             finally:
@@ -580,9 +580,11 @@ def _form(folder: Path, **options):
     return box
 
 
-def _handin(folder: Path, name, *, chapters=None, timeout: float = 60, progress_bar: bool = True) -> Path:
+def _handin(folder: Path, name, *, chapters=None, timeout: float = 60, progress_bar: bool = True,
+            remind: bool = True) -> Path:
     dest = folder / zip_name(_name(name))
-    print(SAVE_FIRST, flush=True)
+    if remind:
+        print(SAVE_FIRST, flush=True)
     progress = check_progress(folder, chapters=chapters, timeout=timeout, progress_bar=progress_bar)
     for w in progress.warnings:
         print(f"warning: {w}")

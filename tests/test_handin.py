@@ -196,5 +196,7 @@ def test_in_a_notebook_without_a_name_it_shows_a_form_and_hands_in_on_the_button
     box.login.value = "jdoe"
     box.button.click()
     assert [p.name for p in tmp_path.glob("*.zip")] == ["lecture5-handin-jdoe.zip"]
-    assert "link to lecture5-handin-jdoe.zip" in capsys.readouterr().out
+    after_click = capsys.readouterr().out
+    assert "link to lecture5-handin-jdoe.zip" in after_click
+    assert "Save every notebook first" not in after_click, "the form already said it"
     assert not box.button.disabled
