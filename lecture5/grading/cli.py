@@ -320,27 +320,27 @@ def _worker_course(tmpl: Path, out: Path, k: int, mhash: str, db_url: str | None
     return root, db_url or "sqlite:///" + str((root / "gradebook.db").resolve())
 
 
-def _sandbox_paths(course: Path, out: Path, submissions: Path | None) -> tuple[list[str], list[str]]:
-    """What the kernel must not see, and what its interpreter needs bound back (see sandbox.mount_plan)."""
+def _protected_paths(course: Path, out: Path, submissions: Path | None) -> list[str]:
+    """The grader's folders: OUT, the course, the repository checkout, the submissions, home.
+
+    The sandbox binds no read-only path that is or holds one of them (only the folders
+    inside them the kernel's Python needs: a venv in the checkout, an interpreter in
+    home), and the probe checks that the kernel sees nothing else of them
+    (see sandbox.mount_plan and sandbox.probe).
+    """
     import lecture5
 
-    from .sandbox import interpreter_paths
-
     pkg = Path(lecture5.__file__).resolve().parent
-    hide = {out.resolve(), course.resolve()}
+    protected = {out.resolve(), course.resolve()}
     repo = pkg.parent
     if (repo / ".git").exists() or (repo / "autograder").exists():
-        hide.add(repo)
+        protected.add(repo)
     if submissions is not None:
         s = submissions.resolve()
-        hide.add(s if s.is_dir() else s.parent)
-    home = Path.home().resolve()
-    if home != Path("/"):
-        hide.add(home)
-    # never hide /, and drop paths inside other hidden paths
-    hide = {h for h in hide if h != Path("/")}
-    hide = sorted(h for h in hide if not any(o != h and o in h.parents for o in hide))
-    return [str(h) for h in hide], interpreter_paths()
+        protected.add(s if s.is_dir() else s.parent)
+    protected.add(Path.home().resolve())
+    protected.discard(Path("/"))
+    return sorted(str(p) for p in protected)
 
 
 def missing_modules(db_url: str | None = None) -> list[str]:
@@ -519,18 +519,22 @@ def _gather(run: _Run) -> dict[str, intake.Submission]:
 
 def _prepare_sandbox(run: _Run) -> bool:
     """Install the sandbox kernel spec and probe its walls; False (and why, on stderr) if it fails."""
+    import lecture5
+
     from . import sandbox
 
     out, settings = run.out, run.settings
-    hide, binds = _sandbox_paths(run.course, out, run.args.submissions)
+    protected = _protected_paths(run.course, out, run.args.submissions)
     sandbox.install_kernel_spec(out / "kernels", sandbox.SandboxSettings(
-        memory_bytes=settings["memory"], nproc=settings["nproc"], hide=hide, readonly_binds=binds))
+        memory_bytes=settings["memory"], nproc=settings["nproc"],
+        readonly=sandbox.interpreter_paths(), protected=protected))
     uid = sandbox.sandbox_uid(99)
+    pkg = Path(lecture5.__file__).resolve().parent
     try:
-        sandbox.probe(out / "kernels", sandbox.prepare_runtime(out / "work" / "probe-runtime", uid),
-                      sandbox.prepare_scratch(out / "work" / "probe-scratch", uid), uid,
-                      hidden=[str(run.course / "source"), str(run.tmpl / "source"), str(out / "originals")],
-                      write_test=str(Path(sys.prefix) / "l5-sandbox-write-test"))
+        sandbox.probe(out / "kernels", out / "work" / "probe", uid, sensitive=protected,
+                      write_tests=[str(Path(sys.prefix) / "l5-sandbox-write-test"),
+                                   str(pkg / "l5-sandbox-write-test"), str(out / "l5-sandbox-write-test"),
+                                   "/l5-sandbox-write-test"])
     except sandbox.SandboxError as exc:
         print(f"lecture5-grade: refusing to grade: {exc}.\n"
               "Student code must run in the sandbox (bubblewrap + prlimit, see docs/ta-guide.md): "
@@ -538,7 +542,7 @@ def _prepare_sandbox(run: _Run) -> bool:
               file=sys.stderr)
         return False
     finally:
-        shutil.rmtree(out / "work" / "probe-scratch", ignore_errors=True)
+        shutil.rmtree(out / "work" / "probe", ignore_errors=True)
     return True
 
 

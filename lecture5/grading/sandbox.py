@@ -5,25 +5,35 @@ spec named :data:`KERNEL_NAME` whose argv is a small launcher script. The launch
 runs the ordinary ipykernel under
 
 * ``prlimit``: a cap on address space (memory), processes/threads, file size, no core dumps;
-* ``bwrap`` (bubblewrap): the whole file system read-only, ``/tmp`` a fresh tmpfs, the
-  course, the grader's output folder and the submissions hidden behind empty tmpfs
-  mounts, one writable scratch folder, no network (``--unshare-net``), its own PID
-  namespace (``--unshare-pid``), killed with its parent (``--die-with-parent``), a
-  cleared environment;
+* ``bwrap`` (bubblewrap) with an **allowlist** of mounts (:func:`mount_plan`): the kernel's
+  root is an empty, read-only tmpfs into which only these are mounted: the system folders
+  a Python needs (``/usr`` and the ``/bin``, ``/lib*``, ``/sbin`` links or folders, a few
+  files of ``/etc``: :func:`system_paths`), read-only; the interpreter, the venv and the
+  ``lecture5`` package (:func:`interpreter_paths`), read-only; ``/dev``, ``/proc`` and a
+  fresh ``/tmp``; the kernel's own scratch folder and its own runtime folder (connection
+  file, ipc sockets), read-write. Nothing else of the host exists inside: not the grader's
+  output folder, not the course, not the submissions, not other courses or ``/var/tmp``.
+  No network (``--unshare-net``), its own PID, IPC and UTS namespaces, killed with its
+  parent (``--die-with-parent``), a cleared environment;
 * ``setpriv`` (only when the grader runs as root): an unprivileged uid of its own, so that
   root's capabilities, root-only files and other graders' kernels are out of reach and
   the process cap counts only this kernel's processes.
 
+Every kernel gets a runtime folder of its own (:func:`prepare_runtime`, fresh, 0700, owned
+by the sandbox uid); the launcher refuses to start a kernel whose runtime folder holds
+anything besides its connection file, so no kernel sees what an earlier one left.
+
 Pitfalls this handles (see docs/ta-guide.md): the TCP transport cannot cross
-``--unshare-net``, so the kernel talks over ``ipc`` sockets in a runtime folder that is
-bound into the sandbox together with the connection file; ``JPY_PARENT_PID`` is
-dropped (under ``--unshare-pid`` the kernel would think its parent died); and the spec
-sets ``interrupt_mode: message``, so that a timeout interrupt reaches the kernel
-(a signal to the PID of ``prlimit`` would not).
+``--unshare-net``, so the kernel talks over ``ipc`` sockets in its runtime folder, which
+is bound into the sandbox at the same path; ``JPY_PARENT_PID`` is dropped (under
+``--unshare-pid`` the kernel would think its parent died); and the spec sets
+``interrupt_mode: message``, so that a timeout interrupt reaches the kernel (a signal to
+the PID of ``prlimit`` would not).
 """
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import shutil
@@ -32,13 +42,22 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["KERNEL_NAME", "SandboxSettings", "SandboxError", "install_kernel_spec",
-           "sandbox_uid", "prepare_scratch", "probe", "missing_tools", "interpreter_paths",
-           "mount_plan"]
+__all__ = ["KERNEL_NAME", "SandboxSettings", "SandboxError", "SandboxKernel", "install_kernel_spec",
+           "sandbox_uid", "prepare_scratch", "prepare_runtime", "probe", "missing_tools",
+           "interpreter_paths", "system_paths", "mount_plan", "bwrap_args"]
 
 KERNEL_NAME = "lecture5-sandbox"
 
 _TOOLS = ("bwrap", "prlimit")
+
+#: The system folders a Python needs, where present (folders, or symlinks on merged-/usr systems).
+SYSTEM_DIRS = ("/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32")
+
+#: What of ``/etc`` Python, numpy and matplotlib use (found by trying): the loader's cache,
+#: the time zone, fontconfig's configuration (matplotlib runs ``fc-list``), mimetypes,
+#: ``localhost``. Not ``passwd``: the sandbox uid has no entry there anyway.
+ETC_FILES = ("ld.so.cache", "ld.so.conf", "ld.so.conf.d", "localtime", "timezone", "fonts",
+             "mime.types", "hosts", "nsswitch.conf")
 
 
 class SandboxError(RuntimeError):
@@ -54,15 +73,18 @@ class SandboxSettings:
     memory_bytes : address-space cap of the kernel (``prlimit --as``)
     nproc : process/thread cap (``prlimit --nproc``), counted per uid
     fsize_bytes : largest file the kernel may write
-    hide : folders made invisible (an empty tmpfs is mounted over each)
-    readonly_binds : folders bound back read-only inside hidden ones (the venv, the library)
+    readonly : folders (or files) bound read-only: the venv, the interpreter, the library
+        (:func:`interpreter_paths`); the system folders (:func:`system_paths`) are added
+    protected : the grader's folders (its output, the course, the submissions, home): a
+        read-only path that is or holds one of them is never bound, and a kernel's scratch
+        and runtime folders must lie inside one of them
     """
 
     memory_bytes: int = 2 * 1024**3
     nproc: int = 128
     fsize_bytes: int = 64 * 1024**2
-    hide: list[str] = field(default_factory=list)
-    readonly_binds: list[str] = field(default_factory=list)
+    readonly: list[str] = field(default_factory=list)
+    protected: list[str] = field(default_factory=list)
 
 
 def missing_tools() -> list[str]:
@@ -100,36 +122,124 @@ def interpreter_paths() -> list[str]:
     return out
 
 
+def system_paths() -> tuple[list[str], dict[str, str]]:
+    """``(readonly, symlinks)``: the system folders and ``/etc`` files of this host, as present.
+
+    A folder or file is bound read-only; a symlink (``/bin -> usr/bin`` on merged-/usr
+    Debian, ``/etc/localtime -> /usr/share/zoneinfo/…``) is made the same symlink inside,
+    and what it points to is bound too (:func:`mount_plan` drops that when ``/usr`` holds it).
+    """
+    readonly, links = [], {}
+    for path in SYSTEM_DIRS + tuple("/etc/" + name for name in ETC_FILES):
+        if os.path.islink(path):
+            target = os.path.realpath(path)
+            if os.path.exists(target):
+                links[path] = os.readlink(path)
+                readonly.append(target)
+        elif os.path.exists(path):
+            readonly.append(path)
+    return readonly, links
+
+
 def _inside(path: str, folder: str) -> bool:
-    return path == folder or path.startswith(folder.rstrip("/") + "/")
+    """``path`` is ``folder`` or lies inside it."""
+    return path == folder or folder == "/" or path.startswith(folder.rstrip("/") + "/")
 
 
-def mount_plan(hide: list[str], binds: list[str]) -> list[tuple[str, str]]:
-    """The mounts after ``--ro-bind / /`` and ``--tmpfs /tmp``: ``("tmpfs" | "ro-bind", path)``.
+def mount_plan(readonly, writable=(), symlinks=None, protected=()) -> list[tuple[str, ...]]:
+    """What bwrap mounts, in order, into an empty root: the sandbox's whole file system.
 
-    bwrap applies them in order and a later mount wins, so a folder comes before the
-    folders inside it: a venv bound back inside a hidden folder (or inside the fresh
-    ``/tmp``) is visible, a hidden folder inside a bound one stays hidden. A bind that
-    is visible anyway (outside every hidden folder and ``/tmp``) or that is itself a
-    hidden folder is left out, and so is one inside another bind with no hidden folder
-    in between.
+    ``readonly`` paths are bound read-only, ``writable`` ones read-write, each at its own
+    path; ``symlinks`` (link → target) are created; ``/dev``, ``/proc`` and a fresh
+    ``/tmp`` are always there, and nothing else. A folder comes before the paths inside
+    it (a later mount wins), the folders that lead to a mount are created empty
+    (``("dir", path)``, 0755), and the root is made read-only last. A read-only path
+    inside another one is left out, and so is ``/`` and any read-only path that is or
+    holds a ``protected`` folder (a ``.pth`` line naming the repository, say): the
+    folders inside it that are needed are bound on their own. A writable path that is
+    or holds a protected folder raises :class:`ValueError`.
 
     Examples
     --------
-    >>> mount_plan(["/home/ta", "/srv/out"], ["/tmp/v/venv", "/home/ta/py", "/usr", "/srv/out"])
-    [('tmpfs', '/home/ta'), ('tmpfs', '/srv/out'), ('ro-bind', '/home/ta/py'), ('ro-bind', '/tmp/v/venv')]
-    >>> mount_plan(["/tmp/x/venv/out"], ["/tmp/x/venv", "/tmp/x/venv/lib", "/tmp/x/venv/out/py"])
-    [('ro-bind', '/tmp/x/venv'), ('tmpfs', '/tmp/x/venv/out'), ('ro-bind', '/tmp/x/venv/out/py')]
+    >>> mount_plan(["/usr", "/usr/lib/python3", "/srv/course/.venv", "/srv/course"],
+    ...            ["/srv/out/work/w0/scratch/alice"], {"/bin": "usr/bin"}, ["/srv/course", "/srv/out"])
+    ... # doctest: +NORMALIZE_WHITESPACE
+    [('dev', '/dev'), ('proc', '/proc'), ('tmpfs', '/tmp'), ('symlink', 'usr/bin', '/bin'),
+     ('ro-bind', '/usr'), ('dir', '/srv'), ('dir', '/srv/course'), ('ro-bind', '/srv/course/.venv'),
+     ('dir', '/srv/out'), ('dir', '/srv/out/work'), ('dir', '/srv/out/work/w0'),
+     ('dir', '/srv/out/work/w0/scratch'), ('bind', '/srv/out/work/w0/scratch/alice'),
+     ('remount-ro', '/')]
+    >>> mount_plan(["/tmp/v/venv", "/tmp/v/venv/out/k1/kernel.json", "/"], ["/tmp/v/venv/out/k1"])
+    ... # doctest: +NORMALIZE_WHITESPACE
+    [('dev', '/dev'), ('proc', '/proc'), ('tmpfs', '/tmp'), ('dir', '/tmp/v'), ('ro-bind', '/tmp/v/venv'),
+     ('bind', '/tmp/v/venv/out/k1'), ('ro-bind', '/tmp/v/venv/out/k1/kernel.json'), ('remount-ro', '/')]
+    >>> mount_plan([], ["/srv/out"], protected=["/srv/out/work"])
+    Traceback (most recent call last):
+    ...
+    ValueError: the writable folder /srv/out would expose /srv/out/work
     """
-    hide = sorted(set(hide))
-    covered = hide + ["/tmp"]
-    binds = {b for b in binds if b not in hide and any(_inside(b, h) for h in covered)}
-    binds = sorted(b for b in binds if not any(
-        a != b and _inside(b, a) and not any(_inside(h, a) and _inside(b, h) for h in hide)
-        for a in binds))
-    mounts = [("tmpfs", h) for h in hide] + [("ro-bind", b) for b in binds]
-    # parents first; at the same depth a hidden folder last, so that it wins
-    return sorted(mounts, key=lambda m: (m[1].rstrip("/").count("/"), m[0] == "tmpfs", m[1]))
+    def clean(path):
+        return path.rstrip("/") or "/"
+
+    special = ("/dev", "/proc", "/tmp")
+    protected = sorted({clean(p) for p in protected} - {"/"})
+    writable = sorted({clean(w) for w in writable})
+    for w in writable:
+        exposed = [p for p in protected if _inside(p, w)] + [s for s in special if _inside(s, w)]
+        if exposed:
+            raise ValueError(f"the writable folder {w} would expose {exposed[0]}")
+    ro = {clean(r) for r in readonly}
+    ro = {r for r in ro if r != "/" and r not in writable
+          and not any(_inside(p, r) for p in protected) and not any(_inside(s, r) for s in special)
+          and not _inside(r, "/dev") and not _inside(r, "/proc")}
+    # inside another read-only path, and no writable one in between: already visible
+    ro = {r for r in ro if not any(o != r and _inside(r, o) and not any(
+        _inside(r, w) and _inside(w, o) for w in writable) for o in ro)}
+    plan = [("dev", "/dev"), ("proc", "/proc"), ("tmpfs", "/tmp")]
+    made, bound = {"/", *special}, []
+    mounts = [("ro-bind", r) for r in ro] + [("bind", w) for w in writable]
+    mounts += [("symlink", target, clean(link)) for link, target in (symlinks or {}).items()]
+    for op in sorted(mounts, key=lambda m: (m[-1].count("/"), m[-1])):
+        folder = ""
+        for part in op[-1].split("/")[1:-1]:
+            folder += "/" + part
+            if folder not in made and not any(_inside(folder, b) for b in bound):
+                plan.append(("dir", folder))
+                made.add(folder)
+        plan.append(op)
+        made.add(op[-1])
+        if op[0] != "symlink":
+            bound.append(op[-1])
+    return plan + [("remount-ro", "/")]
+
+
+def bwrap_args(plan) -> list[str]:
+    """The bwrap options of a :func:`mount_plan`.
+
+    Examples
+    --------
+    >>> bwrap_args([("symlink", "usr/bin", "/bin"), ("tmpfs", "/tmp"), ("dir", "/srv"),
+    ...             ("ro-bind", "/srv/venv"), ("bind", "/srv/out"), ("remount-ro", "/")])
+    ... # doctest: +NORMALIZE_WHITESPACE
+    ['--symlink', 'usr/bin', '/bin', '--perms', '1777', '--tmpfs', '/tmp', '--perms', '0755', '--dir', '/srv',
+     '--ro-bind', '/srv/venv', '/srv/venv', '--bind', '/srv/out', '/srv/out', '--remount-ro', '/']
+    """
+    args = []
+    for op in plan:
+        kind, path = op[0], op[-1]
+        if kind in ("ro-bind", "bind"):
+            args += ["--" + kind, path, path]
+        elif kind == "symlink":
+            args += ["--symlink", op[1], path]
+        elif kind == "dir":  # bwrap would make it 0700: the sandbox uid could not pass through
+            args += ["--perms", "0755", "--dir", path]
+        elif kind == "tmpfs":
+            args += ["--perms", "1777", "--tmpfs", path]
+        elif kind in ("dev", "proc", "remount-ro"):
+            args += ["--" + kind, path]
+        else:
+            raise ValueError(f"unknown mount {op!r}")
+    return args
 
 
 def sandbox_uid(worker: int) -> int | None:
@@ -141,40 +251,33 @@ def sandbox_uid(worker: int) -> int | None:
 
 _LAUNCHER = r'''
 # Generated by lecture5.grading.sandbox: starts one grading kernel in the sandbox.
-# argv[1] is the connection file; L5_SANDBOX_SCRATCH the writable folder, L5_SANDBOX_UID the uid.
+# argv[1] is the connection file, alone in the kernel's own runtime folder; L5_SANDBOX_SCRATCH
+# the writable folder, L5_SANDBOX_UID the uid. The functions are copies of lecture5.grading.sandbox's.
+from __future__ import annotations
 import os, sys
 S = SETTINGS
-conn = os.path.abspath(sys.argv[1])
+FUNCTIONS
+conn = os.path.realpath(sys.argv[1])
 run = os.path.dirname(conn)
-scratch = os.environ["L5_SANDBOX_SCRATCH"]
+scratch = os.path.realpath(os.environ["L5_SANDBOX_SCRATCH"])
 uid = os.environ.get("L5_SANDBOX_UID", "")
-if not any(run.startswith(h.rstrip("/") + "/") for h in S["hide"]):
-    sys.exit("lecture5 sandbox: the connection file %s is outside the grader's folders" % conn)
+for what, path in (("connection file", conn), ("scratch folder", scratch)):
+    if not any(_inside(path, p) and path != p for p in S["protected"]):
+        sys.exit("lecture5 sandbox: the %s %s is outside the grader's folders" % (what, path))
+if sorted(os.listdir(run)) != [os.path.basename(conn)]:
+    sys.exit("lecture5 sandbox: the runtime folder %s holds more than this kernel's connection file" % run)
+try:
+    plan = mount_plan(S["readonly"] + [conn], [scratch, run], S["symlinks"], S["protected"])
+except ValueError as exc:
+    sys.exit("lecture5 sandbox: %s" % exc)
 if os.environ.get("L5_SANDBOX_STDERR"):
     fd = os.open(os.environ["L5_SANDBOX_STDERR"], os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
     os.dup2(fd, 2)
     os.dup2(fd, 1)
 args = ["prlimit", "--as=%d" % S["memory"], "--nproc=%d" % S["nproc"], "--fsize=%d" % S["fsize"],
-        "--core=0", "--", "bwrap", "--ro-bind", "/", "/", "--dev", "/dev", "--proc", "/proc",
-        "--perms", "1777", "--tmpfs", "/tmp"]
-def parents(path):
-    """Folders between a hidden folder and path: create them traversable (bwrap makes them 0700)."""
-    out = []
-    for hidden in S["hide"] + ["/tmp"]:
-        if path.startswith(hidden.rstrip("/") + "/"):
-            acc = hidden.rstrip("/")
-            for part in path[len(acc) + 1:].split("/")[:-1]:
-                acc += "/" + part
-                out += ["--perms", "0755", "--dir", acc]
-            break
-    return out
-for kind, path in S["mounts"]:  # in order: a later mount wins (see sandbox.mount_plan)
-    args += ["--tmpfs", path] if kind == "tmpfs" else parents(path) + ["--ro-bind", path, path]
-for path in (scratch, run):
-    args += parents(path)
-args += ["--bind", scratch, scratch, "--bind", run, run, "--ro-bind", conn, conn,
-         "--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts", "--die-with-parent",
-         "--new-session", "--clearenv"]
+        "--core=0", "--", "bwrap"] + bwrap_args(plan)
+args += ["--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts", "--hostname", "lecture5",
+         "--die-with-parent", "--new-session", "--clearenv"]
 env = {"PATH": S["path"], "HOME": "/tmp", "MPLCONFIGDIR": "/tmp/mpl", "MPLBACKEND": "Agg",
        "LANG": "C.UTF-8", "PYTHONNOUSERSITE": "1", "PYTHONDONTWRITEBYTECODE": "1",
        "OPENBLAS_NUM_THREADS": "1", "MALLOC_ARENA_MAX": "2", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
@@ -191,26 +294,37 @@ os.execvp(args[0], args)
 '''
 
 
-def _launcher_script(settings: SandboxSettings) -> str:
+def _launcher_settings(settings: SandboxSettings) -> dict:
+    """What the launcher and the probe read: limits, the read-only paths, links and protected folders."""
     nproc = settings.nproc
     if os.geteuid() != 0:
         # Unprivileged: RLIMIT_NPROC counts all of the TA's processes, so leave room for them.
         nproc += sum(1 for p in Path("/proc").iterdir() if p.name.isdigit())
-    s = {"memory": settings.memory_bytes, "nproc": nproc, "fsize": settings.fsize_bytes,
-         "hide": list(settings.hide), "mounts": mount_plan(settings.hide, settings.readonly_binds),
-         "python": sys.executable, "path": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
-    return _LAUNCHER.replace("SETTINGS", json.dumps(s), 1)
+    system, links = system_paths()
+    protected = sorted({str(Path(p).resolve()) for p in settings.protected} - {"/"})
+    return {"memory": settings.memory_bytes, "nproc": nproc, "fsize": settings.fsize_bytes,
+            "readonly": system + [str(Path(p).resolve()) for p in settings.readonly],
+            "symlinks": links, "protected": protected,
+            "python": sys.executable, "path": str(Path(sys.executable).parent) + ":/usr/bin:/bin"}
+
+
+def _launcher_script(s: dict) -> str:
+    functions = "\n\n".join(inspect.getsource(f) for f in (_inside, mount_plan, bwrap_args))
+    return _LAUNCHER.replace("SETTINGS", json.dumps(s), 1).replace("FUNCTIONS", functions, 1)
 
 
 def install_kernel_spec(data_dir: Path, settings: SandboxSettings) -> Path:
     """Write the sandbox kernel spec under ``data_dir/kernels/``; return its folder.
 
-    Put ``data_dir`` on ``JUPYTER_PATH`` so that jupyter_client finds it.
+    Put ``data_dir`` on ``JUPYTER_PATH`` so that jupyter_client finds it. The folder also
+    holds ``sandbox.json``, the launcher's settings (the probe reads what is bound from it).
     """
     spec_dir = Path(data_dir) / "kernels" / KERNEL_NAME
     spec_dir.mkdir(parents=True, exist_ok=True)
+    s = _launcher_settings(settings)
     launcher = spec_dir / "launch.py"
-    launcher.write_text(_launcher_script(settings), encoding="utf-8")
+    launcher.write_text(_launcher_script(s), encoding="utf-8")
+    (spec_dir / "sandbox.json").write_text(json.dumps(s, indent=1), encoding="utf-8")
     spec = {
         "argv": [sys.executable, "-I", "-S", str(launcher), "{connection_file}"],
         "display_name": "Python 3 (lecture5 grading sandbox)",
@@ -234,13 +348,92 @@ def prepare_scratch(path: Path, uid: int | None) -> Path:
 
 
 def prepare_runtime(path: Path, uid: int | None) -> Path:
-    """The folder for connection files and ipc sockets: the kernel must create sockets there."""
+    """A fresh runtime folder for one kernel (its connection file and ipc sockets): empty,
+    0700, owned by the sandbox uid, since the kernel creates its sockets there. Remove it
+    once the kernel has stopped; the launcher refuses a runtime folder that holds anything
+    but the kernel's connection file."""
     path = Path(path)
-    path.mkdir(parents=True, exist_ok=True)
+    if path.exists():
+        shutil.rmtree(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.mkdir(mode=stat.S_IRWXU)
     if uid is not None:
         os.chown(path, uid, uid)
     os.chmod(path, stat.S_IRWXU)
     return path
+
+
+class SandboxKernel:
+    """One sandboxed kernel of the spec in ``data_dir``, in ``folder`` (which must lie inside a
+    protected folder): a fresh ``folder/scratch`` and ``folder/runtime``, its stderr in
+    ``folder/kernel.log``. Scratch and runtime are removed when the kernel has stopped.
+
+    ``with SandboxKernel(...) as k: k.run("print(1)")`` → ``("ok", "1\\n")``.
+    """
+
+    def __init__(self, data_dir: Path, folder: Path, uid: int | None, timeout: float = 30.0):
+        self.data_dir, self.folder, self.uid, self.timeout = Path(data_dir), Path(folder), uid, timeout
+        self.scratch, self.runtime = self.folder / "scratch", self.folder / "runtime"
+        self.stderr_log = self.folder / "kernel.log"
+        self.km = self.kc = None
+
+    def __enter__(self) -> SandboxKernel:
+        from jupyter_client.kernelspec import KernelSpecManager
+        from jupyter_client.manager import KernelManager
+
+        missing = missing_tools()
+        if missing:
+            raise SandboxError(f"missing tools: {', '.join(missing)} (Debian: apt-get install "
+                               "bubblewrap util-linux)")
+        self.folder.mkdir(parents=True, exist_ok=True)
+        prepare_scratch(self.scratch, self.uid)
+        prepare_runtime(self.runtime, self.uid)
+        if self.stderr_log.exists():
+            self.stderr_log.unlink()
+        env = dict(os.environ, L5_SANDBOX_SCRATCH=str(self.scratch), L5_SANDBOX_STDERR=str(self.stderr_log))
+        env.pop("L5_SANDBOX_UID", None)
+        if self.uid is not None:
+            env["L5_SANDBOX_UID"] = str(self.uid)
+        ksm = KernelSpecManager(kernel_dirs=[str(self.data_dir / "kernels")])
+        self.km = KernelManager(kernel_name=KERNEL_NAME, kernel_spec_manager=ksm, transport="ipc",
+                                ip=str(self.runtime / "kernel"))
+        self.km.connection_file = str(self.runtime / "kernel.json")
+        try:
+            try:
+                self.km.start_kernel(env=env, cwd=str(self.scratch))
+            except Exception as exc:  # noqa: BLE001 — any failure to start is a refusal
+                raise SandboxError(f"the sandboxed kernel could not start: {exc}") from exc
+            self.kc = self.km.client()
+            self.kc.start_channels()
+            _wait_ready(self.km, self.kc, self.stderr_log, self.timeout)
+        except BaseException:
+            self.__exit__(None, None, None)
+            raise
+        return self
+
+    def run(self, code: str, timeout: float | None = None) -> tuple[str, str]:
+        """Execute ``code``; ``(status, printed text)`` (an error's ``ename: evalue`` is appended)."""
+        out = []
+
+        def hook(msg):
+            if msg["msg_type"] == "stream":
+                out.append(msg["content"].get("text", ""))
+
+        reply = self.kc.execute_interactive(code, timeout=timeout or self.timeout, output_hook=hook)
+        content = reply["content"]
+        if content["status"] != "ok":
+            out.append(f"{content.get('ename', '')}: {content.get('evalue', '')}")
+        return content["status"], "".join(out)
+
+    def __exit__(self, *exc) -> None:
+        try:
+            if self.kc is not None:
+                self.kc.stop_channels()
+            if self.km is not None and self.km.has_kernel:
+                self.km.shutdown_kernel(now=True)
+        finally:
+            for path in (self.scratch, self.runtime):
+                shutil.rmtree(path, ignore_errors=True)
 
 
 _PROBE = r"""
@@ -250,58 +443,67 @@ try:
     socket.create_connection(("1.1.1.1", 53), timeout=1.0); r["network"] = True
 except OSError:
     r["network"] = False
-r["hidden_visible"] = [p for p in HIDDEN if os.path.exists(p) and os.listdir(p)]
-try:
-    open(WRITE_TEST, "w").close(); r["outside_writable"] = True
-except OSError:
-    r["outside_writable"] = False
+def _seen(top):
+    # what of top the kernel sees besides its mounts and the empty folders that lead to them
+    def mine(p):
+        return any(p == a or p.startswith(a + "/") for a in ALLOWED)
+    def leads(p):
+        return any(a.startswith(p + "/") for a in ALLOWED)
+    if not os.path.lexists(top):
+        return []
+    if mine(top):  # a sensitive folder inside a mount: the mount shows it
+        return [top]
+    seen = []
+    for folder, dirs, files in os.walk(top):
+        for name in files:
+            p = os.path.join(folder, name)
+            if not mine(p):
+                seen.append(p)
+        keep = []
+        for name in dirs:
+            p = os.path.join(folder, name)
+            if leads(p) and not mine(p):
+                keep.append(name)
+            elif not mine(p):
+                seen.append(p)
+        dirs[:] = keep
+    return seen
+r["visible"] = {p: _seen(p)[:3] for p in SENSITIVE if _seen(p)}
+def _can_write(path):
+    try:
+        with open(path, "w") as fh:
+            fh.write("x")
+        os.unlink(path)
+        return True
+    except OSError:
+        return False
+r["writable"] = [p for p in WRITE_TESTS if _can_write(p)]
+r["scratch_writable"] = _can_write(os.path.join(os.getcwd(), "l5-probe-write-test"))
 print("L5PROBE" + json.dumps(r))
 """
 
 
-def probe(data_dir: Path, runtime: Path, scratch: Path, uid: int | None,
-          hidden: list[str], write_test: str, timeout: float = 30.0) -> dict:
-    """Start one sandboxed kernel, check its walls, shut it down.
+def probe(data_dir: Path, folder: Path, uid: int | None, sensitive: list[str], write_tests: list[str],
+          timeout: float = 30.0) -> dict:
+    """Start one sandboxed kernel in ``folder`` (inside a protected folder), check its walls, stop it.
 
-    Raises :class:`SandboxError` with a readable reason if the kernel does not start,
-    or if it can reach the network, see a hidden folder or write outside its scratch.
+    The kernel must not reach the network, must see nothing of the ``sensitive`` folders
+    besides the mounts inside them (of the spec, ``sandbox.json``: the venv may live in
+    the home folder; its own scratch and runtime folders) and the empty folders that
+    lead there, must not be able to create any of
+    the ``write_tests`` files, and must be able to write its scratch folder. Raises
+    :class:`SandboxError` with a readable reason otherwise, or if the kernel does not start.
     """
-    from jupyter_client.manager import KernelManager
-
-    missing = missing_tools()
-    if missing:
-        raise SandboxError(f"missing tools: {', '.join(missing)} (Debian: apt-get install "
-                           "bubblewrap util-linux)")
-    os.environ["JUPYTER_PATH"] = str(data_dir) + os.pathsep + os.environ.get("JUPYTER_PATH", "")
-    stderr_log = Path(runtime) / "probe-kernel.log"
-    if stderr_log.exists():
-        stderr_log.unlink()
-    env = dict(os.environ, L5_SANDBOX_SCRATCH=str(scratch), L5_SANDBOX_STDERR=str(stderr_log))
-    if uid is not None:
-        env["L5_SANDBOX_UID"] = str(uid)
-    km = KernelManager(kernel_name=KERNEL_NAME, transport="ipc", ip=str(Path(runtime) / "probe"))
-    km.connection_file = str(Path(runtime) / "probe-kernel.json")
-    try:
-        km.start_kernel(env=env, cwd=str(scratch))
-    except Exception as exc:  # noqa: BLE001 — any failure to start is a refusal
-        raise SandboxError(f"the sandboxed kernel could not start: {exc}") from exc
-    kc = km.client()
-    try:
-        kc.start_channels()
-        _wait_ready(km, kc, stderr_log, timeout)
-        code = f"HIDDEN = {hidden!r}\nWRITE_TEST = {write_test!r}\n" + _PROBE
-        out = []
-        reply = kc.execute_interactive(
-            code, timeout=timeout,
-            output_hook=lambda m: out.append(m["content"].get("text", "")) if m["msg_type"] == "stream" else None)
-        text = "".join(out)
-        if reply["content"]["status"] != "ok" or "L5PROBE" not in text:
-            raise SandboxError(f"the sandbox probe failed: {reply['content'].get('evalue', text)}")
+    spec = json.loads((Path(data_dir) / "kernels" / KERNEL_NAME / "sandbox.json").read_text())
+    with SandboxKernel(data_dir, folder, uid, timeout) as kernel:
+        allowed = [str(p) for p in spec["readonly"] + [str(kernel.scratch), str(kernel.runtime)]]
+        code = (f"ALLOWED = {allowed!r}\nSENSITIVE = {[str(p) for p in sensitive]!r}\n"
+                f"WRITE_TESTS = {[str(p) for p in write_tests]!r}\n" + _PROBE)
+        status, text = kernel.run(code, timeout)
+        if status != "ok" or "L5PROBE" not in text:
+            raise SandboxError(f"the sandbox probe failed: {text.strip()[-300:]}")
         result = json.loads(text.split("L5PROBE", 1)[1].splitlines()[0])
-    finally:
-        kc.stop_channels()
-        km.shutdown_kernel(now=True)
-    _judge(result, uid, write_test)
+    _judge(result, uid)
     return result
 
 
@@ -324,15 +526,17 @@ def _wait_ready(km, kc, stderr_log: Path, timeout: float) -> None:
                 raise SandboxError(f"the sandboxed kernel did not answer within {timeout:.0f} s") from exc
 
 
-def _judge(result: dict, uid: int | None, write_test: str) -> None:
+def _judge(result: dict, uid: int | None) -> None:
     """:class:`SandboxError` naming every wall the probe found open."""
     problems = []
     if result["network"]:
         problems.append("the kernel can reach the network")
-    if result["hidden_visible"]:
-        problems.append(f"the kernel can see {result['hidden_visible']}")
-    if result["outside_writable"]:
-        problems.append(f"the kernel can write {write_test}")
+    for folder, seen in result["visible"].items():
+        problems.append(f"the kernel can see into {folder} ({', '.join(seen)})")
+    if result["writable"]:
+        problems.append(f"the kernel can write {', '.join(result['writable'])}")
+    if not result["scratch_writable"]:
+        problems.append("the kernel cannot write its scratch folder")
     if uid is not None and result["uid"] != uid:
         problems.append(f"the kernel runs as uid {result['uid']}, not {uid}")
     if problems:

@@ -75,8 +75,7 @@ def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: dict
 
         c.Execute.kernel_name = KERNEL_NAME
         c.KernelManager.transport = "ipc"
-        c.KernelManager.ip = str(root / "runtime" / "kernel")
-        c.KernelManager.connection_file = str(root / "runtime" / "kernel.json")
+        # KernelManager.ip and .connection_file: per kernel, in Grader._autograde_one
     return c
 
 
@@ -107,11 +106,12 @@ class Grader:
         self.config = nbgrader_config(Path(course_config), self.root, db_url, settings)
         self.coursedir = CourseDirectory(config=self.config)
         self.uid = None
+        self._kernels = 0  # kernels started: each gets runtime/k<n>
         if settings.get("sandbox"):
             from . import sandbox
 
             self.uid = sandbox.sandbox_uid(worker)
-            sandbox.prepare_runtime(self.root / "runtime", self.uid)
+            (self.root / "runtime").mkdir(mode=0o700, exist_ok=True)  # the kernels' own folders go inside
             data_dir = settings["kernel_data_dir"]
             os.environ["JUPYTER_PATH"] = data_dir + os.pathsep + os.environ.get("JUPYTER_PATH", "")
             os.environ["JUPYTER_RUNTIME_DIR"] = str(self.root / "runtime")
@@ -225,17 +225,27 @@ class Grader:
         return logs
 
     def _autograde_one(self, Autograde, student: str, stem: str) -> tuple[bool, str]:
+        # one kernel: an empty scratch folder and a runtime folder (connection file, ipc
+        # sockets) of its own, both made fresh for it and removed once it has stopped
         scratch = self.root / "scratch" / student
+        self._kernels += 1
+        runtime = self.root / "runtime" / f"k{self._kernels}"
         if self.settings.get("sandbox"):
-            from .sandbox import prepare_scratch
+            from .sandbox import prepare_runtime, prepare_scratch
 
             prepare_scratch(scratch, self.uid)
+            prepare_runtime(runtime, self.uid)
             os.environ["L5_SANDBOX_SCRATCH"] = str(scratch)
+            os.environ["JUPYTER_RUNTIME_DIR"] = str(runtime)
+            # nbclient builds the kernel manager from the converter's config, built anew in _run
+            self.config.KernelManager.ip = str(runtime / "kernel")
+            self.config.KernelManager.connection_file = str(runtime / "kernel.json")
         try:
             return self._run(Autograde, student, stem)
         finally:
-            if scratch.exists():
-                shutil.rmtree(scratch, ignore_errors=True)
+            for path in (scratch, runtime):
+                if path.exists():
+                    shutil.rmtree(path, ignore_errors=True)
 
     def _output_problems(self, student: str, stem: str) -> list[str]:
         nb = load(self.root / "autograded" / student / ASSIGNMENT / f"{stem}.ipynb")
