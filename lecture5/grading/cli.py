@@ -6,7 +6,8 @@ See docs/ta-guide.md for the TA's walk-through and the trust model. In short:
    LMS zip), keep an untouched read-only copy of every student's files in
    ``OUT/originals/``;
 2. build the nbgrader course in ``OUT/course`` from the masters (``generate_assignment``),
-   one worker course per worker in ``OUT/work/w<k>``;
+   one worker course per worker in ``OUT/work/w<k>`` (removed at the end of the run);
+   OUT is 0700 and nothing in it is readable by other users;
 3. probe the sandbox (bubblewrap + prlimit); refuse if it cannot start;
 4. grade students in parallel, one student per worker at a time, one sandboxed kernel per
    notebook; each finished student is recorded at once in ``OUT/state/`` (so an
@@ -25,6 +26,7 @@ import json
 import os
 import queue
 import shutil
+import stat
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -395,13 +397,31 @@ def main(argv=None) -> int:
     bin_dir = str(Path(sys.executable).parent)
     os.environ["PATH"] = bin_dir + os.pathsep + os.environ.get("PATH", "")  # nbgrader runs alembic
     out = args.out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    with _Lock(out / ".lock"):
-        try:
-            return _main(args, out, bin_dir)
-        except intake.IntakeError as exc:
-            print(f"lecture5-grade: {exc}", file=sys.stderr)
-            return 1
+    umask = os.umask(0o077)  # nothing the grader writes is for other users: OUT holds the masters
+    try:
+        out.mkdir(parents=True, exist_ok=True, mode=0o700)
+        _private(out)
+        with _Lock(out / ".lock"):
+            try:
+                return _main(args, out, bin_dir)
+            except intake.IntakeError as exc:
+                print(f"lecture5-grade: {exc}", file=sys.stderr)
+                return 1
+            finally:
+                _private(out)  # copies (shutil.copy) keep their source's mode: once more at the end
+    finally:
+        os.umask(umask)
+
+
+def _private(out: Path) -> None:
+    """OUT 0700, and nothing in it readable by others (an OUT of an earlier version was 0755/0644)."""
+    os.chmod(out, 0o700)
+    for folder, dirs, files in os.walk(out):
+        for name in dirs + files:
+            path = os.path.join(folder, name)
+            mode = os.lstat(path).st_mode
+            if not stat.S_ISLNK(mode) and mode & 0o077:
+                os.chmod(path, stat.S_IMODE(mode) & ~0o077)
 
 
 def normalize_db_url(url: str | None) -> str | None:
@@ -542,7 +562,7 @@ def _prepare_sandbox(run: _Run) -> bool:
               file=sys.stderr)
         return False
     finally:
-        shutil.rmtree(out / "work" / "probe", ignore_errors=True)
+        _remove_work(out, ["probe"])
     return True
 
 
@@ -607,6 +627,7 @@ class _Workers:
         self.ctx = mp.get_context("spawn")
         self.tasks, self.results = self.ctx.Queue(), self.ctx.Queue()
         self.procs, self.current = {}, {}  # worker -> process, worker -> student it grades
+        self.started: set[int] = set()      # workers whose course OUT/work/w<k> was made
         for item in todo:
             self.tasks.put(item)
         for k in range(min(run.args.workers, len(todo))):
@@ -618,6 +639,7 @@ class _Workers:
 
         run = self.run
         root, db = _worker_course(run.tmpl, run.out, k, run.mhash, run.args.db)
+        self.started.add(k)
         p = self.ctx.Process(target=worker_main, name=f"lecture5-grade-w{k}", daemon=True,
                              args=(k, str(root), str(run.course / "nbgrader_config.py"), db,
                                    run.settings, self.tasks, self.results))
@@ -668,6 +690,22 @@ class _Workers:
                 p.terminate()
         for p in self.procs.values():
             p.join(timeout=10)
+            if p.is_alive():
+                p.kill()
+                p.join(timeout=10)
+        # The worker courses hold copies of the masters (source/) and, with SQLite, gradebooks
+        # with the hidden tests: gone with the run. Resuming needs only OUT/state and OUT/course.
+        _remove_work(self.run.out, [f"w{k}" for k in sorted(self.started)])
+
+
+def _remove_work(out: Path, names: list[str]) -> None:
+    """Remove ``OUT/work/<name>`` for each name, and ``OUT/work`` once it is empty."""
+    for name in names:
+        shutil.rmtree(out / "work" / name, ignore_errors=True)
+    try:
+        (out / "work").rmdir()
+    except OSError:  # not empty, or not there
+        pass
 
 
 def _grade_all(run: _Run, todo: list, store: StateStore, dbstore: DbStore | None,

@@ -327,8 +327,12 @@ def test_sandbox_walls_held(graded):
         assert path.read_bytes() == data, path
     assert not list(graded["tmp"].rglob("pwned*"))
     assert not (Path(sys.prefix) / "pwned.txt").exists()
-    for gb in (out / "work").glob("w*/gradebook.db"):
-        assert b"pwned" not in gb.read_bytes()
+    assert b"pwned" not in (out / "course" / "gradebook.db").read_bytes()
+    # the worker courses (copies of the masters, SQLite gradebooks) are gone with the run,
+    # and OUT is not for other users (the kernel's uid included)
+    assert not (out / "work").exists()
+    assert out.stat().st_mode & 0o777 == 0o700
+    assert not [p for p in out.rglob("*") if not p.is_symlink() and p.stat().st_mode & 0o077]
 
 
 def test_originals_kept_untouched(graded):
