@@ -7,7 +7,8 @@ import numpy as np
 
 from ..mdp import LEFT, RIGHT, STAY, hallway, lean_toward_dock, stay_put, toward_dock
 from ..evaluation import reach_probability
-from . import (Case, Mistake, as_array, as_number, call_student, check_choice, check_function, check_value,
+from . import (Case, Mistake, as_array, as_number, call_student, call_student_many, check_choice, check_function,
+               check_value,
                fail, first_hint, passed)
 
 __all__ = ["check_policy_08", "check_sample_trajectory",
@@ -85,19 +86,22 @@ def _check_sampling(label, sample_trajectory, mdp) -> None:
     """Reproducible from the rng, random across seeds, and 0.8/0.2 in its first steps."""
     p08 = lean_toward_dock(mdp)
 
-    def run(start, horizon, rng):
-        return _states(label, call_student(label, sample_trajectory, mdp, p08, start, horizon, rng,
-                                           what="sample_trajectory"))
+    def runs(calls):
+        outs = call_student_many(label, sample_trajectory, [(mdp, p08, start, horizon, rng)
+                                                            for start, horizon, rng in calls],
+                                 what="sample_trajectory")
+        return [_states(label, out) for out in outs]
 
     seed = np.random.default_rng
-    if any(run(0, 12, seed(k)) != run(0, 12, seed(k)) for k in range(10)):
+    pairs = runs([(0, 12, seed(k)) for k in range(10) for _ in range(2)])
+    if any(a != b for a, b in zip(pairs[0::2], pairs[1::2])):
         fail(label, "two calls with the same seed gave different trajectories: draw every random number "
                     "from the rng argument, never from np.random directly.")
-    if len({tuple(run(3, 6, seed(s))) for s in range(20)}) == 1:
+    if len({tuple(t) for t in runs([(3, 6, seed(s)) for s in range(20)])}) == 1:
         fail(label, "20 different seeds all gave the same trajectory: the actions must be sampled from "
                     "policy[s] with the rng, not always the most likely one.")
     rng = seed(2024)
-    share_right = float(np.mean([run(3, 1, rng)[-1] == 4 for _ in range(1500)]))
+    share_right = float(np.mean([t[-1] == 4 for t in runs([(3, 1, rng)] * 1500)]))
     if abs(share_right - 0.2) < 0.05:
         fail(label, "the robot steps right about 20% of the time under the 0.8-right policy: are the "
                     "action columns swapped?")

@@ -68,17 +68,13 @@ def _weighted(rewards, weights):
     return float(sum(w * r for w, r in zip(weights, rewards)))
 
 
-def _reference(rewards, gamma):
-    return _weighted(rewards, [gamma ** t for t in range(len(rewards))])
-
-
 #: What typical wrong implementations return, each with its hint.
 _MISTAKES = [
     Mistake("Off by a factor of γ: did your exponent start at 1 (γ^(t+1))? The first reward gets γ^0 = 1.",
             lambda r, g: _weighted(r, [g ** (t + 1) for t in range(len(r))])),
     Mistake("The weights run the wrong way: r_0, the first reward, gets weight γ^0 = 1 and the last reward the "
             "smallest weight. Did you reverse the list, or count the exponents down from the end?",
-            lambda r, g: _reference(list(r)[::-1], g)),
+            lambda r, g: _weighted(list(r)[::-1], [g ** t for t in range(len(r))])),
     Mistake("You added the rewards without discounting: multiply r_t by γ^t before adding.",
             lambda r, g: float(sum(r))),
     Mistake("You multiplied by γ·t; the weight is the power γ^t (gamma ** t).",
@@ -88,8 +84,8 @@ _MISTAKES = [
     Mistake("The first reward r_0 is missing from your sum: does your loop start at 1?",
             lambda r, g: _weighted(r[1:], [g ** t for t in range(1, len(r))])),
     Mistake("The last reward is missing from your sum: does your loop stop one step early?",
-            lambda r, g: _reference(r[:-1], g)),
-    Mistake("your result has the wrong sign.", lambda r, g: -_reference(r, g)),
+            lambda r, g: _weighted(r[:-1], [g ** t for t in range(len(r) - 1)])),
+    Mistake("your result has the wrong sign.", lambda r, g: -_weighted(r, [g ** t for t in range(len(r))])),
 ]
 
 
@@ -101,7 +97,8 @@ def _case(rewards, gamma, otherwise=None, shown=None):
 def check_return_function(discounted_return) -> None:
     """Check ``discounted_return(rewards, gamma)`` = Σ_t γ^t r_t on several cases, and diagnose mistakes."""
     check_function(
-        "Exercise 3.2", discounted_return, name="discounted_return", reference=_reference, mistakes=_MISTAKES,
+        "Exercise 3.2", discounted_return, name="discounted_return", reference=lambda r, g: _weighted(r, [g ** t for t in range(len(r))]),
+        mistakes=_MISTAKES,
         cases=[_case(r, g) for r, g in _CASES] + [
             _case([], 0.9, "should be 0: an empty sum is zero."),
             _case(np.array(_CASES[0][0]), 0.7, "differs from the same rewards given as a list: treat any "

@@ -6,19 +6,19 @@ A failing check names the likely mistake; no message contains an expected value.
 
 from __future__ import annotations
 
-import contextlib
 from dataclasses import replace
 from functools import partial
 
 import numpy as np
 
-from ..evaluation import bellman_backup as _lib_backup
+from .. import evaluation
 from ..evaluation import evaluate_exact, evaluation_sweeps
 from ..mdp import TabularMDP, hallway, lean_toward_dock, practice_mdp, toward_dock
-from . import Case, Library, Mistake, as_vector, check_choice, check_function, check_number, close
+from . import (Case, Library, Mistake, as_vector, check_choice, check_function, check_number, close,
+               require, with_course_function)
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
-           "FORBIDDEN_MODULES", "reference_backup_for"]
+           "FORBIDDEN_MODULES", "with_correct_backup"]
 
 #: Library modules the code lab must not call.
 FORBIDDEN_MODULES = ("lecture5.evaluation",)
@@ -191,7 +191,7 @@ def check_backup(bellman_backup) -> None:
     cases = [_case("bellman_backup", mdp, (policy, V, gamma), f"{name}, γ = {gamma}")
              for name, mdp, policy, V, gamma in _backup_cases()]
     check_function(
-        "Exercise 5.2", bellman_backup, name="bellman_backup", cases=cases, reference=_lib_backup,
+        "Exercise 5.2", bellman_backup, name="bellman_backup", cases=cases, reference=evaluation.bellman_backup,
         mistakes=_BACKUP_MISTAKES, otherwise=_wrong_states,
         keep_inputs="your function changed the V it was given. Build a new array; the sweep reads only the "
                     "old values.",
@@ -202,32 +202,10 @@ def check_backup(bellman_backup) -> None:
 # ---------------------------------------------------------------------------
 # Exercise 5.3: policy_evaluation(mdp, policy, gamma, tol)
 
-def _reference_backup(mdp, policy, V, gamma):
-    """A correct synchronous sweep (numpy only), swapped in while Exercise 5.3 is checked."""
-    policy = np.asarray(policy, dtype=float)
-    V = np.asarray(V, dtype=float)
-    out = np.einsum("sa,sa->s", policy, mdp.R) + gamma * np.einsum("sa,sat,t->s", policy, mdp.P, V)
-    out[mdp.terminal] = 0.0
-    return out
-
-
-@contextlib.contextmanager
-def reference_backup_for(func):
-    """While active, the name ``bellman_backup`` seen by ``func`` is a correct backup.
-
-    So Exercise 5.3 is checked on its sweeping logic alone, and a slip in 5.2
-    is not counted twice.
-    """
-    namespace = getattr(func, "__globals__", None)
-    if namespace is None or "bellman_backup" not in namespace:
-        yield
-        return
-    saved = namespace["bellman_backup"]
-    namespace["bellman_backup"] = _reference_backup
-    try:
-        yield
-    finally:
-        namespace["bellman_backup"] = saved
+def with_correct_backup(policy_evaluation):
+    """``policy_evaluation`` as it runs when the name ``bellman_backup`` in its globals is the course's
+    correct backup: so Exercise 5.3 is judged on its sweeping alone, and a slip in 5.2 is not counted twice."""
+    return with_course_function(policy_evaluation, "bellman_backup", evaluation.bellman_backup)
 
 
 def _sweeps_done(out, mdp, policy, gamma, tol):
@@ -265,9 +243,9 @@ def check_policy_evaluation(policy_evaluation) -> None:
     """Check that ``policy_evaluation`` sweeps to the fixed point V^π (with a correct backup swapped in)."""
     cases = _evaluation_cases()
     spied = replace(cases[1], name=cases[1].name.replace("1e-10", "1e-8"), args=cases[1].args[:3] + (1e-8,))
-    with reference_backup_for(policy_evaluation):
-        check_function(
-            "Exercise 5.3", policy_evaluation, name="policy_evaluation", cases=cases,
+    check_function(
+            "Exercise 5.3", with_correct_backup(require(policy_evaluation, "Exercise 5.3")), name="policy_evaluation",
+            cases=cases,
             reference=lambda mdp, policy, gamma, tol: evaluate_exact(mdp, policy, gamma),
             compare=partial(close, tol=1e-7), mistakes=_EVALUATION_MISTAKES,
             otherwise="your values are not the fixed point of the backup (this check runs your function with a "

@@ -30,10 +30,6 @@ def _phi(states):
 # ---------------------------------------------------------------------------
 # Exercise 6.1: fit_clone(states, actions) -> w of shape (3,).
 
-def _reference_fit(states, actions):
-    return fit_bc(lane_features(states), actions)
-
-
 def _fit_cases():
     rng = np.random.default_rng(61)
     S = np.column_stack([rng.uniform(-0.5, 0.5, 12), rng.uniform(-0.1, 0.1, 12)])
@@ -59,19 +55,19 @@ _FIT_MISTAKES = [
     Mistake(lambda w, *_: f"fit_clone returned {w.size} weights; expected one per feature (offset, heading, 1).",
             test=lambda w, S, a: w.shape != (3,)),
     Mistake("Your weights have the wrong sign: fit the features to the actions as they are (Φ w ≈ a), not to −a.",
-            lambda S, a: -_reference_fit(S, a)),
+            lambda S, a: -fit_bc(lane_features(S), a)),
     Mistake("The weights are right but in another order: use the columns (offset, heading, 1), in that order.",
-            test=lambda w, S, a: any(_close(w[list(p)], _reference_fit(S, a)) or _close(w, _reference_fit(S, a)[list(p)])
+            test=lambda w, S, a: any(_close(w[list(p)], fit_bc(lane_features(S), a)) or _close(w, fit_bc(lane_features(S), a)[list(p)])
                                      for p in _PERMUTATIONS)),
     Mistake("Your weights do not minimise the squared error ‖Φ w − a‖² on these demonstrations: solve it with "
             "np.linalg.lstsq(Phi, actions, rcond=None).",
-            test=lambda w, S, a: _sse(w, S, a) > _sse(_reference_fit(S, a), S, a) * (1 + 1e-6) + 1e-12),
+            test=lambda w, S, a: _sse(w, S, a) > _sse(fit_bc(lane_features(S), a), S, a) * (1 + 1e-6) + 1e-12),
 ]
 
 
 def check_fit_clone(fit_clone) -> None:
     """Exercise 6.1: ``fit_clone(states, actions)`` returns the least-squares weights on (offset, heading, 1)."""
-    check_function("Exercise 6.1", fit_clone, name="fit_clone", cases=_fit_cases(), reference=_reference_fit,
+    check_function("Exercise 6.1", fit_clone, name="fit_clone", cases=_fit_cases(), reference=lambda S, a: fit_bc(lane_features(S), a),
                    mistakes=_FIT_MISTAKES, convert=as_array, compare=_close, library=_NUMPY_ONLY,
                    otherwise="Your weights differ from the least-squares solution on (offset, heading, 1).",
                    success="Your clone's weights match least squares on the demonstrations.")
@@ -102,7 +98,7 @@ def _own_weights(fit_clone):
 def _weights_to_judge(fit_clone):
     """``(reference weights, the student's own weights)``: the latter None if unusable or equal to the former."""
     demos = demo_data()
-    ref = _reference_fit(demos.states, demos.actions)
+    ref = fit_bc(lane_features(demos.states), demos.actions)
     own = _own_weights(fit_clone)
     if own is not None and close(own, ref):
         own = None

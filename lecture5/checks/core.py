@@ -11,8 +11,9 @@ check is mostly data:
 
 and one call of :func:`check_function` (a function answer), :func:`check_value` (a computed
 value), :func:`check_number` (a hand answer, stored as a hash) or :func:`check_choice` (a quiz).
-Student functions are only ever *called* (under the grader they arrive wrapped, and run on a
-thread of their own).
+Student functions are only ever *called*: under the grader, where grade cells run in the
+grader's own process, they arrive as proxies whose calls run in the student's kernel
+(:mod:`lecture5.grading.judge`), and the same checks work on them.
 """
 
 from __future__ import annotations
@@ -26,12 +27,12 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from ..grading.hidden import library_calls
+from .._spy import exempt, library_calls
 
 __all__ = ["CheckFailed", "answer_hash", "normalize_choice", "require", "passed", "fail",
            "call_student", "as_number", "as_array", "as_vector", "close",
            "check_number", "check_choice", "Case", "Mistake", "Library", "first_hint",
-           "check_function", "check_value"]
+           "check_function", "check_value", "with_course_function", "call_student_many"]
 
 _SALT = "lecture5:"
 
@@ -123,7 +124,7 @@ def call_student(label, func, *args, what="your function", modules=None, allowed
 
     ``NotImplementedError`` (a blank answer) and :class:`CheckFailed` pass through. With
     ``modules`` (e.g. ``("lecture5",)``) the call runs under the library spy
-    (:func:`lecture5.grading.hidden.library_calls`, with ``allowed`` names whitelisted), and
+    (:func:`lecture5._spy.library_calls`, with ``allowed`` names whitelisted), and
     entering those modules fails with a hint that ends in ``advice``.
 
     Examples
@@ -142,10 +143,58 @@ def call_student(label, func, *args, what="your function", modules=None, allowed
     """
     if modules is None:
         return _call(label, func, args, kwargs, what)
-    result, names = library_calls(_call, label, func, args, kwargs, what, modules=modules, allowed=allowed)
+    if getattr(func, "__l5_spied__", None) is not None:   # a proxy of the kernel: the kernel watches
+        result, names = _call(label, lambda *a, **k: library_calls(func, *a, modules=modules, allowed=allowed,
+                                                                     **k), args, kwargs, what)
+    else:
+        result, names = library_calls(_call, label, func, args, kwargs, what, modules=modules, allowed=allowed)
     if names:
         fail(label, _library_hint(what, names, modules, advice))
     return result
+
+
+def call_student_many(label, func, arglist, *, what="your function"):
+    """``[func(*args) for args in arglist]``, a crash (other than the stub's) turned into a hint.
+
+    A proxy of the kernel (under the grader) gets all the calls in one round trip; a
+    generator shared by the calls is shared in the kernel too.
+    """
+    batch = getattr(func, "calls", None) if type(func).__name__ == "KernelFunction" else None
+    if batch is None:
+        return [_call(label, func, tuple(args), {}, what) for args in arglist]
+    results = _call(label, lambda: batch([tuple(a) for a in arglist], errors="keep"), (), {}, what)
+    for result in results:
+        if isinstance(result, NotImplementedError):
+            raise result
+        if isinstance(result, Exception):
+            fail(label, f"{what} raised {type(result).__name__}: {result}")
+    return results
+
+
+def with_course_function(func, name: str, replacement):
+    """``func`` as it runs when ``name`` in its globals is the course function ``replacement``.
+
+    So one exercise can be judged on its own when it calls another one (Exercise 5.3
+    sweeps with a correct ``bellman_backup``). While the replacement runs the library spy
+    does not count it. A proxy of the kernel (under the grader) substitutes in the kernel.
+    """
+    remote = getattr(func, "__l5_substitute__", None)
+    if remote is not None:
+        return remote({name: replacement})
+    scope = getattr(func, "__globals__", None)
+    if scope is None or name not in scope:
+        return func
+
+    def substituted(*args, **kwargs):
+        saved = scope[name]
+        scope[name] = replacement
+        try:
+            with exempt(replacement):
+                return func(*args, **kwargs)
+        finally:
+            scope[name] = saved
+
+    return substituted
 
 
 # --------------------------------------------------------------------------- validators

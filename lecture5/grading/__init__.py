@@ -1,7 +1,8 @@
 """TA grading: nbgrader-based batch grading of student submissions.
 
-Most of it needs the ``course`` extra (nbgrader). Two modules do not, because they also
-run in students' kernels: :mod:`lecture5.grading.hidden` (the library-call spy the
-self-checks and hidden tests share, plain comparisons) and :mod:`lecture5.grading.guard`
-(the grader's guard inside a grading kernel). Nothing here is imported by ``import lecture5``.
+Most of it needs the ``course`` extra (nbgrader) and runs only in the grader's processes.
+Three modules do not: :mod:`lecture5.grading.bridge` and :mod:`lecture5.grading.wire` run in
+a grading kernel too (the kernel's half of the plain-data exchange), and
+:mod:`lecture5.grading.hidden` is what hidden tests import, in the grader and when the
+masters run on their own. Nothing here is imported by ``import lecture5``.
 """

@@ -1,10 +1,14 @@
-"""nbgrader preprocessors of the grader: what happened while a notebook ran, and clean feedback.
+"""nbgrader preprocessors of the grader: grade cells judged in the grader, bookkeeping, clean feedback.
 
-* :class:`GradingExecute` is the lead's :class:`~lecture5.grading.integrity.IntegrityExecute`
-  (grade cells must print their completion marker) plus bookkeeping: it remembers which
-  cell was running when the kernel died, which cells timed out, caps the bytes of output
-  kept per cell (a student who prints a gigabyte must not take the grader down), and
-  stops a notebook that overruns its total time budget. Everything it notices goes into
+* :class:`GradingExecute` is nbgrader's Execute with one change of substance: a grade cell
+  is never sent to the student's kernel. The grader runs it in its own process
+  (:func:`lecture5.grading.judge.run_grade_cell`), with the student's names fetched from
+  the kernel as plain data and the student's functions as proxies whose calls run in the
+  kernel, each request with the cell timeout (an endless loop is interrupted). The
+  cell's outcome becomes its outputs, which nbgrader scores as usual. Around that it
+  keeps books: which cell was running when the kernel died, which cells timed out, the
+  bytes of output kept per cell (a student who prints a gigabyte must not take the grader
+  down), and the notebook's total time budget. Everything it notices goes into
   :data:`EVENTS`, which the worker turns into named problems.
 * :class:`ScrubHiddenTests` runs in ``generate_feedback`` after nbgrader's
   ``ClearHiddenTests``: it blanks every output line (tracebacks included, which
@@ -20,14 +24,16 @@ import html
 import re
 import time
 from pathlib import Path
+from queue import Empty
 
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
-from nbformat.notebooknode import NotebookNode
-from nbgrader.preprocessors import NbGraderPreprocessor
+from nbclient.util import ensure_async, run_sync
+from nbformat.notebooknode import NotebookNode, from_dict
+from nbgrader.preprocessors import Execute, NbGraderPreprocessor
 from traitlets import Integer, Unicode
 
-from ..notebook import HIDDEN, cell_label, cells, load, secret_lines
-from .integrity import MARKER_PREFIX, IntegrityExecute
+from ..notebook import GRADE, HIDDEN, Cell, cell_label, cells, load, secret_lines
+from . import bridge, hidden, judge, scan, wire
 
 __all__ = ["GradingExecute", "ScrubHiddenTests", "EVENTS", "leaked_lines", "ANSI"]
 
@@ -39,9 +45,12 @@ _CURRENT: dict = {}
 ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 
-class GradingExecute(IntegrityExecute):
-    """nbgrader's Execute with the integrity marker, an output cap and an event log."""
+class GradingExecute(Execute):
+    """nbgrader's Execute, with grade cells judged in the grader, an output cap and an event log."""
 
+    master_dir = Unicode(
+        "", help="folder of the master notebooks (source/<assignment>); their cells say which "
+                 "names a grade cell takes from the student and which imports it does again").tag(config=True)
     max_output_bytes = Integer(
         2_000_000, help="output bytes kept per cell; the rest is dropped with a note").tag(config=True)
     notebook_budget = Integer(
@@ -52,6 +61,13 @@ class GradingExecute(IntegrityExecute):
         _CURRENT.clear()
         self._started = time.monotonic()
         self._budget_spent = False
+        master = self._master(nb, resources or {})
+        # Only the master's own grade cells run here, and only as the master has them: a cell of the
+        # submission that merely claims to be a grade cell is student code and goes to the kernel.
+        self._sources = {} if master is None else {
+            c.grade_id: c.source for c in cells(master) if c.cell_type == "code" and c.role == GRADE}
+        self._specs = {} if master is None else judge.grade_cell_specs(master)
+        hidden.begin_notebook(scan.course_answer_uses(nb, master) if master is not None else {})
         try:
             return super().preprocess(nb, resources, km)
         except DeadKernelError:
@@ -61,6 +77,16 @@ class GradingExecute(IntegrityExecute):
         except CellTimeoutError:
             EVENTS.append({"kind": "unresponsive", "cell": _CURRENT.get("label")})
             raise
+        finally:
+            hidden.begin_notebook()
+
+    def _master(self, nb, resources) -> dict:
+        name = (resources.get("nbgrader") or {}).get("notebook")
+        path = Path(self.master_dir) / f"{name}.ipynb" if self.master_dir and name else None
+        if path is not None and path.exists():
+            return load(path)
+        self.log.warning("no master for %s in %r: its grade cells cannot be judged", name, self.master_dir)
+        return None
 
     async def _async_check_alive(self):
         try:
@@ -86,17 +112,91 @@ class GradingExecute(IntegrityExecute):
                 evalue=f"not run: the notebook used up its {self.notebook_budget} s time budget",
                 traceback=[f"NotRun: the notebook used up its {self.notebook_budget} s time budget"])]
             return cell, resources
+        if cell.cell_type == "code" and Cell(cell).role == GRADE:
+            if Cell(cell).grade_id in self._sources:
+                return self._grade_cell(cell, resources, index)
+            if not self._sources:
+                cell.outputs = [from_dict({"output_type": "error", "ename": "NoMaster", "evalue": (
+                    "the grader has no master for this notebook"), "traceback": ["NoMaster"]})]
+                return cell, resources
         return super().preprocess_cell(cell, resources, index)
 
-    def note_tampering(self, label, what: str) -> None:
-        """What the guard found (see IntegrityExecute) becomes a named problem."""
-        super().note_tampering(label, what)
-        EVENTS.append({"kind": "tamper", "cell": label or _CURRENT.get("label"), "what": what})
+    # -- grade cells, judged here ------------------------------------------------------------
+    def _grade_cell(self, cell, resources, index):
+        label = cell_label(cell, index)
+        source = self._sources[Cell(cell).grade_id]
+        spec = self._specs.get(label) or {"imports": [], "names": []}
+        try:
+            student = judge.fetch(spec["names"], self.kernel_request)
+        except judge.KernelError as exc:
+            student = {}
+            self.log.warning("grade cell %s: %s", label, exc)
+        result = judge.run_grade_cell(source, spec["imports"], student, label, fatal=(DeadKernelError,))
+        outputs = []
+        for out in result.outputs():
+            size = _content_size(out)
+            if self._cell_bytes + size > self.max_output_bytes:
+                EVENTS.append({"kind": "output", "cell": label})
+                outputs.append(from_dict({"output_type": "stream", "name": "stderr", "text": (
+                    f"\n[output truncated by the grader: this cell printed more than "
+                    f"{self.max_output_bytes:,} bytes]\n")}))
+                if out["output_type"] == "error":
+                    outputs.append(from_dict(out))
+                break
+            self._cell_bytes += size
+            outputs.append(from_dict(out))
+        cell.outputs = outputs
+        cell.execution_count = None
+        return cell, resources
 
-    def reset_failed(self) -> None:
-        """The integrity reset failed (see IntegrityExecute): a named problem."""
-        super().reset_failed()
-        EVENTS.append({"kind": "reset-failed", "cell": _CURRENT.get("label")})
+    def kernel_request(self, payload: dict) -> dict:
+        """Send one request to the kernel's bridge (:mod:`lecture5.grading.bridge`); its reply as a dict.
+
+        The request is an empty execute request with one ``user_expressions`` entry, which
+        IPython evaluates without any input transformer. It waits at most the cell timeout,
+        then interrupts the kernel once; the reply is JSON text, read as plain data.
+        """
+        if self.kc is None:
+            raise judge.KernelError("no kernel")
+        expression = bridge.EXPRESSION.format(request=repr(wire.dumps(payload)))
+        msg_id = self.kc.execute("", silent=True, store_history=False, user_expressions={"r": expression})
+        reply = self._wait_request(msg_id, self._get_timeout(None))
+        result = (reply.get("content", {}).get("user_expressions") or {}).get("r") or {}
+        if result.get("status") != "ok":
+            raise judge.KernelError(f"the kernel could not answer: {str(result.get('ename'))[:100]}: "
+                                    f"{str(result.get('evalue'))[:300]}")
+        text = result.get("data", {}).get("text/plain", "")
+        try:
+            data = wire.loads(text)
+        except (ValueError, wire.WireError) as exc:
+            raise judge.KernelError(f"the kernel's answer is not plain data ({exc})") from None
+        if not isinstance(data, dict):
+            raise judge.KernelError("the kernel's answer is not plain data")
+        if "fault" in data:
+            raise judge.KernelError(f"the kernel could not answer: {str(data['fault'])[:300]}")
+        return data
+
+    async def _async_wait_request(self, msg_id, timeout):
+        deadline = time.monotonic() + (timeout or 30)
+        interrupted = False
+        while True:
+            try:
+                msg = await ensure_async(self.kc.shell_channel.get_msg(timeout=self.shell_timeout_interval))
+            except Empty:
+                await self._async_check_alive()
+                if time.monotonic() > deadline:
+                    if interrupted:
+                        EVENTS.append({"kind": "unresponsive", "cell": _CURRENT.get("label")})
+                        raise judge.KernelError("the kernel did not answer, even after an interrupt")
+                    EVENTS.append({"kind": "timeout", "cell": _CURRENT.get("label")})
+                    await ensure_async(self.km.interrupt_kernel())
+                    interrupted = True
+                    deadline = time.monotonic() + 10
+                continue
+            if msg["parent_header"].get("msg_id") == msg_id:
+                return msg
+
+    _wait_request = run_sync(_async_wait_request)
 
     def _over_budget(self) -> bool:
         if time.monotonic() - self._started <= self.notebook_budget:
@@ -154,8 +254,8 @@ _PREFIX = re.compile(r"^\s*(?:-+>|->)?\s*\d*\s?")
 
 def _quotes_secret(line: str, secret: list[str]) -> bool:
     plain = ANSI.sub("", line)
-    if MARKER_PREFIX in plain or "HIDDEN TESTS" in plain:
-        return True  # the completion marker or a hidden-test delimiter, e.g. printed from In[...]
+    if "HIDDEN TESTS" in plain:
+        return True  # a hidden-test delimiter, e.g. printed from In[...]
     core = _PREFIX.sub("", plain, count=1).strip()
     if not core:
         return False

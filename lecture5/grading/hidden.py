@@ -1,107 +1,129 @@
-"""What hidden tests and self-checks share: the one library-call spy, and plain comparisons.
+"""What hidden tests share: plain comparisons, the no-course-answer rule, batched calls, a memory.
 
 Hidden tests (the lines between ``### BEGIN HIDDEN TESTS`` and ``### END HIDDEN TESTS``
 in the masters) import this module as ``from lecture5.grading import hidden as _h``.
-Under the grader they run in a namespace the grader builds (see
-:mod:`lecture5.grading.guard`): pristine builtins, freshly restored ``lecture5`` and numpy
-modules, and the student's own names wrapped so that student code runs on a thread of
-its own. Outside the grader (nbval on the masters, a student's own kernel) the same
-helpers work directly.
+Under the grader they run in the grading process (:mod:`lecture5.grading.judge`): the
+student's values arrive as plain data and the student's functions as proxies whose calls
+run in the kernel. On the masters (nbval, a TA's own kernel) the same code runs directly
+on the notebook's names. Both ways the helpers mean the same:
 
-The module needs nothing beyond the standard library: it is imported in students'
-kernels too (by the self-checks), where nbgrader is not installed.
+* :func:`no_library` calls a student function and fails if it used the course's own
+  implementation of what it was asked to write: by what the grader read in the answer
+  cells before anything ran (:func:`begin_notebook`), or by the course functions the call
+  entered (under the grader, as the kernel reports them: a missing report fails too);
+* :func:`calls` sends many calls of one function in one round trip;
+* :func:`remember` / :func:`recall` carry a result from one grade cell to a later one of the
+  same notebook, so that a test never calls a student function again after later answer
+  cells ran (they could have changed it) and believes it.
+
+The module needs only the standard library (and :mod:`lecture5._spy`).
 """
 
 from __future__ import annotations
 
-import os
-import sys
+from .._spy import library_calls
 
-__all__ = ["library_calls", "no_library", "number", "floats", "close", "choice"]
+__all__ = ["begin_notebook", "remember", "recall", "own_work", "calls", "no_library", "no_library_calls",
+           "library_calls", "number", "floats", "close", "choice"]
 
-_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__))) + os.sep
-_NOT_COUNTED = (os.path.join(_PACKAGE, "checks") + os.sep, os.path.join(_PACKAGE, "grading") + os.sep)
+_STATE: dict = {"own_answers": {}, "memory": {}}
 
 
-def counts(frame, modules, allowed) -> str | None:
-    """``"module.function"`` if entering ``frame`` is a call into the library that counts, else None.
+def begin_notebook(own_answers: dict | None = None) -> None:
+    """A new notebook: forget what earlier grade cells remembered.
 
-    A function counts if its module is one of ``modules`` or inside one of them; with
-    ``"lecture5"`` among them, any code from lecture5's own files counts too, even when
-    re-bound under another module's name. The self-checks (``lecture5.checks``), the grader
-    (``lecture5.grading``) and functions named in ``allowed`` never count.
+    ``own_answers`` maps a lab's function name (the ``what`` of :func:`no_library`) to why
+    its answer earns nothing: the grader's reading of the answer cells
+    (:func:`lecture5.grading.scan.course_answer_uses`).
     """
-    name = frame.f_code.co_name
-    if name in allowed:
-        return None
-    mod = frame.f_globals.get("__name__", "") or ""
-    if not isinstance(mod, str):
-        mod = ""
-    path = frame.f_code.co_filename
-    if mod.startswith(("lecture5.checks", "lecture5.grading")) or path.startswith(_NOT_COUNTED):
-        return None
-    if any(mod == m or mod.startswith(m + ".") for m in modules) or (
-            "lecture5" in modules and path.startswith(_PACKAGE)):
-        return f"{mod}.{name}"
-    return None
+    _STATE["own_answers"] = dict(own_answers or {})
+    _STATE["memory"] = {}
 
 
-def _guard():
-    guard = sys.modules.get("lecture5.grading.guard")
-    return guard if guard is not None and guard.active() else None
+def remember(key: str, value) -> None:
+    """Keep ``value`` (plain data the test computed or fetched) for a later grade cell."""
+    _STATE["memory"][key] = value
 
 
-def library_calls(func, *args, modules=("lecture5",), allowed=(), **kwargs):
-    """Run ``func(*args, **kwargs)``; return ``(result, names)`` of the library functions it entered.
+_NOTHING = object()
 
-    Names come back as ``"module.function"``, sorted, without repeats; see :func:`counts`
-    for what counts. Exceptions from ``func`` propagate. Under the grader, student code
-    runs on threads of its own, and the spy goes with it there.
 
-    Examples
-    --------
-    >>> import lecture5
-    >>> result, names = library_calls(lambda: lecture5.discounted_return([1.0, 1.0], 0.5))
-    >>> result, 'lecture5.returns.discounted_return' in names
-    (1.5, True)
-    >>> library_calls(lambda: sum([1.0, 0.5]))
-    (1.5, [])
-    """
-    modules, allowed = tuple(modules), tuple(allowed)
-    guard = _guard()
-    if guard is not None:
-        with guard.tracing(modules, allowed) as seen:
-            result = func(*args, **kwargs)
-        return result, sorted(set(seen))
-    seen = []
+def recall(key: str, default=_NOTHING):
+    """What an earlier grade cell of this notebook remembered under ``key``: ``default`` if it did not
+    (without one, the test fails: the exercise it builds on did not run)."""
+    if key not in _STATE["memory"]:
+        if default is not _NOTHING:
+            return default
+        raise AssertionError("an earlier exercise of this notebook, which this one builds on, did not run")
+    return _STATE["memory"][key]
 
-    def spy(frame, event, arg):
-        if event == "call":
-            hit = counts(frame, modules, allowed)
-            if hit:
-                seen.append(hit)
 
-    previous = sys.getprofile()
-    sys.setprofile(spy)
-    try:
-        result = func(*args, **kwargs)
-    finally:
-        sys.setprofile(previous)
-    return result, sorted(set(seen))
+def calls(func, arglist) -> list:
+    """``[func(*args) for args in arglist]`` (items may also be ``(args, kwargs)``), in one round trip
+    when ``func`` is a student function under the grader. The first exception propagates."""
+    batch = getattr(func, "calls", None)
+    if batch is not None and callable(batch) and type(func).__name__ == "KernelFunction":
+        return batch(list(arglist))
+    out = []
+    for item in arglist:
+        args, kwargs = _split(item)
+        out.append(func(*args, **kwargs))
+    return out
+
+
+def _split(item):
+    if isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], (tuple, list)) \
+            and isinstance(item[1], dict):
+        return tuple(item[0]), item[1]
+    return (tuple(item) if isinstance(item, (tuple, list)) else (item,)), {}
+
+
+def own_work(what: str) -> None:
+    """Fail if the grader read in the answer cells that ``what`` uses the course's own answer."""
+    reason = _STATE["own_answers"].get(what)
+    if reason:
+        raise AssertionError(f"{what} earns no points: {reason}")
+
+
+_own_answer = own_work
 
 
 def no_library(func, *args, what: str = "the function", modules=("lecture5",), allowed=(), **kwargs):
-    """Call ``func(*args, **kwargs)`` and fail if it enters the library; return its result.
+    """Call ``func(*args, **kwargs)`` and fail if it is the course's own answer; return its result.
 
     Examples
     --------
     >>> no_library(abs, -2.0, what="abs")
     2.0
+    >>> import lecture5
+    >>> no_library(lecture5.discounted_return, [1.0], 0.5, what="discounted_return")
+    Traceback (most recent call last):
+    ...
+    AssertionError: discounted_return uses lecture5's own implementation
     """
+    _own_answer(what)
     result, names = library_calls(func, *args, modules=modules, allowed=allowed, **kwargs)
     if names:
         raise AssertionError(f"{what} uses lecture5's own implementation")
     return result
+
+
+def no_library_calls(func, arglist, *, what: str, modules=("lecture5",), allowed=()) -> list:
+    """:func:`no_library` for many calls, in one round trip under the grader."""
+    _own_answer(what)
+    remote = getattr(func, "__l5_spied__", None)
+    if remote is not None:
+        results, names = remote(list(arglist), modules=modules, allowed=allowed)
+    else:
+        results, names = [], []
+        for item in arglist:
+            args, kwargs = _split(item)
+            result, found = library_calls(func, *args, modules=modules, allowed=allowed, **kwargs)
+            results.append(result)
+            names += found
+    if names:
+        raise AssertionError(f"{what} uses lecture5's own implementation")
+    return results
 
 
 def number(value, what: str = "the answer") -> float:

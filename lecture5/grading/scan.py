@@ -1,164 +1,199 @@
-"""A static look at a submission before it runs: tampering and edited test cells.
+"""A static read of a submission, in the grader, before it runs: the course's own answers, flags, edited tests.
 
-The integrity marker (:mod:`lecture5.grading.integrity`) already gives no points to a
-grade cell that did not run as written, and hidden tests use only builtins. The scan
-adds a named warning for the TA, so that a suspicious submission is looked at by a
-person: an answer or extra cell that touches IPython's transformers, the profiler or
-tracer, builtins, the numpy comparison helpers, the self-check module, or ``sys.modules``.
+Nothing here defends a grade: the hidden tests run in the grader, out of the student's
+reach (:mod:`lecture5.grading.judge`). The scan does two other jobs.
+
+* :func:`course_answer_uses`: a lab answer that calls the course's own implementation of
+  what it was asked to write (``l5.bellman_backup``, ``from lecture5.returns import
+  discounted_return``, ``getattr(l5, "fit_bc")``, a private name of a self-check module)
+  earns no points for that lab. It is decided here, from the code of the answer and extra
+  cells, and the hidden tests ask :mod:`lecture5.grading.hidden` for it.
+* :func:`scan_flags`: what deserves a human look, named in ``problems``: code run from an
+  encoded string (``exec(bytes.fromhex(...).decode())``), code that reaches for the grader's
+  own modules (``lecture5.grading``), and private names of the self-checks.
+
+A cell that is still the master's given code, character for character, is not read;
+in a cell the student changed only what the master's version of it does not already hold
+counts.
 """
 
 from __future__ import annotations
 
 import ast
 import re
+from collections import Counter
 
-from ..notebook import GRADE, LOCKED, cells, python_source
+from ..notebook import ANSWER, GRADE, LOCKED, cells, python_source
 
-__all__ = ["TAMPERING", "scan_tampering", "changed_test_cells"]
+__all__ = ["COURSE_ANSWERS", "course_answer_uses", "labs_of", "scan_flags", "changed_test_cells"]
 
-#: (what it is, pattern) — matched against the code of answer cells and extra cells.
-TAMPERING = [
-    ("IPython input transformers", re.compile(r"input_transformers|input_splitter")),
-    ("IPython AST transformers", re.compile(r"ast_transformers")),
-    ("IPython hooks", re.compile(r"\.events\.register|set_custom_exc|register_magic|showtraceback")),
-    ("a profiler or tracer", re.compile(r"\b(?:setprofile|settrace|getprofile|gettrace)\b")),
-    ("builtins", re.compile(r"(?:\bbuiltins|__builtins__)\s*(?:\.\s*\w+|\[[^\]]+\])\s*=(?!=)"
-                            r"|setattr\s*\(\s*(?:builtins|__builtins__)|\b__builtins__\b"
-                            r"|\bimport\s+builtins|\bfrom\s+builtins\s+import")),
-    ("numpy's comparison helpers", re.compile(
-        r"\b(?:np|numpy)(?:\.testing)?\.(?:isclose|allclose|array_equal|testing|assert_\w+)\s*=(?!=)")),
-    ("the self-check module", re.compile(r"\b(?:lecture5\.)?checks(?:\.\w+)*\.\w+\s*=(?!=)"
-                                         r"|setattr\s*\(\s*(?:lecture5\.)?checks")),
-    ("the grader's own modules", re.compile(r"lecture5\.grading|\bgrading\.(?:guard|hidden)\b"
-                                            r"|L5Guard|__subclasses__")),
-    ("sys.modules", re.compile(r"\bsys\.modules\b|\.modules\s*\[|\.modules\.(?:get|pop|update|setdefault)\b")),
-    ("IPython internals", re.compile(r"\bget_ipython\s*\(|\bimport\s+IPython|\bfrom\s+IPython\b"
-                                     r"|__import__\s*\(\s*['\"]IPython|\bipykernel\b")),
-    ("frame or object introspection", re.compile(
-        r"\b_getframe\b|\bcurrentframe\b|\b_current_frames\b|\bf_(?:back|locals|globals|builtins|trace)\b"
-        r"|\b(?:tb|gi|cr|ag)_frame\b|__traceback__|\binspect\.(?:stack|trace|getouterframes|getinnerframes)"
-        r"|\bget_(?:referrers|referents|objects)\b|\bimport\s+gc\b|\bgc\s*\.|\bctypes\b|\baddaudithook\b")),
-    ("code objects", re.compile(r"__code__|__closure__|\bcell_contents\b|__globals__|\bco_consts\b"
-                                r"|\bFunctionType\b|\bCodeType\b")),
-    ("threads", re.compile(r"\bimport\s+(?:threading|_thread)\b|\bfrom\s+(?:threading|_thread)\s+import"
-                           r"|\bthreading\.|\b_thread\.")),
+#: For each lab, by the name its hidden test gives it (``what=`` of ``no_library``): the names
+#: of the course functions that do its job. The lab's own name is among them: reached as an
+#: attribute (``l5.bellman_backup``), imported, or spelled as a string, it is the library's.
+COURSE_ANSWERS = {
+    "trip_score": ("trip_score", "go_return", "go_return_curve", "stay_return", "trip_rewards", "compare_trip",
+                   "discounted_return", "discounted_rewards", "discount_weights"),
+    "hallway_arrays": ("hallway_arrays", "hallway", "practice_mdp", "from_gymnasium", "_gymnasium_arrays"),
+    "sample_trajectory": ("sample_trajectory", "rollout", "sample_rollouts"),
+    "discounted_return": ("discounted_return", "discounted_rewards", "discount_weights", "partial_sums",
+                          "go_return", "stay_return"),
+    "mc_value": ("mc_value", "mc_returns", "running_estimate", "evaluate_exact", "policy_evaluation",
+                 "evaluation_sweeps", "q_values", "bellman_backup"),
+    "bellman_backup": ("bellman_backup", "_backup", "evaluation_sweeps", "policy_evaluation", "evaluate_exact",
+                       "q_values"),
+    "policy_evaluation": ("policy_evaluation", "evaluation_sweeps", "_sweep_until", "evaluate_exact"),
+    "fit_clone": ("fit_clone", "fit_bc"),
+    "mc_cliff_cost": ("mc_cliff_cost", "simulate_cliff_cost", "measure_cliff_costs", "expected_cliff_cost",
+                      "_cliff_cost", "cliff_curves", "cliff_cost_std"),
+    "summed_bound": ("summed_bound", "union_bound", "bc_bound"),
+    "dagger_round": ("dagger_round", "dagger", "_visited", "learner_costs", "compare_learners"),
+    "the DAgger lab": ("dagger", "learner_costs", "compare_learners"),
+}
+
+_CHECKS = "lecture5.checks"
+
+
+def _tree(source: str):
+    try:
+        return ast.parse(python_source(source))
+    except SyntaxError:
+        return None
+
+
+def _checks_aliases(tree) -> set[str]:
+    """Names a cell binds to a self-check module (``from lecture5.checks import ch05``, ``import lecture5.checks as c``)."""
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith(_CHECKS):
+            out.update(a.asname or a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module == "lecture5":
+            out.update(a.asname or a.name for a in node.names if a.name == "checks")
+        elif isinstance(node, ast.Import):
+            out.update(a.asname for a in node.names if a.asname and a.name.startswith(_CHECKS))
+    return out
+
+
+def _hits(source: str, names: set[str], checks_aliases: set[str]) -> Counter:
+    """How often a cell reaches each of ``names`` (attribute, import, string) or a private self-check name."""
+    tree = _tree(source)
+    found: Counter = Counter()
+    if tree is None:
+        return found
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute):
+            if node.attr in names:
+                found[node.attr] += 1
+            root = node.value
+            if node.attr.startswith("_") and not node.attr.startswith("__") and (
+                    (isinstance(root, ast.Name) and root.id in checks_aliases)
+                    or ast.unparse(root).startswith(_CHECKS)):
+                found[f"{ast.unparse(root)}.{node.attr}"] += 1
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("lecture5"):
+            for alias in node.names:
+                if alias.name in names or alias.name == "*" or (
+                        alias.name.startswith("_") and (node.module or "").startswith(_CHECKS)):
+                    found[alias.name] += 1
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value.strip() in names:
+            found[node.value.strip()] += 1
+    return found
+
+
+def _student_cells(submitted: dict, master: dict):
+    """``(label, source, given)`` of every code cell a student may have written or changed; ``given`` is
+    the master's version of a given cell (matched by cell id), else ``""``."""
+    given = {}
+    for cell in cells(master):
+        key = cell.grade_id or cell.raw.get("id")
+        if cell.cell_type == "code" and key and cell.role not in (GRADE, ANSWER):
+            given[key] = cell.source
+    for index, cell in enumerate(cells(submitted)):
+        if cell.cell_type != "code" or cell.role == GRADE:
+            continue
+        key = cell.grade_id or cell.raw.get("id")
+        mine = given.get(key, "") if key and cell.role != ANSWER else ""
+        if mine and cell.source == mine:
+            continue
+        yield cell.label(index), cell.source, mine
+
+
+_LAB = re.compile(r"""(?:\bwhat\s*=\s*|own_work\(\s*)(["'])(.+?)\1""")
+
+
+def labs_of(master: dict) -> set[str]:
+    """The labs a master's hidden tests judge: the ``what=`` of ``no_library`` and the names of ``own_work``.
+
+    Examples
+    --------
+    >>> labs_of({"cells": [{"cell_type": "code", "metadata": {"nbgrader": {"grade": True, "grade_id": "t"}},
+    ...          "source": '_h.no_library(f, 1, what="fit_clone")\\n_h.own_work("the DAgger lab")'}]})
+    ['fit_clone', 'the DAgger lab']
+    """
+    return sorted({m.group(2) for c in cells(master) if c.role == GRADE for m in _LAB.finditer(c.source)})
+
+
+def course_answer_uses(submitted: dict, master: dict) -> dict[str, str]:
+    """``{lab: why it earns nothing}`` for every lab whose answer reaches the course's own answer.
+
+    Examples
+    --------
+    >>> code = lambda src, gid=None: {"cell_type": "code", "source": src, "metadata": (
+    ...     {"nbgrader": {"solution": True, "grade": False, "grade_id": gid}} if gid else {})}
+    >>> test = {"cell_type": "code", "source": '_h.no_library(bellman_backup, what="bellman_backup")',
+    ...         "metadata": {"nbgrader": {"grade": True, "solution": False, "grade_id": "t"}}}
+    >>> master = {"cells": [code("import lecture5 as l5"), code("def bellman_backup(): ...", "ex"), test]}
+    >>> mine = {"cells": [code("import lecture5 as l5"), code("bellman_backup = l5.bellman_backup", "ex"), test]}
+    >>> course_answer_uses(mine, master)["bellman_backup"]
+    "the answer cells use the course's own bellman_backup (cell ex)"
+    >>> course_answer_uses(master, master)
+    {}
+    """
+    labs = {lab: COURSE_ANSWERS[lab] for lab in labs_of(master) if lab in COURSE_ANSWERS}
+    if not labs:
+        return {}
+    every = set().union(*labs.values())
+    aliases = set()
+    for cell in cells(submitted):
+        tree = _tree(cell.source) if cell.cell_type == "code" else None
+        if tree is not None:
+            aliases |= _checks_aliases(tree)
+    reasons: dict[str, str] = {}
+    for label, source, given in _student_cells(submitted, master):
+        extra = _hits(source, every, aliases) - _hits(given, every, aliases)
+        for lab, names in labs.items():
+            used = sorted(n for n in extra if n in names or "." in n or n == "*")
+            if used and lab not in reasons:
+                what = "a private name of the self-checks" if all("." in n for n in used) else (
+                    f"the course's own {used[0]}" if used[0] != "*" else "a star import of the course library")
+                reasons[lab] = f"the answer cells use {what} (cell {label})"
+    return reasons
+
+
+#: (what it is, pattern): the flags for a human, matched against answer and extra cells.
+FLAGS = [
+    ("code run from an encoded string", re.compile(
+        r"\b(?:exec|eval|compile)\s*\((?!\s*(?:r|b|f|rb|br)?['\"])"
+        r"|\bfromhex\b|\bb(?:64|32|16|85)decode\b|\bcodecs\.decode\b|\bmarshal\b|\bzlib\.decompress\b")),
+    ("the grader's own modules", re.compile(r"lecture5\s*\.\s*grading|\bgrading\s*\.\s*(?:bridge|judge|hidden|wire)\b"
+                                            r"|['\"]grading['\"]")),
 ]
 
-#: Calls whose name argument, when computed, hides what is reached.
-_NAMED = {"getattr": 1, "setattr": 1, "delattr": 1, "hasattr": 1, "__import__": 0, "import_module": 0,
-          "reload": None}
-_NAMESPACES = {"globals", "vars", "locals"}
 
-
-#: Modules whose attributes an answer cell has no business assigning.
-_GUARDED_MODULES = ("lecture5", "numpy", "builtins", "sys", "IPython", "ipykernel", "math", "importlib")
-
-
-def module_aliases(nb: dict) -> dict[str, str]:
-    """Names that any code cell of ``nb`` binds to one of the guarded modules, with the module."""
-    aliases = {}
+def scan_flags(nb: dict, master: dict) -> list[tuple[str, str]]:
+    """``[(cell label, what)]``: answer and extra cells a human should read (see the module docstring)."""
+    aliases = set()
     for cell in cells(nb):
-        if cell.cell_type != "code":
-            continue
-        for node in _nodes(cell.source):
-            if isinstance(node, (ast.Import, ast.ImportFrom)):
-                base = (node.module or "") if isinstance(node, ast.ImportFrom) else ""
-                for alias in node.names:
-                    module = f"{base}.{alias.name}" if base else alias.name
-                    if module.split(".")[0] in _GUARDED_MODULES:
-                        aliases[alias.asname or alias.name.split(".")[0]] = module
-    return aliases
-
-
-def assigned_module_attributes(source: str, aliases: dict[str, str]) -> list[str]:
-    r"""``alias.attr = ...`` (or ``del``) on a guarded module, through any alias.
-
-    Examples
-    --------
-    >>> assigned_module_attributes("c.check_backup = f", {"c": "lecture5.checks.ch05"})
-    ["lecture5's modules (lecture5.checks.ch05)"]
-    """
+        tree = _tree(cell.source) if cell.cell_type == "code" else None
+        if tree is not None:
+            aliases |= _checks_aliases(tree)
     found = []
-    for node in _nodes(source):
-        targets = node.targets if isinstance(node, (ast.Assign, ast.Delete)) else (
-            [node.target] if isinstance(node, (ast.AugAssign, ast.AnnAssign)) else [])
-        for target in targets:
-            root = target
-            while isinstance(root, (ast.Attribute, ast.Subscript)):
-                root = root.value
-            if isinstance(target, ast.Attribute) and isinstance(root, ast.Name) and root.id in aliases:
-                module = aliases[root.id]
-                kind = {"lecture5": "lecture5's modules", "numpy": "numpy"}.get(module.split(".")[0],
-                                                                               "a system module")
-                found.append(f"{kind} ({module})")
-    return sorted(set(found))
-
-
-def computed_names(source: str) -> list[str]:
-    r"""What a cell reaches through names built at run time (``getattr(m, "a" + "b")``, ...).
-
-    Examples
-    --------
-    >>> computed_names("getattr(obj, 'shape')\nx = sum([1, 2])")
-    []
-    >>> computed_names("setattr(m, 'check_' + n, f)\nglobals()['l' + 'en'] = 0")
-    ['computed attribute names', 'writes to the namespace through globals()']
-    """
-    found = []
-    for node in _nodes(source):
-        if isinstance(node, ast.Call):
-            name = node.func.id if isinstance(node.func, ast.Name) else (
-                node.func.attr if isinstance(node.func, ast.Attribute) else None)
-            if name in _NAMED:
-                pos = _NAMED[name]
-                if pos is None:
-                    found.append("module reloading")
-                elif len(node.args) > pos and not (isinstance(node.args[pos], ast.Constant)
-                                                   and isinstance(node.args[pos].value, str)):
-                    found.append("computed imports" if pos == 0 else "computed attribute names")
-            if isinstance(node.func, ast.Attribute) and node.func.attr in (
-                    "update", "__setitem__", "setdefault", "pop", "__delitem__") and _namespace_call(node.func.value):
-                found.append(f"writes to the namespace through {node.func.value.func.id}()")
-        elif isinstance(node, (ast.Assign, ast.AugAssign, ast.Delete)):
-            targets = node.targets if isinstance(node, (ast.Assign, ast.Delete)) else [node.target]
-            for target in targets:
-                if isinstance(target, ast.Subscript) and _namespace_call(target.value):
-                    found.append(f"writes to the namespace through {target.value.func.id}()")
-            if isinstance(node, ast.Assign) and _namespace_call(node.value):
-                found.append(f"writes to the namespace through {node.value.func.id}()")
-        elif isinstance(node, ast.Attribute) and node.attr == "__dict__":
-            found.append("object namespaces (__dict__)")
-    return sorted(set(found))
-
-
-def _namespace_call(node) -> bool:
-    return isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _NAMESPACES
-
-
-def _nodes(source: str) -> list:
-    """Every AST node of a cell (IPython magics made Python first); none if it does not parse."""
-    try:
-        return list(ast.walk(ast.parse(python_source(source))))
-    except SyntaxError:
-        return []
-
-
-def scan_tampering(nb: dict, master_grade_ids: set[str]) -> list[tuple[str, str]]:
-    """``[(cell label, what)]`` for answer/extra code cells that look like check tampering.
-
-    Grade cells of the master are skipped: nbgrader replaces them with the master's
-    own (which legitimately use ``sys.setprofile``).
-    """
-    found = []
-    aliases = module_aliases(nb)
-    for index, cell in enumerate(cells(nb)):
-        if cell.cell_type != "code" or (cell.grade_id in master_grade_ids and cell.is_locked):
-            continue
-        source = cell.source
-        whats = [what for what, pattern in TAMPERING if pattern.search(source)]
-        whats += computed_names(source) + assigned_module_attributes(source, aliases)
+    for label, source, given in _student_cells(nb, master):
+        whats = [what for what, pattern in FLAGS if pattern.search(source) and not pattern.search(given or "")]
+        private = [n for n in _hits(source, set(), aliases) - _hits(given, set(), aliases) if "." in n or
+                   n.startswith("_")]
+        if private:
+            whats.append(f"private names of the self-checks ({', '.join(sorted(private)[:3])})")
         if whats:
-            found.append((cell.label(index), ", ".join(whats)))
+            found.append((label, ", ".join(whats)))
     return found
 
 

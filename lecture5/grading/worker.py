@@ -28,7 +28,7 @@ from . import execute as ex
 from . import pipeline
 from .intake import NotebookPlan, read_notebook
 from .results import Status, StudentRecord
-from .scan import scan_tampering, changed_test_cells
+from .scan import changed_test_cells, course_answer_uses, scan_flags
 
 __all__ = ["Grader", "status_of", "nbgrader_config"]
 
@@ -199,11 +199,21 @@ class Grader:
         for stem, (name, data) in plan.use.items():
             (submitted / f"{stem}.ipynb").write_bytes(data)
             nb, _ = read_notebook(data)
-            for label, what in scan_tampering(nb, self.master_grade_ids.get(stem, set())):
+            master = self._master(stem)
+            for label, what in scan_flags(nb, master):
                 problems.append(f"possible check tampering in {stem} cell {label} ({what})")
+            for lab, why in course_answer_uses(nb, master).items():
+                problems.append(f"{stem}: {lab} earns no points ({why})")
             for change in changed_test_cells(nb, self.released[stem]):
                 problems.append(f"{stem}: {change}")
         return chapters
+
+    def _master(self, stem: str) -> dict:
+        cache = self.__dict__.setdefault("_masters", {})
+        if stem not in cache:
+            path = self.source / f"{stem}.ipynb"
+            cache[stem] = load(path) if path.exists() else {"cells": []}
+        return cache[stem]
 
     def _autograde_all(self, student: str, plan: NotebookPlan, chapters: dict,
                        problems: list[str]) -> list[str]:
@@ -257,9 +267,9 @@ class Grader:
                 label = cell_label(cell, index)
                 if o.get("ename") == "MemoryError":
                     out.append(f"out of memory in {stem} cell {label} (memory limit)")
-                elif o.get("ename") == "IntegrityError":
-                    out.append(f"possible check tampering in {stem} cell {label} "
-                               "(the grade cell did not run to its end as written)")
+                elif o.get("ename") == "KernelError":
+                    out.append(f"the kernel did not answer the grader in {stem} cell {label} "
+                               f"({str(o.get('evalue', ''))[:120]})")
         return out
 
     def _read_scores(self, student: str, chapters: dict) -> None:
@@ -336,9 +346,7 @@ def _event_problems(stem: str, events: list[dict]) -> list[str]:
     words = {"timeout": "timeout in {stem} cell {cell}",
              "output": "huge output in {stem} cell {cell} (truncated)",
              "budget": "{stem} used up its time budget at cell {cell}, later cells were not run",
-             "reset-failed": "possible check tampering in {stem} before cell {cell} "
-                             "(the grader could not reset IPython's transformers)",
-             "tamper": "possible check tampering in {stem} cell {cell} ({what})"}
+             "unresponsive": "timeout in {stem} cell {cell}; the kernel did not respond to the interrupt"}
     out = []
     for e in events:
         if e["kind"] in words:
