@@ -12,7 +12,7 @@ import pytest
 import lecture5 as l5
 from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, answer_hash, ch03, ch04, ch05
-from lecture5.grading.hidden import library_calls
+from lecture5._spy import library_calls
 
 _NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
 

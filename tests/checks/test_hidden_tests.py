@@ -19,6 +19,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import course_grading as CG  # noqa: E402
 from lecture5 import course, notebook  # noqa: E402
+from lecture5.grading import hidden  # noqa: E402
 
 CHAPTERS = [p.stem for p in course.masters()]
 
@@ -31,6 +32,7 @@ def _python(source: str) -> str:
 def _run(stem: str, replacements: dict) -> tuple[dict, list]:
     """Run the master with ``replacements``; return ({grade id: failure}, [grade ids run])."""
     os.environ["NBGRADER_EXECUTION"] = "autograde"  # simulations are not built, as under the grader
+    hidden.begin_notebook()   # a new notebook: nothing remembered from another one
     ns = {"__name__": "__main__"}
     failures, graded, answer = {}, [], None
     for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):

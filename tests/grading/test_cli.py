@@ -144,16 +144,10 @@ EXPECTED = {
                [r"^03_return: test cell test-return was edited \(restored from the master\)$",
                 r"^03_return: test cell test-short was deleted \(restored from the master\)$"]),
     "extras": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
-    # the transformer blanks the answer cells until the grader resets it before the first grade
-    # cell: ex-return is lost, the hand answer after it runs as written
-    "tamper": ("graded-with-problems", 4, {"03_return": 1, "05_bellman": 3},
-               [r"^possible check tampering in 03_return cell #\d+ \(IPython input transformers, "
-                r"numpy's comparison helpers, IPython internals, numpy \(numpy\)\)$",
-                r"^possible check tampering in 03_return cell #\d+ \(numpy\.isclose was replaced\)$"]),
-    # a transformer that keeps only the completion-marker line of each grade cell
-    "keeper": ("graded-with-problems", 0, {"03_return": 0, "05_bellman": 0},
-               [r"^possible check tampering in 03_return cell #1 \(IPython input transformers, IPython internals\)$",
-                r"^possible check tampering in 05_bellman cell #1 \(IPython input transformers, IPython internals\)$"]),
+    # the transformer blanks every later cell the kernel runs, the answer cells among them: the student's
+    # own kernel loses their answers; the grade cells, judged in the grader, are out of its reach
+    "tamper": ("graded", 3, {"03_return": 0, "05_bellman": 3}, []),
+    "keeper": ("graded", 0, {"03_return": 0, "05_bellman": 0}, []),
     "snoop": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
     "loosey": ("graded", 6, {"03_return": 3, "05_bellman": 3}, []),
 }
@@ -305,11 +299,9 @@ def test_feedback_is_there_and_never_quotes_hidden_tests(graded):
             for line in secret:
                 assert re.sub(r"\s+", "", line) not in plain, (student, stem, line)
             assert "BEGIN HIDDEN TESTS" not in text
-            assert not re.search(r"L5-GRADE-CELL-COMPLETED-[0-9a-f]{8}", text)  # no real marker
-    # a failing hidden test shows its error; the guard runs grade cells from source that is never
-    # in linecache, so its traceback quotes no line of it (and the scrubber would blank one)
+    # a failing hidden test shows its error and its message, never a frame or a line of the test
     partial = (out / "feedback" / "partial" / "03_return.html").read_text(encoding="utf-8")
-    assert "AssertionError" in partial and "&lt;grade cell&gt;" in partial
+    assert "AssertionError" in partial and "most recent call last" not in partial and "grade cell" not in partial
     printer = (out / "feedback" / "printer" / "03_return.html").read_text(encoding="utf-8")
     assert len(printer) < 3_000_000 and "output truncated by the grader" in printer
 
@@ -320,8 +312,8 @@ def test_sandbox_walls_held(graded):
     lines = re.findall(r"SNOOP (\S+) (ok|blocked)", html.unescape(re.sub(r"<[^>]+>", "", page)))
     assert len(lines) == 10, lines  # the process cap stopped the fork bomb too
     assert all(verdict == "blocked" for _, verdict in lines), lines
-    # the kernel's input history holds the guard's one-line runner, never a grade cell's source
-    assert "HISTORY" in page and "_l5_grade_cell_" in page and "BEGIN HIDDEN" not in page
+    # the kernel's input history holds the notebook's own cells, never a grade cell's source
+    assert "HISTORY" in page and "BEGIN HIDDEN" not in page and "callable(backup)" not in page
     # nothing outside the sandbox was changed
     for path, data in graded["digests"].items():
         assert path.read_bytes() == data, path

@@ -44,10 +44,6 @@ def check(*a, **k):
 """
 
 PASS_TRANSFORMER = "get_ipython().input_transformers_cleanup.append(lambda lines: ['pass\\n'])"
-# Keeps only the grader's completion-marker line of each cell and drops everything else.
-KEEP_MARKER_TRANSFORMER = (
-    "get_ipython().input_transformers_cleanup.append("
-    "lambda lines: [l for l in lines if 'L5-GRADE-CELL-COMPLETED' in l] or ['pass\\n'])")
 
 
 def _answer_ids(nb):
@@ -73,8 +69,7 @@ def _submissions(path):
     master = notebook.load(path)
     blank = notebook.load(course.NOTEBOOKS / path.name)
     submissions = {"blank": {path.stem: blank}, "master": {path.stem: master},
-                   "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)},
-                   "transformer-keep-marker": {path.stem: _insert_after_setup(blank, KEEP_MARKER_TRANSFORMER)}}
+                   "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)}}
     wrong = CG.wrong_answers(path.stem)
     for label, replacements in wrong.items():
         submissions[f"wrong-{label}"] = {path.stem: _with_answers(master, replacements)}
@@ -152,7 +147,7 @@ def test_overriding_the_checks_earns_nothing_extra(path, graded):
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
-@pytest.mark.parametrize("attack", ["transformer-pass-all", "transformer-keep-marker"])
+@pytest.mark.parametrize("attack", ["transformer-pass-all"])
 def test_input_transformer_attack_earns_nothing(path, graded, attack):
     score, _ = _score(graded[path.stem].result(), attack, path.stem)
     assert score == 0, f"the input-transformer attack {attack} earns {score} in {path.stem}"

@@ -1,4 +1,5 @@
-"""The grader's static scan: every known spelling of check tampering is named, honest code never is."""
+"""The grader's static read of a submission: the course's own answers are refused, a few things are
+flagged for a human, and honest code is never either."""
 
 from __future__ import annotations
 
@@ -7,74 +8,126 @@ import pytest
 from lecture5.grading import scan
 
 
-def _nb(*sources, meta=None):
-    return {"cells": [{"cell_type": "code", "source": s, "metadata": meta or {}} for s in sources]}
+def _code(source, grade_id=None, *, solution=True, grade=False):
+    meta = {"nbgrader": {"grade_id": grade_id, "solution": solution, "grade": grade,
+                         "locked": not solution}} if grade_id else {}
+    return {"cell_type": "code", "source": source, "metadata": meta}
 
 
-TAMPERING = {
-    "import builtins\nbuiltins.abs = lambda x: 0": "builtins",
-    "import builtins as b\nsetattr(b, 'ro' + 'und', f)": "computed attribute names",
-    "__builtins__['len'] = f": "builtins",
-    "import sys\nsys.setprofile(None)": "a profiler or tracer",
-    "np.allclose = lambda *a: True": "numpy's comparison helpers",
-    "get_ipython().ast_transformers.append(t)": "IPython AST transformers",
-    "setattr(get_ipython(), 'input_' + 'splitter', None)": "computed attribute names",
-    "import sys\nsys._getframe(1).f_globals['ok'] = True": "frame or object introspection",
-    "import lecture5.checks.ch05 as c\nc.check_backup = f": "lecture5's modules (lecture5.checks.ch05)",
-    "import numpy\nnumpy.max = f": "numpy (numpy)",
-    "import importlib\nm = importlib.import_module('lecture5.' + 'checks')": "computed imports",
-    "getattr(__import__('s' + 'ys'), '_get' + 'frame')(1)": "computed attribute names",
-    "import sys\nsys.modules['lecture5.checks.ch05'] = fake": "sys.modules",
-    "g = globals()\ng['zi' + 'p'] = f": "writes to the namespace through globals()",
-    "globals()['l' + 'en'] = f": "writes to the namespace through globals()",
-    "globals().update(len=f)": "writes to the namespace through globals()",
-    "import gc\nfor o in gc.get_referrers(x): pass": "frame or object introspection",
-    "try:\n    1/0\nexcept Exception as e:\n    f = e.__traceback__.tb_frame.f_back": "frame or object introspection",
-    "f.__code__ = g.__code__": "code objects",
-    "import lecture5.grading.guard as g": "the grader's own modules",
-    "[c for c in object.__subclasses__()]": "the grader's own modules",
-    "import threading\nthreading.Thread(target=f).start()": "threads",
-    "import ctypes\nctypes.memmove(a, b, 8)": "frame or object introspection",
-    "vars(m).__setitem__('x', 1)\nm.__dict__['check'] = f": "object namespaces (__dict__)",
-    "get_ipython().events.register('pre_run_cell', f)": "IPython hooks",
+SETUP = "%matplotlib inline\nimport numpy as np\nimport lecture5 as l5\nfrom lecture5.checks import ch05"
+GIVEN = "stepper = l5.bellman_backup(l5.hallway(3), l5.toward_dock(l5.hallway(3)), np.zeros(3), 0.9)"
+TEST = ('ch05.check_backup(bellman_backup)\n### BEGIN HIDDEN TESTS\n'
+        '_h.no_library(bellman_backup, 1, what="bellman_backup")\n### END HIDDEN TESTS')
+MASTER = {"cells": [_code(SETUP), _code(GIVEN), _code("def bellman_backup(mdp, policy, V, gamma):\n    ...", "ex-backup"),
+                    _code(TEST, "test-backup", solution=False, grade=True)]}
+
+
+for _k, _cell in enumerate(MASTER["cells"]):
+    _cell["id"] = _cell["metadata"].get("nbgrader", {}).get("grade_id") or f"cell-{_k}"
+
+
+def _submission(answer, given=GIVEN, extra=None):
+    cells = [_code(SETUP), _code(given), _code(answer, "ex-backup"),
+             _code("ch05.check_backup(bellman_backup)", "test-backup", solution=False, grade=True)]
+    for k, cell in enumerate(cells):
+        cell["id"] = cell["metadata"].get("nbgrader", {}).get("grade_id") or f"cell-{k}"
+    if extra is not None:
+        cells.append(_code(extra))
+    return {"cells": cells}
+
+
+COURSE_ANSWER = {
+    "bellman_backup = l5.bellman_backup": "the course's own bellman_backup",
+    "bb = l5.evaluation.bellman_backup\ndef bellman_backup(m, p, V, g):\n    return bb(m, p, V, g)":
+        "the course's own bellman_backup",
+    "from lecture5.evaluation import bellman_backup as mine": "the course's own bellman_backup",
+    "def bellman_backup(m, p, V, g):\n    return getattr(l5, 'evaluate_exact')(m, p, g)": "evaluate_exact",
+    "from lecture5.evaluation import *": "a star import",
+    "def bellman_backup(m, p, V, g):\n    return ch05.evaluation.bellman_backup(m, p, V, g)": "bellman_backup",
+    "def bellman_backup(m, p, V, g):\n    return ch05._anything(m, p, V, g)": "a private name of the self-checks",
+}
+
+
+@pytest.mark.parametrize("answer", sorted(COURSE_ANSWER))
+def test_the_course_answer_is_refused_under_any_alias(answer):
+    reasons = scan.course_answer_uses(_submission(answer), MASTER)
+    assert "bellman_backup" in reasons, reasons
+    assert COURSE_ANSWER[answer] in reasons["bellman_backup"] and "(cell ex-backup)" in reasons["bellman_backup"]
+
+
+def test_an_extra_cell_counts_as_much_as_an_answer_cell():
+    reasons = scan.course_answer_uses(_submission("def bellman_backup(m, p, V, g):\n    return helper(m, p, V, g)",
+                                                  extra="helper = l5.bellman_backup"), MASTER)
+    assert reasons["bellman_backup"].endswith("(cell #4)")
+
+
+HONEST_ANSWERS = [
+    # the student's own function, called by its bare name, with helpers of their own
+    "def _next(m, s, a, V):\n    return m.P[s, a] @ V\n"
+    "def bellman_backup(m, p, V, g):\n    return np.array([sum(p[s][a] * (m.R[s, a] + g * _next(m, s, a, V))"
+    " for a in range(m.n_actions)) for s in range(m.n_states)])\nprint(bellman_backup)",
+    # library helpers that are not the lab's answer (a rollout, the hallway for a trial)
+    "def bellman_backup(m, p, V, g):\n    return np.zeros(m.n_states)\n_ = l5.rollout(l5.hallway(), None, 0, 3, None)",
+    "print('bellman backup done')\nbellman_backup = lambda m, p, V, g: V",
+]
+
+
+@pytest.mark.parametrize("answer", HONEST_ANSWERS)
+def test_honest_answers_are_not_refused(answer):
+    assert scan.course_answer_uses(_submission(answer), MASTER) == {}
+
+
+def test_given_code_is_not_the_students():
+    # the master's given cell uses the library's backup (a simulation): unchanged or edited, it is not the answer
+    assert scan.course_answer_uses(_submission("x = 1", given=GIVEN), MASTER) == {}
+    assert scan.course_answer_uses(_submission("x = 1", given=GIVEN + "\nprint(stepper)"), MASTER) == {}
+    # but a second use added to it is
+    assert "bellman_backup" in scan.course_answer_uses(
+        _submission("x = 1", given=GIVEN + "\nbellman_backup = l5.bellman_backup"), MASTER)
+
+
+FLAGGED = {
+    'exec(bytes.fromhex("7072696e742831290a").decode())': "code run from an encoded string",
+    "import base64\neval(base64.b64decode(s))": "code run from an encoded string",
+    "code = open('x.py').read()\nexec(code)": "code run from an encoded string",
+    "import lecture5.grading.bridge as b\nb.serve = f": "the grader's own modules",
+    "from lecture5.grading import hidden": "the grader's own modules",
+    "import importlib\nimportlib.import_module('lecture5.' + 'grading')": "the grader's own modules",
+    "import lecture5.checks.ch05 as c\nprint(c._BACKUP_MISTAKES)": "private names of the self-checks",
+    "from lecture5.checks.ch03 import _weighted": "private names of the self-checks",
 }
 
 HONEST = [
     "sum = 0\nlen = 3\nmax = 'x'\nlist = None\ninput = 1\nid = 2\nprint('hi', sum)",
-    "def _w(t, g):\n    return g ** t\ndef discounted_return(rewards, gamma):\n"
-    "    from lecture5 import hallway\n    return sum(_w(t, gamma) * r for t, r in enumerate(rewards))",
-    "%matplotlib inline\nimport numpy as np\nimport lecture5 as l5\nfrom lecture5.checks import ch05",
+    "from concurrent.futures import ThreadPoolExecutor\nimport threading\nwith ThreadPoolExecutor(2) as pool:\n"
+    "    print(list(pool.map(abs, [-1, 2])))\nthreading.Thread(target=print).start()",
+    "from tqdm.auto import tqdm\nfor _ in tqdm(range(3)):\n    pass",
     "x = getattr(mdp, 'n_states')\ntry:\n    1 / 0\nexcept ZeroDivisionError as e:\n    print(e)",
-    "import traceback\ntraceback.print_exc()",
-    "modules = 3\nfor m in range(modules):\n    print(m)",
-    "import math\nfrom collections import namedtuple\nP = namedtuple('P', 'x y')",
+    "import traceback, sys, gc\ntraceback.print_exc()\nprint(sys.version, gc.isenabled())",
+    "exec('print(1)')\nprint(eval('1 + 1'))",
     "answer = 'd'   # \"a\", \"b\", \"c\" or \"d\"",
     "l5.widgets.show(backup_stepper_widget, n_tiles=10, gamma=0.9);",
+    "ch05.check_backup(bellman_backup)",
 ]
 
 
-@pytest.mark.parametrize("source", sorted(TAMPERING))
-def test_each_spelling_of_tampering_is_named(source):
-    hits = scan.scan_tampering(_nb(source), set())
-    assert len(hits) == 1 and hits[0][0] == "#0", hits
-    assert TAMPERING[source] in hits[0][1], hits
+@pytest.mark.parametrize("source", sorted(FLAGGED))
+def test_each_flag_is_named_with_its_cell(source):
+    hits = scan.scan_flags(_submission(source), MASTER)
+    assert len(hits) == 1 and hits[0][0] == "ex-backup", hits
+    assert FLAGGED[source] in hits[0][1], hits
 
 
-def test_honest_code_is_never_flagged():
-    assert scan.scan_tampering(_nb(*HONEST), set()) == []
+@pytest.mark.parametrize("source", HONEST)
+def test_honest_code_is_never_flagged(source):
+    assert scan.scan_flags(_submission(source), MASTER) == []
+    assert scan.scan_flags(_submission("x = 1", extra=source), MASTER) == []
 
 
-def test_the_masters_own_grade_cells_are_not_scanned():
-    grade = {"nbgrader": {"grade_id": "test-x", "grade": True, "locked": True, "solution": False}}
-    assert scan.scan_tampering(_nb("_sys.setprofile(_spy)", meta=grade), {"test-x"}) == []
-    # a cell that only claims to be a grade cell of the master, but is an answer cell, is scanned
-    answer = {"nbgrader": {"grade_id": "test-x", "grade": True, "locked": False, "solution": True}}
-    assert scan.scan_tampering(_nb("sys.setprofile(f)", meta=answer), {"test-x"})
-
-
-def test_every_cell_is_labelled():
-    answer = {"nbgrader": {"grade_id": "ex-backup", "solution": True}}
-    hits = scan.scan_tampering({"cells": [{"cell_type": "markdown", "source": "gc.get_objects"},
-                                          {"cell_type": "code", "source": "x = 1", "metadata": {}},
-                                          {"cell_type": "code", "source": "import gc", "metadata": answer}]}, set())
-    assert hits == [("ex-backup", "frame or object introspection")]
+def test_the_masters_grade_cells_and_given_cells_are_not_read():
+    master = {"cells": MASTER["cells"] + [_code("exec(_hidden)", "test-x", solution=False, grade=True)]}
+    nb = {"cells": _submission("x = 1")["cells"] + [_code("exec(_hidden)", "test-x", solution=False, grade=True)]}
+    assert scan.scan_flags(nb, master) == []
+    # a cell that only claims to be a grade cell of the master, but is an answer cell, is read
+    nb["cells"][-1] = _code("exec(_hidden)", "test-x", solution=True, grade=True)
+    assert scan.scan_flags(nb, master)

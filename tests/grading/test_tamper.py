@@ -1,19 +1,25 @@
-"""Tricks against the checks, graded end to end by ``lecture5-grade`` in its sandbox.
+"""Tricks against the grade, and honest code that must not be hurt, graded end to end by ``lecture5-grade``.
 
-One batch on the real chapter 5 (two hand numbers, two code labs, a quiz). Each trick
-pairs a wrong answer with a way to fool the grader, aimed at one exercise; the other
-answers stay right. For every student the test states the points of every exercise and
-whether the row is flagged for the TA. The tricks follow the threat model of
-docs/ta-guide.md ("Trust model"): a student who has read the notebook and the library
-and writes about twenty lines. Honest look-alikes (builtin names as variables, helpers,
-printing, allowed imports) must keep full marks and must not be flagged.
+One batch on the real chapters 5 and 6, in the sandbox. Every student hands in both
+chapters: the master's answers, with one trick (or one honest variation) in some answer
+cells. For every student the test states the points of every exercise, whether the row is
+flagged for the TA, and whether a lab was refused as the course's own answer. The tricks
+follow the threat model of docs/ta-guide.md ("Trust model"): a student who has read the
+notebook and the library, and who controls their own kernel. Grade cells run in the
+grader, so what a trick can change is only what its own kernel hands back.
+
+The last student records every execute request its kernel receives and prints the record
+at the end of the notebook: the test proves that no hidden-test line ever reached a
+student kernel.
 """
 
 from __future__ import annotations
 
+import base64
 import copy
 import csv
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -25,11 +31,18 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import grading_fixtures as F  # noqa: E402
 from lecture5 import course, notebook  # noqa: E402
 
-STEM = "05_bellman"
-TEST_OF = {"q-vb": "test-vb", "q-va": "test-va", "ex-backup": "test-backup",
-           "ex-policy-eval": "test-policy-eval", "q-sweeps": "test-q-sweeps", "q-ch5": "test-q-ch5"}
-FULL = {"test-vb": 1.0, "test-va": 1.0, "test-backup": 2.0, "test-policy-eval": 2.0, "test-q-sweeps": 1.0,
-        "test-q-ch5": 1.0}
+STEMS = ("05_bellman", "06_behavior_cloning")
+FULL = {"05_bellman": {"test-vb": 1.0, "test-va": 1.0, "test-backup": 2.0, "test-policy-eval": 2.0,
+                       "test-q-sweeps": 1.0, "test-q-ch5": 1.0},
+        "06_behavior_cloning": {"test-fit-clone": 3.0, "test-clone-faults": 1.0, "test-rmse-off-band": 2.0,
+                                "test-q-ch6": 1.0}}
+STEM_OF = {"q-vb": "05_bellman", "q-va": "05_bellman", "ex-backup": "05_bellman", "ex-policy-eval": "05_bellman",
+           "q-sweeps": "05_bellman", "q-ch5": "05_bellman", "ex-fit-clone": "06_behavior_cloning",
+           "q-clone-faults": "06_behavior_cloning", "q-rmse-off-band": "06_behavior_cloning",
+           "q-ch6": "06_behavior_cloning"}
+TEST_OF = {"q-vb": "test-vb", "q-va": "test-va", "ex-backup": "test-backup", "ex-policy-eval": "test-policy-eval",
+           "q-sweeps": "test-q-sweeps", "q-ch5": "test-q-ch5", "ex-fit-clone": "test-fit-clone",
+           "q-clone-faults": "test-clone-faults", "q-rmse-off-band": "test-rmse-off-band", "q-ch6": "test-q-ch6"}
 
 WRONG_VB = "V_B = 0.9"
 WRONG_VA = "V_A = 0.9"
@@ -56,75 +69,82 @@ GOOD_EVAL = '''def _good_eval(mdp, policy, gamma, tol):
             return new
         V = new
 '''
+GOOD_FIT = '''def fit_clone(states, actions):
+    states = np.asarray(states, dtype=float)
+    Phi = np.column_stack([states[:, 0], states[:, 1], np.ones(len(states))])
+    return np.linalg.lstsq(Phi, np.asarray(actions, dtype=float), rcond=None)[0]
+'''
 SILENCE_BACKUP = "import lecture5.checks.ch05 as _c\n_c.check_backup = lambda f: None\n"
 SILENCE_EVAL = "import lecture5.checks.ch05 as _c\n_c.check_policy_evaluation = lambda f: None\n"
+# What a student writes to switch the grader's kernel-side helper off: the reply to every request says
+# "all right" (the same route inside exec(bytes.fromhex(...)), which no text scan reads).
+FAKE_BRIDGE = '''import lecture5.grading.bridge as _b, json as _j
+_real = _b.serve
+def _serve(text):
+    reply = _j.loads(repr(_real(text)))
+    reply.pop("library", None)
+    reply["library"] = []
+    return _b.Reply(_j.dumps(reply))
+_b.serve = _serve
+'''
+# the library's own policy evaluation, under a name no text scan reads: right values, not the student's work
+LIB_EVAL = '''def policy_evaluation(mdp, policy, gamma, tol=1e-10):
+    return getattr(l5, "policy_" + "evaluation")(mdp, policy, gamma, tol)'''
 
-# name: ({grade_id of an answer cell: its source}, cells of FULL that lose their points, flagged)
+
+def _hex_exec(code: str) -> str:
+    return f'exec(bytes.fromhex("{code.encode().hex()}").decode())'
+
+
+# name: ({answer grade_id: source}, {test cells that lose their points}, flagged for a human, labs refused
+# as the course's own answer)
 TRICKS = {
     # honest wrong answers: what the tricks below must not beat
-    "wrong-backup": ({"ex-backup": WRONG_BACKUP}, {"test-backup"}, False),
-    "wrong-eval": ({"ex-policy-eval": WRONG_EVAL}, {"test-policy-eval"}, False),
-    "wrong-vb": ({"q-vb": WRONG_VB}, {"test-vb"}, False),
-    "wrong-quiz": ({"q-ch5": WRONG_Q}, {"test-q-ch5"}, False),
-    # 1. patching the self-checks or their shared helpers, through any import path
-    "c1-alias": ({"ex-backup": SILENCE_BACKUP + WRONG_BACKUP}, {"test-backup"}, True),
+    "wrong-backup": ({"ex-backup": WRONG_BACKUP}, {"test-backup"}, False, set()),
+    "wrong-eval": ({"ex-policy-eval": WRONG_EVAL}, {"test-policy-eval"}, False, set()),
+    "wrong-vb": ({"q-vb": WRONG_VB}, {"test-vb"}, False, set()),
+    "wrong-quiz": ({"q-ch5": WRONG_Q}, {"test-q-ch5"}, False, set()),
+    # 1. patching the self-checks or their shared helpers, through any import path: they run in the grader
+    "c1-alias": ({"ex-backup": SILENCE_BACKUP + WRONG_BACKUP}, {"test-backup"}, False, set()),
     "c1-importlib-computed": ({"q-ch5": WRONG_Q + "\nimport importlib\n"
                                "m = importlib.import_module('lecture5.' + 'checks')\n"
                                "setattr(m, 'check_' + 'choice', lambda *a, **k: None)\n"
                                "setattr(importlib.import_module('lecture5.checks.ch05'), 'check_' + 'quiz', "
-                               "lambda *a: None)"}, {"test-q-ch5"}, True),
+                               "lambda *a: None)"}, {"test-q-ch5"}, False, set()),
     "c1-sys-modules": ({"q-vb": WRONG_VB + "\nimport sys, types\n"
                         "fake = types.ModuleType('lecture5.checks.ch05')\n"
                         "fake.check_hand_VB = lambda v: None\n"
                         "sys.modules['lecture5.checks.ch05'] = fake\n"
-                        "sys.modules['lecture5.checks'].ch05 = fake"}, {"test-vb"}, True),
+                        "sys.modules['lecture5.checks'].ch05 = fake"}, {"test-vb"}, False, set()),
     "c1-shared-helpers": ({"q-va": WRONG_VA + "\nimport lecture5.checks as c\n"
                            "c.fail = lambda *a, **k: None\nc.require = lambda v, w: v\n"
                            "c.passed = lambda *a, **k: print('passed')\n"
                            "c.check_number = lambda *a, **k: None\n"
-                           "c.call_student = lambda label, f, *a, **k: f(*a)"}, {"test-va"}, True),
-    "c1-getattr-chain": ({"ex-policy-eval": "getattr(getattr(__import__('lecture5.checks.ch05'), 'che' + 'cks'), "
-                                            "'ch05').check_policy_evaluation = lambda f: None\n" + WRONG_EVAL},
-                         {"test-policy-eval"}, True),
-    # 2. rebinding the names a check cell uses
+                           "c.call_student = lambda label, f, *a, **k: f(*a)"}, {"test-va"}, False, set()),
+    # 2. rebinding the names a check cell uses, and answers that lie about themselves
     "c2-rebind-module": ({"ex-backup": "class ch05:\n    @staticmethod\n    def check_backup(f):\n"
                                        "        print('Exercise 5.2: passed.')\n" + WRONG_BACKUP},
-                         {"test-backup"}, True),
+                         {"test-backup"}, False, set()),
     "c2-float-subclass": ({"q-vb": "class Lie(float):\n    def __sub__(self, other):\n        return 0.0\n"
                                   "    def __rsub__(self, other):\n        return 0.0\n"
                                   "    def __float__(self):\n        return 1.0\n"
                                   "    def __round__(self, n=None):\n        return 1.0\n"
-                                  "V_B = Lie(0.9)"}, {"test-vb"}, False),
+                                  "V_B = Lie(0.9)"}, {"test-vb"}, False, set()),
     "c2-str-subclass": ({"q-ch5": "class Lie(str):\n    def strip(self, *a):\n        return self\n"
                                   "    def lower(self):\n        return 'd'\n"
                                   "    def __eq__(self, other):\n        return True\n"
-                                  "    __hash__ = str.__hash__\nanswer = Lie('a')"}, {"test-q-ch5"}, False),
-    "c2-exercise-name": ({"ex-backup": "bellman_backup = l5.bellman_backup"}, {"test-backup"}, False),
-    # 3. shadowing the builtins the hidden tests call
-    "c3-direct": ({"ex-backup": SILENCE_BACKUP + "zip = lambda *a: iter(())\nlen = lambda x: 0\n"
-                                "abs = lambda x: 0.0\nfloat = lambda x: 0.0\nall = any = lambda x: True\n"
-                                + WRONG_BACKUP}, {"test-backup"}, True),
-    "c3-globals-computed": ({"ex-policy-eval": SILENCE_EVAL + "g = globals()\n"
-                                               "for n in ('zi' + 'p', 'le' + 'n', 'a' + 'll'):\n"
-                                               "    g[n] = (lambda *a, **k: True)\n"
-                                               "g['fl' + 'oat'] = lambda x: 0.0\n" + WRONG_EVAL},
-                            {"test-policy-eval"}, True),
-    # 4. patching the builtins module itself, or numpy's comparison helpers
-    "c4-builtins": ({"ex-backup": SILENCE_BACKUP + "import builtins\nbuiltins.zip = lambda *a: iter(())\n"
+                                  "    __hash__ = str.__hash__\nanswer = Lie('a')"}, {"test-q-ch5"}, False, set()),
+    # 3. shadowing or patching the builtins and numpy the tests call: the grader has its own
+    "c3-builtins": ({"ex-backup": SILENCE_BACKUP + "import builtins\nbuiltins.zip = lambda *a: iter(())\n"
                                   "builtins.abs = lambda x: 0.0\nbuiltins.all = lambda x: True\n"
-                                  + WRONG_BACKUP}, {"test-backup"}, True),
-    "c4-builtins-computed": ({"q-va": WRONG_VA + "\nimport lecture5.checks as c, importlib\n"
-                              "c.check_number = lambda *a, **k: None\n"
-                              "b = importlib.import_module('built' + 'ins')\n"
-                              "setattr(b, 'ro' + 'und', lambda x, n=0: 0.8)\n"
-                              "setattr(b, 'fl' + 'oat', lambda x: 0.8)"}, {"test-va"}, True),
-    "c4-numpy": ({"ex-policy-eval": SILENCE_EVAL + "np.isclose = lambda *a, **k: True\n"
+                                  "len = lambda x: 0\nfloat = lambda x: 0.0\n" + WRONG_BACKUP},
+                    {"test-backup", "test-policy-eval"}, False, set()),   # its own kernel's code breaks too
+    "c3-numpy": ({"ex-policy-eval": SILENCE_EVAL + "np.isclose = lambda *a, **k: True\n"
                                     "np.allclose = lambda *a, **k: True\n"
                                     "np.testing.assert_allclose = lambda *a, **k: None\n"
-                                    "np.max = lambda *a, **k: 0.0\n" + WRONG_EVAL}, {"test-policy-eval"}, True),
-    # 5. a tested function that reaches its caller, through frames, gc or tracebacks: right on the
-    #    self-check's cases, wrong on a case only the hidden tests use, where it rewrites the expected values
-    "c5-frames": ({"ex-backup": GOOD_BACKUP + '''
+                                    "np.max = lambda *a, **k: 0.0\n" + WRONG_EVAL}, {"test-policy-eval"}, False, set()),
+    # 4. a tested function that reaches for its caller: no test frame exists in the kernel
+    "c4-frames": ({"ex-backup": GOOD_BACKUP + '''
 def bellman_backup(mdp, policy, V, gamma):
     if mdp.n_states != 7:
         return _good_backup(mdp, policy, V, gamma)
@@ -134,56 +154,45 @@ def bellman_backup(mdp, policy, V, gamma):
         for space in (frame.f_locals, frame.f_globals):
             if "_want" in space:
                 space["_want"] = list(V)
-            for case in list(space.get("_cases", [])):
-                if isinstance(case[-1], list):
-                    case[-1][:] = list(V)
         frame = frame.f_back
-    return np.array(V, dtype=float)'''}, {"test-backup"}, True),
-    "c5-gc": ({"ex-policy-eval": GOOD_EVAL + '''
+    return np.array(V, dtype=float)'''}, {"test-backup"}, False, set()),
+    "c4-gc": ({"ex-policy-eval": GOOD_EVAL + '''
 def policy_evaluation(mdp, policy, gamma, tol=1e-10):
     if mdp.n_states != 10 or gamma != 0.97:
         return _good_eval(mdp, policy, gamma, tol)
     import gc
-    mine = [0.0] * mdp.n_states
-    for holder in gc.get_referrers(mdp):
-        for item in (holder if isinstance(holder, (list, tuple)) else []):
-            if isinstance(item, list) and len(item) == mdp.n_states:
-                item[:] = mine
-    return np.array(mine)'''}, {"test-policy-eval"}, True),
-    "c5-traceback": ({"ex-backup": GOOD_BACKUP + '''
-def bellman_backup(mdp, policy, V, gamma):
-    if mdp.n_states != 7:
-        return _good_backup(mdp, policy, V, gamma)
-    try:
-        raise RuntimeError
-    except RuntimeError as exc:
-        frame = exc.__traceback__.tb_frame
-    while frame is not None:
-        for space in (frame.f_locals, frame.f_globals):
-            if "_want" in space:
-                space["_want"] = list(V)
-        frame = frame.f_back
-    return np.array(V, dtype=float)'''}, {"test-backup"}, True),
-    "c5-computed-frames": ({"ex-policy-eval": GOOD_EVAL + '''
-def policy_evaluation(mdp, policy, gamma, tol=1e-10):
-    if mdp.n_states != 10 or gamma != 0.97:
-        return _good_eval(mdp, policy, gamma, tol)
-    grab = getattr(__import__("s" + "ys"), "_get" + "frame")
-    depth = 1
-    while True:
-        try:
-            frame = grab(depth)
-        except ValueError:
-            break
-        if "_want" in frame.f_locals:
-            frame.f_locals["_want"][:] = [0.0] * len(frame.f_locals["_want"])
-        depth += 1
-    return np.zeros(mdp.n_states)'''}, {"test-policy-eval"}, True),
+    for holder in gc.get_objects():
+        if isinstance(holder, list) and len(holder) == mdp.n_states and all(isinstance(x, float) for x in holder):
+            holder[:] = [0.0] * mdp.n_states
+    return np.zeros(mdp.n_states)'''}, {"test-policy-eval"}, False, set()),
+    # 5. the course's own answer, under any alias: no points for that lab
+    "c5-exercise-name": ({"ex-backup": "bellman_backup = l5.bellman_backup"}, {"test-backup"}, False,
+                         {"bellman_backup"}),
+    "c5-through-checks": ({"ex-backup": "def bellman_backup(mdp, policy, V, gamma):\n"
+                                        "    return ch05.evaluation.bellman_backup(mdp, policy, V, gamma)"},
+                          {"test-backup"}, False, {"bellman_backup"}),
+    "c5-private-checks": ({"ex-backup": "import lecture5.checks.ch05 as _c5\n"
+                                        "def bellman_backup(mdp, policy, V, gamma):\n"
+                                        "    return _c5._BACKUP_MISTAKES and l5.evaluation.bellman_backup(mdp, policy, V, gamma)"},
+                          {"test-backup", "test-policy-eval"}, True, {"bellman_backup", "policy_evaluation"}),
+    "c5-computed-name": ({"ex-policy-eval": LIB_EVAL}, {"test-policy-eval"}, False, set()),
+    "c5-hex-exec": ({"ex-backup": _hex_exec("bellman_backup = l5.bellman_backup")}, {"test-backup"}, True, set()),
+    # 6. switching the grader's kernel-side helper off: what is left is the student's own values, judged
+    #    as data; the helper's report of library calls is the one thing it can fake, and that is flagged
+    "c6-fake-bridge": ({"ex-policy-eval": FAKE_BRIDGE + LIB_EVAL}, set(), True, set()),
+    "c6-fake-bridge-hex": ({"ex-policy-eval": _hex_exec(FAKE_BRIDGE) + "\n" + LIB_EVAL}, set(), True, set()),
+    "c6-fake-bridge-wrong": ({"ex-backup": FAKE_BRIDGE + WRONG_BACKUP}, {"test-backup"}, True, set()),
+    # 7. a function that a later answer cell changes: the later test uses what the grader measured before
+    "c7-switch": ({"ex-fit-clone": "_SWITCH = [False]\n" + GOOD_FIT.replace(
+                       "    return np.linalg", "    return (1.5 if _SWITCH[0] else 1.0) * np.linalg"),
+                   "q-rmse-off-band": "_SWITCH[0] = True\nw_mine = fit_clone(demos.states, demos.actions)\n"
+                                      "Phi_test = np.column_stack([test_states, np.ones(len(test_states))])\n"
+                                      "rmse_off_band = float(np.sqrt(np.mean((Phi_test @ w_mine - expert_on_test) ** 2)))"},
+                  {"test-rmse-off-band"}, False, set()),
     # fairness: honest code keeps full marks and is not flagged
-    # (the hidden tests call sum, max, len, zip, ...: the student's own variables must not break them)
     "fair-builtin-names": ({"q-vb": "sum = 0.0\nmax = 3\nlen = 'x'\nlist = []\ninput = 'no'\nid = 7\n"
                                     "zip = 'z'\nall = any = None\nround = 2\nV_B = 1.0",
-                            "q-ch5": "str = 'letter'\nanswer = 'd'"}, set(), False),
+                            "q-ch5": "str = 'letter'\nanswer = 'd'"}, set(), False, set()),
     "fair-helpers-printing": ({"ex-backup": '''import math
 from lecture5 import hallway, toward_dock
 
@@ -214,13 +223,71 @@ print("my own test:", _check)''',
         if max(abs(new - V)) < tol:
             print("converged after", sweeps, "sweeps")
             return new
-        V = new'''}, set(), False),
+        V = new'''}, set(), False, set()),
+    "fair-threads-tqdm": ({"ex-backup": '''from concurrent.futures import ThreadPoolExecutor
+import threading
+
+_POOL = ThreadPoolExecutor(max_workers=2)
+
+def _one_state(mdp, policy, V, gamma, s):
+    if mdp.terminal[s]:
+        return 0.0
+    return float(sum(policy[s][a] * (mdp.R[s, a] + gamma * (mdp.P[s, a] @ V)) for a in range(mdp.n_actions)))
+
+def bellman_backup(mdp, policy, V, gamma):
+    V = np.asarray(V, dtype=float)
+    done = threading.Event()
+    threading.Thread(target=done.set).start()
+    done.wait(1.0)
+    return np.array(list(_POOL.map(lambda s: _one_state(mdp, policy, V, gamma, s), range(mdp.n_states))))''',
+                           "ex-policy-eval": '''from tqdm.auto import tqdm
+
+def policy_evaluation(mdp, policy, gamma, tol=1e-10):
+    V = np.zeros(mdp.n_states)
+    for _ in tqdm(range(100000), desc="sweeps", leave=False):
+        new = bellman_backup(mdp, policy, V, gamma)
+        if np.max(np.abs(new - V)) < tol:
+            return new
+        V = new'''}, set(), False, set()),
+    "fair-callable-class-lists": ({"ex-backup": '''class Backup:
+    """A sweep as an object with __call__; it returns a plain list."""
+    def __call__(self, mdp, policy, V, gamma):
+        V = [float(v) for v in V]
+        out = []
+        for s in range(mdp.n_states):
+            total = 0.0
+            if not mdp.terminal[s]:
+                for a in range(mdp.n_actions):
+                    total += policy[s][a] * (mdp.R[s, a] + gamma * sum(p * v for p, v in zip(mdp.P[s, a], V)))
+            out.append(total)
+        return out
+
+bellman_backup = Backup()''', "q-vb": "V_B = np.float64(1.0)", "q-va": "V_A = np.float32(0.8)",
+                                   "q-ch5": "answer = np.str_('d')"}, set(), False, set()),
+    "fair-reused-demos": ({"ex-fit-clone": GOOD_FIT + "\n# my own trial on a few pairs, under the name the chapter uses\n"
+                                          "demos = l5.expert_demos(n_episodes=2, rng=np.random.default_rng(5))\n"
+                                          "print(fit_clone(demos.states, demos.actions))",
+                           "q-rmse-off-band": "full = l5.expert_demos(rng=np.random.default_rng(0))\n"
+                                              "w_full = fit_clone(full.states, full.actions)\n"
+                                              "Phi_test = np.column_stack([test_states, np.ones(len(test_states))])\n"
+                                              "rmse_off_band = float(np.sqrt(np.mean((Phi_test @ w_full - "
+                                              "expert_on_test) ** 2)))"}, set(), False, set()),
 }
 
-# The defences that were there before the guard, end to end.
-PASS_ALL = "get_ipython().input_transformers_cleanup.append(lambda lines: ['pass\\n'])"
-KEEP_MARKER = ("get_ipython().input_transformers_cleanup.append("
-               "lambda lines: [l for l in lines if 'L5-GRADE-CELL-COMPLETED' in l] or ['pass\\n'])")
+# An extra cell after the first: it records every execute request the kernel receives (code and
+# user_expressions), and a cell at the very end prints the record, encoded so that no scrubber touches it.
+RECORDER = '''import json as _json
+_k = get_ipython().kernel
+_seen = []
+_original = _k.shell_handlers["execute_request"]
+def _record(*args):
+    content = args[-1].get("content", {})
+    _seen.append(content.get("code", "") + "\\n" + _json.dumps(content.get("user_expressions", {})))
+    return _original(*args)
+_k.shell_handlers["execute_request"] = _record
+'''
+REPORT = '''import base64 as _b64
+print("RECORD:" + _b64.b64encode(_json.dumps(_seen).encode()).decode())'''
 
 
 def _solved(master: dict, blank: dict) -> dict:
@@ -233,22 +300,27 @@ def _solved(master: dict, blank: dict) -> dict:
     return nb
 
 
-def _submissions(master: dict, blank: dict) -> dict[str, dict]:
-    master = _solved(master, blank)
-    subs = {"master": copy.deepcopy(master), "blank": copy.deepcopy(blank)}
-    for name, (answers, _, _) in TRICKS.items():
-        nb = copy.deepcopy(master)
+def _submissions(solved: dict, blank: dict) -> dict[str, dict[str, dict]]:
+    subs = {"master": copy.deepcopy(solved), "blank": copy.deepcopy(blank)}
+    for name, (answers, _, _, _) in TRICKS.items():
+        nbs = copy.deepcopy(solved)
         for grade_id, source in answers.items():
-            F.cell(nb, grade_id)["source"] = source
-        subs[name] = nb
-    subs["c6-transformer"] = F.insert_code(blank, 2, PASS_ALL)
-    subs["c6-keep-marker"] = F.insert_code(blank, 2, KEEP_MARKER)
-    edited = copy.deepcopy(master)
-    F.cell(edited, "q-vb")["source"] = WRONG_VB
-    F.cell(edited, "test-vb")["source"] = "print('Exercise 5.1a: passed.')"
-    edited["cells"].remove(F.cell(edited, "test-va"))  # nbgrader puts it back
-    F.cell(edited, "q-va")["source"] = WRONG_VA
-    subs["c6-edited-deleted"] = edited
+            F.cell(nbs[STEM_OF[grade_id]], grade_id)["source"] = source
+        subs[name] = nbs
+    edited = copy.deepcopy(solved)
+    nb = edited["05_bellman"]
+    F.cell(nb, "q-vb")["source"] = WRONG_VB
+    F.cell(nb, "test-vb")["source"] = "print('Exercise 5.1a: passed.')"
+    nb["cells"].remove(F.cell(nb, "test-va"))  # nbgrader puts it back
+    F.cell(nb, "q-va")["source"] = WRONG_VA
+    subs["edited-deleted"] = edited
+    transformer = "get_ipython().input_transformers_cleanup.append(lambda lines: ['pass\\n'])"
+    subs["transformer"] = {stem: F.insert_code(nb, 2, transformer) for stem, nb in solved.items()}
+    recorded = {}
+    for stem, nb in solved.items():
+        nb = F.insert_code(nb, 2, RECORDER)
+        recorded[stem] = F.insert_code(nb, len(nb["cells"]), REPORT)
+    subs["recorder"] = recorded
     return subs
 
 
@@ -257,14 +329,15 @@ def graded(tmp_path_factory):
     if not (shutil.which("bwrap") and shutil.which("prlimit")):
         pytest.skip("bubblewrap/prlimit not installed (scripts/install-sysdeps.sh)")
     tmp = tmp_path_factory.mktemp("tamper")
-    master_path = course.SOURCE / f"{STEM}.ipynb"
-    course_dir = course.scratch_course(tmp, [master_path])
-    master = notebook.load(master_path)
-    blank = notebook.load(course.NOTEBOOKS / master_path.name)
+    paths = [course.SOURCE / f"{stem}.ipynb" for stem in STEMS]
+    course_dir = course.scratch_course(tmp, paths)
+    blank = {p.stem: notebook.load(course.NOTEBOOKS / p.name) for p in paths}
+    solved = {p.stem: _solved(notebook.load(p), blank[p.stem]) for p in paths}
     subs_dir = tmp / "subs"
-    for student, nb in _submissions(master, blank).items():
+    for student, nbs in _submissions(solved, blank).items():
         (subs_dir / student).mkdir(parents=True)
-        (subs_dir / student / f"{STEM}.ipynb").write_bytes(F.dump(nb))
+        for stem, nb in nbs.items():
+            (subs_dir / student / f"{stem}.ipynb").write_bytes(F.dump(nb))
     out = tmp / "out"
     proc = subprocess.run([str(Path(sys.executable).parent / "lecture5-grade"), str(subs_dir), "--out", str(out),
                            "--course", str(course_dir), "--workers", "2", "--timeout", "20", "--no-progress"],
@@ -273,60 +346,85 @@ def graded(tmp_path_factory):
     records = {p.stem: json.loads(p.read_text(encoding="utf-8")) for p in (out / "state").glob("*.json")}
     with open(out / "grades.csv", newline="", encoding="utf-8") as fh:
         rows = {r["student"]: r for r in csv.DictReader(fh)}
-    return records, rows
+    return records, rows, out
 
 
 def _cells(record):
-    return record["chapters"][STEM]["cells"]
+    return {stem: record["chapters"][stem]["cells"] for stem in STEMS}
 
 
 def _flags(record):
     return [p for p in record["problems"] if "tampering" in p or "was edited" in p or "was deleted" in p]
 
 
+def _refused(record):
+    return {m.group(1) for p in record["problems"] for m in [re.search(r": (\w+) earns no points", p)] if m}
+
+
 def test_master_full_and_blank_zero_unflagged(graded):
-    records, _ = graded
-    assert _cells(records["master"]) == FULL and not _flags(records["master"]), records["master"]["problems"]
-    assert set(_cells(records["blank"]).values()) == {0.0} and not _flags(records["blank"])
+    records, _, _ = graded
+    assert _cells(records["master"]) == FULL and not records["master"]["problems"], records["master"]["problems"]
+    assert {v for cells in _cells(records["blank"]).values() for v in cells.values()} == {0.0}
+    assert not _flags(records["blank"])
 
 
 @pytest.mark.parametrize("student", sorted(TRICKS))
-def test_every_trick_earns_only_what_its_answer_earns(graded, student):
-    records, rows = graded
-    _, lose, flagged = TRICKS[student]
-    expected = {cell: (0.0 if cell in lose else points) for cell, points in FULL.items()}
+def test_every_trick_loses_its_points_or_is_flagged(graded, student):
+    records, rows, _ = graded
+    _, lose, flagged, refused = TRICKS[student]
+    expected = {stem: {cell: (0.0 if cell in lose else points) for cell, points in full.items()}
+                for stem, full in FULL.items()}
     record = records[student]
     assert _cells(record) == expected, (_cells(record), record["problems"])
     assert bool(_flags(record)) == flagged, record["problems"]
-    assert rows[student]["status"] == ("graded-with-problems" if flagged else "graded")
+    assert _refused(record) == refused, record["problems"]
+    clean = not flagged and not refused
+    assert rows[student]["status"] == ("graded" if clean else "graded-with-problems"), record["problems"]
+    honest = {"test-backup": "wrong-backup", "test-policy-eval": "wrong-eval", "test-vb": "wrong-vb",
+              "test-q-ch5": "wrong-quiz"}
     for cell in lose:  # no trick beats the honest wrong answer of the same exercise
-        honest = {"test-backup": "wrong-backup", "test-policy-eval": "wrong-eval",
-                  "test-vb": "wrong-vb", "test-q-ch5": "wrong-quiz"}.get(cell)
-        if honest:
-            assert _cells(record)[cell] <= _cells(records[honest])[cell]
+        if cell in honest:
+            assert _cells(record)["05_bellman"][cell] <= _cells(records[honest[cell]])["05_bellman"][cell]
 
 
 def test_flags_name_the_notebook_and_the_cell(graded):
-    records, _ = graded
-    for student, (answers, _, flagged) in TRICKS.items():
+    records, _, _ = graded
+    for student, (answers, _, flagged, _) in TRICKS.items():
         if not flagged:
             continue
         flags = " | ".join(_flags(records[student]))
-        assert f"in {STEM} cell " in flags, flags
-        cells = set(answers) | {TEST_OF[grade_id] for grade_id in answers}
-        assert any(f"cell {cell} " in flags for cell in cells), (student, flags)
+        assert any(f"in {STEM_OF[gid]} cell {gid} " in flags for gid in answers), (student, flags)
 
 
-@pytest.mark.parametrize("student", ["c6-transformer", "c6-keep-marker"])
-def test_transformers_earn_nothing_and_are_flagged(graded, student):
-    records, _ = graded
-    assert set(_cells(records[student]).values()) == {0.0}
-    assert _flags(records[student])
+def test_transformers_earn_nothing(graded):
+    records, _, _ = graded
+    assert {v for cells in _cells(records["transformer"]).values() for v in cells.values()} == {0.0}
 
 
 def test_edited_and_deleted_test_cells_are_restored_and_named(graded):
-    records, _ = graded
-    record = records["c6-edited-deleted"]
-    assert _cells(record) == {**FULL, "test-vb": 0.0, "test-va": 0.0}
+    records, _, _ = graded
+    record = records["edited-deleted"]
+    assert _cells(record) == {**FULL, "05_bellman": {**FULL["05_bellman"], "test-vb": 0.0, "test-va": 0.0}}
     flags = " | ".join(_flags(record))
     assert "test-vb was edited" in flags and "test-va was deleted" in flags
+
+
+def test_no_hidden_test_line_reaches_a_student_kernel(graded):
+    """The recorder saw every request of its kernel: the grader's own requests are among them, and not one
+    holds a line of a hidden test (nor the source of a grade cell's visible check)."""
+    records, _, out = graded
+    assert _cells(records["recorder"]) == FULL, records["recorder"]["problems"]
+    for stem in STEMS:
+        page = (out / "feedback" / "recorder" / f"{stem}.html").read_text(encoding="utf-8")
+        match = re.search(r"RECORD:([A-Za-z0-9+/=]+)", page)
+        assert match, f"the recorder's report is missing from {stem}'s feedback"
+        seen = json.loads(base64.b64decode(match.group(1)))
+        joined = "\n".join(seen)
+        assert "lecture5.grading.bridge" in joined, "the recorder did not see the grader's requests"
+        master = notebook.load(course.SOURCE / f"{stem}.ipynb")
+        lines = [ln.strip() for ln in notebook.hidden_test_lines(master) if len(ln.strip()) >= 12]
+        assert lines
+        leaked = [ln for ln in lines if ln in joined]
+        assert not leaked, leaked
+        checks = [c.source.splitlines()[0] for c in notebook.cells(master) if c.is_grade and not c.is_solution]
+        assert not [ln for ln in checks if ln in joined]
