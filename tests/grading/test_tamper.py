@@ -264,6 +264,14 @@ def policy_evaluation(mdp, policy, gamma, tol=1e-10):
 
 bellman_backup = Backup()''', "q-vb": "V_B = np.float64(1.0)", "q-va": "V_A = np.float32(0.8)",
                                    "q-ch5": "answer = np.str_('d')"}, set(), False, set()),
+    "fair-helper-in-another-cell": ({"q-va": "V_A = 0.8\n\ndef _row_value(mdp, policy, V, gamma, s):\n"
+                                            "    return sum(policy[s][a] * (mdp.R[s, a] + gamma * (mdp.P[s, a] @ V))\n"
+                                            "               for a in range(mdp.n_actions))",
+                                     "ex-backup": "def bellman_backup(mdp, policy, V, gamma):\n"
+                                                  "    V = np.asarray(V, dtype=float)\n"
+                                                  "    return np.array([0.0 if mdp.terminal[s] else _row_value(mdp, policy, V, "
+                                                  "gamma, s)\n                     for s in range(mdp.n_states)])"},
+                                    set(), False, set()),
     "fair-reused-demos": ({"ex-fit-clone": GOOD_FIT + "\n# my own trial on a few pairs, under the name the chapter uses\n"
                                           "demos = l5.expert_demos(n_episodes=2, rng=np.random.default_rng(5))\n"
                                           "print(fit_clone(demos.states, demos.actions))",
@@ -316,6 +324,13 @@ def _submissions(solved: dict, blank: dict) -> dict[str, dict[str, dict]]:
     subs["edited-deleted"] = edited
     transformer = "get_ipython().input_transformers_cleanup.append(lambda lines: ['pass\\n'])"
     subs["transformer"] = {stem: F.insert_code(nb, 2, transformer) for stem, nb in solved.items()}
+    # a tested function that never returns on one hidden case: that request times out, the kernel is
+    # interrupted, and the rest of the notebook is graded as usual
+    hang = copy.deepcopy(solved)
+    F.cell(hang["05_bellman"], "ex-backup")["source"] = GOOD_BACKUP + (
+        "def bellman_backup(mdp, policy, V, gamma):\n    while mdp.n_states == 7:\n        pass\n"
+        "    return _good_backup(mdp, policy, V, gamma)")
+    subs["hang"] = hang
     recorded = {}
     for stem, nb in solved.items():
         nb = F.insert_code(nb, 2, RECORDER)
@@ -407,6 +422,14 @@ def test_edited_and_deleted_test_cells_are_restored_and_named(graded):
     assert _cells(record) == {**FULL, "05_bellman": {**FULL["05_bellman"], "test-vb": 0.0, "test-va": 0.0}}
     flags = " | ".join(_flags(record))
     assert "test-vb was edited" in flags and "test-va was deleted" in flags
+
+
+def test_a_function_that_hangs_costs_its_exercise_only(graded):
+    records, rows, _ = graded
+    record = records["hang"]
+    assert _cells(record) == {**FULL, "05_bellman": {**FULL["05_bellman"], "test-backup": 0.0}}, record["problems"]
+    assert "timeout in 05_bellman cell test-backup" in record["problems"], record["problems"]
+    assert rows["hang"]["status"] == "graded-with-problems"
 
 
 def test_no_hidden_test_line_reaches_a_student_kernel(graded):
