@@ -66,7 +66,8 @@ import numpy as np
 from . import cloning
 from ._validate import check_count, check_epsilon, check_horizon, check_probability, lane_states
 
-__all__ = ["EXPERT_GAINS", "expert_action", "lane_rule", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
+__all__ = ["EXPERT_GAINS", "expert_action", "lane_rule", "LINEAR_EXPERT_GAINS", "linear_expert_action",
+           "MISTAKE_TOL", "mistake_rate", "ExpertSwap", "swap_in_linear_expert", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
            "off_lane_states", "DEMO_SEED", "demo_data",
            "DT", "SPEED", "LANE_HALF_WIDTH", "CROSSWIND", "SHOULDER_PUSH", "K_OFFSET", "K_HEADING",
            "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
@@ -183,6 +184,27 @@ def lane_rule(states) -> np.ndarray:
     return cloning.lane_features(states) @ EXPERT_GAINS
 
 
+#: A linear driver that keeps the car on the road: the expert's offset gain plus the shoulder's push
+#: (so it out-steers the shoulder everywhere), twice the expert's heading gain (so that stiffer rule
+#: does not oscillate), and the crosswind's bias. Chapter 10 swaps it in for the expert.
+LINEAR_EXPERT_GAINS = np.array([-(K_OFFSET + SHOULDER_PUSH), -2.0 * K_HEADING, -CROSSWIND])
+
+
+def linear_expert_action(states) -> np.ndarray:
+    """A linear expert, φ(s) · LINEAR_EXPERT_GAINS everywhere: an expert without a kink at the lane edge.
+
+    Unlike :func:`expert_action` it is exactly linear in φ(s) = (offset, heading, 1),
+    so a linear clone can copy it everywhere; chapter 10 uses it to measure how
+    much of the clone's failure is the kink.
+
+    Examples
+    --------
+    >>> linear_expert_action([[0.0, 0.0], [1.0, 0.0]])
+    array([-0.3, -3.7])
+    """
+    return cloning.lane_features(states) @ LINEAR_EXPERT_GAINS
+
+
 def lane_step(states, actions) -> np.ndarray:
     """One step of the lane-keeping dynamics.
 
@@ -244,7 +266,7 @@ class Demos:
 
 def expert_demos(n_episodes: int = 20, horizon: int = 60, start_spread: float = 0.45,
                  noise: float = 0.01, kick_prob: float = 0.0, kick_size: float = 2.0,
-                 rng=None) -> Demos:
+                 rng=None, expert=None) -> Demos:
     """Roll out the lane-keeping expert and record its (state, action) pairs.
 
     Each episode starts at an offset drawn uniformly from [−start_spread,
@@ -265,6 +287,10 @@ def expert_demos(n_episodes: int = 20, horizon: int = 60, start_spread: float = 
         Per-step probability of a kick while demonstrating.
     kick_size : float >= 0, in rad/s
     rng : numpy.random.Generator, optional
+    expert : callable, optional
+        Another demonstrator, mapping states (N, 2) to actions (N,) (for example
+        :func:`linear_expert_action`); its actions get the same noise. By default
+        the lane-keeping expert, :func:`expert_action`.
 
     Examples
     --------
@@ -282,7 +308,12 @@ def expert_demos(n_episodes: int = 20, horizon: int = 60, start_spread: float = 
                          rng.uniform(-0.05, 0.05, n_episodes)])
     states, actions = [], []
     for _ in range(horizon):
-        a = expert_action(s, noise=noise, rng=rng)
+        if expert is None:
+            a = expert_action(s, noise=noise, rng=rng)
+        else:
+            a = np.asarray(expert(s), dtype=float).reshape(-1)
+            if noise:
+                a = a + rng.normal(0.0, noise, size=a.shape)
         states.append(s)
         actions.append(a)
         executed = a
@@ -1159,3 +1190,135 @@ def compare_learners(epsilon=0.05, n_rounds: int = DAGGER_ROUNDS, horizons=DAGGE
     policies = {"clone": world.w_clone, "recovery": world.w_recovery,
                 **{f"dagger {i}": run.weights[i] for i in range(1, run.n_rounds + 1)}, "expert": "expert"}
     return learner_costs(policies, epsilon, horizons, world.band, n_episodes, seed, run=run)
+
+
+# -- what ε means where: the kick rate, and the clone's own mistake rate on d_π* ----------
+
+#: A clone's action counts as a mistake where it differs from the expert's by more than this (rad/s):
+#: ten times the expert's own hand wobble in the demonstrations, a fifteenth of a kick.
+MISTAKE_TOL = 0.1
+
+
+def mistake_rate(policy, epsilon, tol: float = MISTAKE_TOL, n_episodes: int = 1000,
+                 horizon: int = HORIZON, seed: int = 0, expert="expert") -> float:
+    """Chapter 8's ε for a lane clone: how often it disagrees with the expert on the expert's own states.
+
+    The expert drives ``n_episodes`` episodes under the kicks of Simulation 5
+    (probability ``epsilon`` per step, ``kick_schedule(epsilon, horizon, n_episodes,
+    default_rng(seed))``); every state s_0..s_{H−1} it steers from is a draw from
+    its state distribution d_π*. The result is the fraction of those states where
+    |π(s) − a*(s)| > ``tol``: the per-step error rate on the expert's distribution
+    that Ross & Bagnell (2010) call ε, with "differs by more than ``tol``" standing in
+    for "takes another action" (the actions here are continuous).
+
+    ``epsilon`` is the kick rate, something the world does to every driver; the
+    result is a property of the clone. They are two different numbers.
+
+    Parameters
+    ----------
+    policy : weights (3,) of a linear clone, or a callable on states (N, 2)
+    epsilon : float in [0, 1]
+        Kick probability per step while the expert drives.
+    tol : float > 0
+        Disagreement, in rad/s, that counts as a mistake.
+    expert : ``"expert"`` or weights (3,)
+        The driver whose states and labels define d_π* (``"expert"``: :func:`expert_action`).
+
+    Examples
+    --------
+    >>> mistake_rate(EXPERT_GAINS, 0.0, n_episodes=5)      # no kicks: the expert never leaves the lane
+    0.0
+    >>> mistake_rate("expert", 0.1, n_episodes=5)
+    0.0
+    """
+    epsilon = check_epsilon(epsilon)
+    if not tol > 0:
+        raise ValueError(f"tol must be a positive disagreement in rad/s; got {tol!r}")
+    n_episodes = check_horizon(n_episodes, "n_episodes")
+    kicks = kick_schedule(epsilon, horizon, n_episodes, rng=np.random.default_rng(seed))
+    y, th = rollout_offsets(expert, kicks)
+    states = _visited(y, th)
+    pi, _, _ = _policy_fn(policy)
+    label, _, _ = _policy_fn(expert)
+    return float(np.mean(np.abs(np.asarray(pi(states)) - np.asarray(label(states))) > tol))
+
+
+@dataclass(frozen=True)
+class ExpertSwap:
+    """The clean clone's failure, with the lane expert and with a linear expert in its place.
+
+    For each ``kind`` in ("kinked", "linear"): ``off_road[kind][who]`` and
+    ``outside[kind][who]`` are the mean chance of leaving the road and the mean
+    steps outside that world's demonstrated band, for ``who`` in ("expert",
+    "clone"), over the same kicks. ``weights[kind]`` is the clone fit on that
+    expert's clean in-lane demonstrations.
+    """
+
+    epsilon: float
+    horizon: int
+    n_episodes: int
+    weights: dict
+    off_road: dict
+    outside: dict
+
+    def extra(self, kind: str, cost: str = "outside") -> float:
+        """How much worse the clone does than its own expert, in one world."""
+        table = self.outside if cost == "outside" else self.off_road
+        return float(table[kind]["clone"] - table[kind]["expert"])
+
+    def remaining(self, cost: str = "outside") -> float:
+        """The clone's extra cost with the linear expert, as a fraction of its extra cost with the lane expert."""
+        return self.extra("linear", cost) / self.extra("kinked", cost)
+
+    def table(self) -> str:
+        """A plain-text table: one row per expert and driver."""
+        lines = [f"eps = {self.epsilon:g}, H = {self.horizon} steps, {self.n_episodes} episodes (the same kicks "
+                 "for every driver)",
+                 f"{'expert the clone copies':<28} | {'driver':<6} | {'P(leave the road)':>17} | "
+                 f"{'steps outside the band':>22}"]
+        names = {"kinked": "lane expert (kink at edge)", "linear": "linear expert"}
+        for kind in ("kinked", "linear"):
+            for who in ("expert", "clone"):
+                lines.append(f"{names[kind]:<28} | {who:<6} | {self.off_road[kind][who]:>17.3f} | "
+                             f"{self.outside[kind][who]:>22.1f}")
+        return "\n".join(lines)
+
+
+def swap_in_linear_expert(epsilon=0.05, n_episodes: int = 1000, horizon: int = HORIZON, seed: int = 0,
+                          demo_seed: int = 0, gains=LINEAR_EXPERT_GAINS) -> ExpertSwap:
+    """Rerun chapter 7's experiment with a linear expert: how much of the clone's failure remains?
+
+    Two worlds, built the same way (:func:`make_world`'s recipe): clean demonstrations
+    of an expert, kept inside the lane, and a least-squares clone on them. In the first
+    the expert is the lane expert, whose steering has a kink at the lane edge; in the
+    second it is the linear expert φ(s)·``gains``, which a linear clone can copy
+    exactly. Both clones are then tested with their experts under the same kicks. The
+    clone's *extra* cost over its own expert is what distribution shift plus the
+    missing kink cost; whatever of it is left with the linear expert is what
+    distribution shift alone costs. With the same ``seed`` the kicks are those of
+    :func:`compare_learners`, so the lane expert's two rows repeat its numbers.
+
+    Examples
+    --------
+    >>> swap = swap_in_linear_expert(0.05, n_episodes=200)
+    >>> bool(swap.extra("linear") < swap.extra("kinked"))
+    True
+    """
+    epsilon = check_epsilon(epsilon)
+    gains = np.asarray(gains, dtype=float).reshape(3)
+    kinked = make_world(demo_seed)
+    demos = expert_demos(rng=np.random.default_rng(demo_seed),
+                         expert=lambda S: cloning.lane_features(S) @ gains).within(LANE_HALF_WIDTH)
+    w_linear = cloning.fit_bc(demos.features, demos.actions)
+    worlds = {"kinked": ({"expert": "expert", "clone": kinked.w_clone}, kinked.band),
+              "linear": ({"expert": gains, "clone": w_linear}, demonstrated_band(demos))}
+    # the horizons of compare_learners, so that with the same seed the lane expert's rows are its numbers
+    horizons = sorted(set(DAGGER_HORIZONS) | {check_horizon(horizon)})
+    off_road, outside = {}, {}
+    for kind, (policies, band) in worlds.items():
+        c = learner_costs(policies, epsilon, horizons, band, n_episodes, seed)
+        i = c.index(horizon)
+        off_road[kind] = {who: float(c.mean(who, "off_road")[i]) for who in policies}
+        outside[kind] = {who: float(c.mean(who)[i]) for who in policies}
+    return ExpertSwap(epsilon=epsilon, horizon=int(horizon), n_episodes=n_episodes,
+                      weights={"kinked": kinked.w_clone, "linear": w_linear}, off_road=off_road, outside=outside)

@@ -151,3 +151,65 @@ def test_callable_policy_matches_weights(world):
     by_weights, _ = l5.lane.rollout_offsets(world.w_clone, kicks)
     by_callable, _ = l5.lane.rollout_offsets(lambda S: l5.lane_features(S) @ world.w_clone, kicks)
     np.testing.assert_allclose(by_callable, by_weights, atol=1e-12)
+
+
+# -- the two meanings of ε, and the clone's failure with a linear expert (chapter 10) ---------
+
+def test_mistake_rate_is_zero_for_the_expert_and_without_kicks(world):
+    assert l5.lane.mistake_rate("expert", 0.1, n_episodes=50) == 0.0
+    # without kicks the expert never leaves the lane, where the clone copies it to within its wobble
+    assert l5.lane.mistake_rate(world.w_clone, 0.0, n_episodes=20) == 0.0
+
+
+def test_mistake_rate_counts_the_clones_disagreements_on_the_experts_kicked_states(world):
+    eps, n = 0.05, 300
+    rate = l5.lane.mistake_rate(world.w_clone, eps, n_episodes=n)
+    # the same states, by hand: the expert's s_0..s_(H-1) under the same kicks
+    kicks = l5.lane.kick_schedule(eps, l5.lane.HORIZON, n, rng=np.random.default_rng(0))
+    y, th = l5.lane.rollout_offsets("expert", kicks)
+    S = np.column_stack([y[:, :-1].ravel(), th[:, :-1].ravel()])
+    gap = np.abs(l5.lane_features(S) @ world.w_clone - l5.expert_action(S))
+    assert rate == pytest.approx(np.mean(gap > l5.lane.MISTAKE_TOL))
+    # the clone's mistakes sit beyond the lane edge, where the expert cancels the shoulder's push
+    beyond = np.abs(S[:, 0]) > l5.lane.LANE_HALF_WIDTH
+    assert 0 < rate <= np.mean(beyond)
+    assert np.all(gap[~beyond] <= l5.lane.MISTAKE_TOL)
+    # a looser tolerance counts fewer mistakes, and the rate is not the kick rate
+    assert l5.lane.mistake_rate(world.w_clone, eps, tol=0.5, n_episodes=n) < rate
+    assert rate != eps
+
+
+def test_mistake_rate_rejects_a_tolerance_that_is_not_positive(world):
+    with pytest.raises(ValueError, match="tol"):
+        l5.lane.mistake_rate(world.w_clone, 0.05, tol=0.0, n_episodes=5)
+
+
+def test_expert_demos_take_another_expert():
+    rng = np.random.default_rng(3)
+    demos = l5.lane.expert_demos(n_episodes=3, horizon=10, noise=0.0, rng=rng, expert=l5.lane.lane_rule)
+    np.testing.assert_allclose(demos.actions, l5.lane.lane_rule(demos.states))
+    # the default expert is unchanged: same draws, same demonstrations as before
+    a = l5.lane.expert_demos(n_episodes=3, horizon=10, rng=np.random.default_rng(4))
+    b = l5.lane.expert_demos(n_episodes=3, horizon=10, rng=np.random.default_rng(4), expert=None)
+    np.testing.assert_array_equal(a.states, b.states)
+
+
+def test_with_a_linear_expert_none_of_the_clones_failure_remains():
+    swap = l5.lane.swap_in_linear_expert(0.05, n_episodes=300)
+    # the linear clone recovers its expert's weights from in-lane data alone
+    np.testing.assert_allclose(swap.weights["linear"], l5.lane.LINEAR_EXPERT_GAINS, atol=0.01)
+    # the lane expert's clone fails badly; the linear expert's clone does as well as its expert
+    assert swap.extra("kinked") > 30 and swap.extra("kinked", "off_road") > 0.3
+    assert abs(swap.extra("linear")) < 0.5 and swap.extra("linear", "off_road") == 0.0
+    assert abs(swap.remaining()) < 0.01
+    assert "linear expert" in swap.table()
+    # the linear expert itself keeps the road under the same kicks
+    assert swap.off_road["linear"]["expert"] == 0.0
+
+
+def test_the_lane_experts_rows_repeat_chapter_10s_comparison():
+    swap = l5.lane.swap_in_linear_expert(0.05, n_episodes=200)
+    costs = l5.lane.compare_learners(0.05, n_rounds=1, n_episodes=200)
+    i = costs.index(l5.lane.HORIZON)
+    assert swap.outside["kinked"]["clone"] == costs.mean("clone")[i]
+    assert swap.outside["kinked"]["expert"] == costs.mean("expert")[i]
