@@ -259,19 +259,22 @@ def show_rounds(lab_weights, lab_sizes) -> None:
 
 _QUESTION = "44ee2c5e83570bce"  # answer_hash of the right letter, salted with its label
 _QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
-    "a": "Reweighting cannot help where there are no data: the clean demonstrations contain no shoulder states "
-         "at all. DAgger needs new labels on the states the clone reaches, and only the expert can give them.",
-    "b": "DAgger's linear-in-H guarantee (Ross, Gordon & Bagnell 2011) holds because the training states follow "
-         "the learner. That needs an expert who can be asked, at training time, what to do in any state the "
-         "clone reaches, and it costs labels: here every round adds thousands of pairs to the 1,200 "
-         "demonstrations. A human expert may be slow, tired or unable to label a state they are not driving.",
-    "c": "A smaller per-step error shrinks ε, but the H² comes from staying lost after a slip, which a "
-         "better fit on the expert's own states does not change; BC's cost still grows like ε·H².",
-    "d": "DAgger's expert never drives the test episodes: the learner drives, alone. The expert only labels "
-         "states during training; at test time the clone must recover by itself.",
+    "a": "Training on the learner's own states is what turns BC's T² into uTε_N, but ε_N is only half of the "
+         "bound: u, the cost one wrong action can add to the rest of the episode, multiplies it. When a single "
+         "slip topples the stack, u is as large as the remaining horizon.",
+    "b": "Right. u bounds how much one wrong action, followed by the expert's play, can raise the cost of the "
+         "rest of the episode. A toppled stack that cannot be rebuilt costs every remaining step, so u is of "
+         "order T, and uTε_N is of order T²ε_N: behavior cloning's growth again, however good the data. DAgger's "
+         "linear cost needs mistakes that can be undone (Ross, Gordon & Bagnell 2011).",
+    "c": "The expert can always be asked: in a state where the stack has fallen every action is equally bad, "
+         "and any of them is a valid label. The bound does still hold for this task, it just promises little, "
+         "because of the factor u in front of Tε_N.",
+    "d": "The guarantee is for the best of the rounds' clones, or a mixture of them, not for the last one, and "
+         "ε_N is the best the class can do on the states of all rounds. Neither changes the factor u, which "
+         "here grows with T.",
 }
 
 
 def check_question(answer) -> None:
-    """Chapter 10 question: what DAgger's guarantee needs from the expert, and what it costs."""
+    """Chapter 10 question: what DAgger's bound J <= J* + uTε_N + O(1) promises when mistakes cannot be undone."""
     check_choice(answer, label="Chapter 10 question", answer=_QUESTION, feedback=_QUESTION_FEEDBACK)
