@@ -14,7 +14,7 @@ __all__ = ["check_prediction", "check_trip_score", "check_break_even", "check_qu
 def check_prediction(choice) -> None:
     """The prediction before Simulation 1: how the break-even γ moves when the robot starts on tile 3."""
     check_choice(
-        choice, label="Chapter 0 prediction", answer="081fe580d4e5ded5",
+        choice, label="Prediction 0", answer="681a06dabba47eaa",
         feedback={
             "a": "From tile 3 the trip is one cost, then the dock: its score is −0.1 + γ · 1.0, which turns "
                  "positive as soon as γ passes 0.1. From tile 0 the dock's reward sits behind four costs and "

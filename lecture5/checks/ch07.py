@@ -15,14 +15,14 @@ from . import Mistake, as_number, check_choice, check_value
 __all__ = ["check_prediction", "check_mean_fraction", "check_quiz",
            "MEAN_FRACTION_EPSILON", "MEAN_FRACTION_SEEDS"]
 
-#: Exercise 7.2 averages over the seeds 0..MEAN_FRACTION_SEEDS−1 at this ε.
+#: Exercise 7.1 averages over the seeds 0..MEAN_FRACTION_SEEDS−1 at this ε.
 MEAN_FRACTION_EPSILON = 0.1
 MEAN_FRACTION_SEEDS = 50
 
 # ---------------------------------------------------------------------------
-# Exercise 7.1: a prediction of Exercise 7.2's measurement, before it is made.
+# Prediction 7: a prediction of Exercise 7.1's measurement, before it is made.
 
-_PREDICTION = "12081177f0a13e9f"  # answer_hash of the right letter
+_PREDICTION = "f51bfffc6a743e72"  # answer_hash of the right letter
 _PREDICTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
     "a": "Inside the band the clone does steer like the expert, but the kicks do not keep it there: once a "
          "few of them push it past the lane edge, the expert cancels the shoulder's outward pull and the "
@@ -40,12 +40,12 @@ _PREDICTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it 
 
 
 def check_prediction(answer) -> None:
-    """Exercise 7.1: a prediction of the clone's mean fraction of steps outside the band at ε = 0.1."""
-    check_choice(answer, label="Exercise 7.1", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
+    """Prediction 7: a prediction of the clone's mean fraction of steps outside the band at ε = 0.1."""
+    check_choice(answer, label="Prediction 7", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
 
 
 # ---------------------------------------------------------------------------
-# Exercise 7.2: mean_fraction_outside, a number.
+# Exercise 7.1: mean_fraction_outside, a number.
 
 def _fractions(policy, start=1):
     world = make_world(0)
@@ -75,11 +75,11 @@ def _near(x, y, tol=1e-6):
 
 
 def check_mean_fraction(value) -> None:
-    """Exercise 7.2: the mean, over seeds 0..49 at ε = 0.1, of the clean clone's fraction outside the band."""
+    """Exercise 7.1: the mean, over seeds 0..49 at ε = 0.1, of the clean clone's fraction outside the band."""
     clone = _fractions("clone")
     mean = float(clone.mean())
     check_value(
-        "Exercise 7.2", value, convert=as_number, compare=_near,
+        "Exercise 7.1", value, convert=as_number, compare=_near,
         answers=[(lambda: mean, "Driving on its own states (d_πθ), the clone spends most of its time off the "
                                 "demonstrated band at ε = 0.1, far more than the teammate's loop, which only "
                                 "ever asked it about the expert's states (d_π*), suggested.")],

@@ -87,14 +87,15 @@ def check_gamma(choice) -> None:
         feedback={
             "a": "A continuing task never ends, so with γ = 1 the return of any policy that keeps cleaning now "
                  "and then is an endless sum of +1s, and every such policy scores +∞: the return no longer "
-                 "tells them apart. γ < 1 bounds every return by r_max / (1 − γ); γ = 1 is safe only in "
-                 "episodic tasks that end with probability 1.",
+                 "tells them apart. γ < 1 bounds every return by r_max / (1 − γ); γ = 1 is safe only for proper "
+                 "policies, which reach a terminal state with probability 1, and a task that never ends has none.",
             "b": "γ = 1 weights every step the same, near or far: the robot becomes as far-sighted as it can "
                  "be. What happens to an endless sum of rewards of +1?",
             "c": "Bounded rewards keep each step finite, not the sum over a task that never ends. Add up +1 "
                  "forever.",
-            "d": "The Bellman equation still holds at γ = 1 as an equation; the trouble is whether its values "
-                 "are finite numbers at all.",
+            "d": "Each sweep adds the next +1: at γ = 1 the backup of a state that keeps cleaning is V ← 1 + V, "
+                 "which never settles, and no finite V solves it. Chapter 5's sweeps converge because γ < 1 "
+                 "shrinks every change by a factor γ.",
         })
 
 
@@ -122,8 +123,9 @@ def check_return_bound(bound) -> None:
                "d47f7e2eeddc7751": "That is a single reward. Add up all the discounted rewards, forever.",
                "88212b672adafe85": "Multiply by (1 − γ)? The geometric series divides by it."},
         otherwise="Every |r_t| ≤ r_max, so |G| ≤ r_max · Σ_t γ^t. Find r_max and sum the geometric series.",
-        explanation="r_max = 2 and Σ_t γ^t = 1 / (1 − γ) = 5: a return can never exceed ten times the "
-                    "largest reward, the most a robot can collect by taking it at every step.")
+        explanation="r_max is the largest reward in size, max(|−1|, |2|) = 2, and Σ_t γ^t = 1 / (1 − γ) = 5, so "
+                    "|G| ≤ 2 · 5 = 10. Only a robot that collects +2 at every step reaches it; on the other side "
+                    "the return can sink no lower than −1 · 5 = −5, so the larger end sets the bound on |G|.")
 
 
 def check_bc_vs_rl(choice) -> None:

@@ -1,4 +1,7 @@
-"""Chapter 9's static figure: the lecture as a ladder of ideas, from the MDP to the ε·H² cliff.
+"""Chapter 9's static figure: the lecture as a ladder of ideas, from the MDP to the εH² cliff.
+
+The notation is the course's: the tuple (S, A, P, R, γ) (the lecture writes (S, A, p, r),
+chapter 1 says so once), and the cliff's cost εH²/2 while εH ≪ 1, under the bound εH².
 
 ``draw_ladder(ax)`` draws the rungs top to bottom, each a box with a title and
 one line of detail, joined by arrows labelled with the question that leads to
@@ -13,7 +16,7 @@ __all__ = ["LADDER", "draw_ladder"]
 
 #: (title, one line of detail, the question that leads to the next rung, colour key).
 LADDER = (
-    ("MDP (S, A, p, r) and γ", "states, actions, transitions, rewards; the Markov property",
+    ("MDP (S, A, P, R, γ)", "states, actions, transitions, rewards, discount; the Markov property",
      "what should the robot want?", "blue"),
     ("Return and value", "G = Σ γᵗ rₜ;  V^π(s) = expected G from s under π",
      "how do we compute V^π?", "blue"),
@@ -23,7 +26,7 @@ LADDER = (
      "but the clone picks its own test states...", "orange"),
     ("Distribution shift", "the i.i.d. assumption breaks: one slip, then unfamiliar states",
      "how much does that cost?", "orange"),
-    ("The cliff: cost ≈ ε·H²", "quadratic while εH ≪ 1, capped by H beyond",
+    ("The cliff: cost ≈ εH²/2  (≤ εH²)", "quadratic while εH ≪ 1, capped by H beyond",
      "the fix (Lecture 6)", "vermillion"),
     ("DAgger", "put the expert back in the loop: label the states the clone visits",
      None, "green"),

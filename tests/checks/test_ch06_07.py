@@ -202,7 +202,7 @@ def test_quiz_hashes_are_the_right_letters():
     from lecture5.checks import answer_hash
     assert ch06._QUIZ == answer_hash("a", salt="Chapter 6 question")
     assert ch07._QUIZ == answer_hash("d", salt="Chapter 7 question")
-    assert ch07._PREDICTION == answer_hash("c", salt="Exercise 7.1")
+    assert ch07._PREDICTION == answer_hash("c", salt="Prediction 7")
 
 
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---

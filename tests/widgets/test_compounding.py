@@ -228,7 +228,10 @@ def test_ladder_draws_every_rung_and_a_dashed_next_step():
     art = draw_ladder(ax, highlight=2)
     assert len(art["boxes"]) == len(LADDER) and len(art["arrows"]) == len(LADDER) - 1
     texts = [b.get_text() for b in art["boxes"]]
-    assert texts[0].startswith("MDP") and "DAgger" in texts[-1] and "ε·H²" in texts[-2]
+    assert texts[0].startswith("MDP") and "DAgger" in texts[-1]
+    # the course's notation: the tuple (S, A, P, R, γ), the cliff's εH²/2 under the bound εH²
+    assert "(S, A, P, R, γ)" in texts[0]
+    assert "εH²/2" in texts[-2] and "≤ εH²" in texts[-2]
     assert art["boxes"][-1].get_bbox_patch().get_linestyle() == "--"
     assert art["boxes"][2].get_bbox_patch().get_linewidth() > art["boxes"][1].get_bbox_patch().get_linewidth()
     fig.canvas.draw()

@@ -1,6 +1,6 @@
 """Plausible wrong answers for 07_not_iid; each must score less than full marks."""
 
-# Exercise 7.2 fixes the teammate's loop; these are loops that are still wrong, or measure something else.
+# Exercise 7.1 fixes the teammate's loop; these are loops that are still wrong, or measure something else.
 _HEAD = ("def fixed_fraction(world, epsilon, seed, w=None):\n"
          "    w = world.w_clone if w is None else w\n"
          "    kicks = l5.lane.kick_schedule(epsilon, rng=np.random.default_rng(seed))\n"
@@ -19,11 +19,11 @@ def _mean(loop, tail="    return l5.lane.fraction_outside(offsets[1:], world.ban
 
 
 WRONG = {
-    # Exercise 7.1: the prediction
+    # Prediction 7
     "predict-like-the-expert": {"q-predict-outside": 'answer_prediction = "a"'},
     "predict-it-comes-back": {"q-predict-outside": 'answer_prediction = "b"'},
     "predict-out-at-once": {"q-predict-outside": 'answer_prediction = "d"'},
-    # Exercise 7.2: the teammate's loop, fixed or not
+    # Exercise 7.1: the teammate's loop, fixed or not
     "teammate-loop-unchanged": {"q-mean-fraction": _mean("        y, th = expert_y[t], expert_th[t]\n" + _STEP)},
     "steers-from-expert-state-moves-own-car": {"q-mean-fraction": _mean(
         "        steer = w @ [expert_y[t], expert_th[t], 1.0] + kicks[t]\n"
