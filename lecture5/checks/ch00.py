@@ -107,11 +107,12 @@ def check_quiz(choice) -> None:
     check_choice(
         choice, label="Chapter 0 question", answer="e92e332fff38fb7f",
         feedback={
-            "a": "γ never changes the size of a reward: every move still costs −0.1. γ only weighs each "
-                 "reward by how late it arrives.",
-            "b": "The costs arrive first, with weights close to 1; the dock's reward arrives last, "
-                 "with the smallest weight, one factor γ per earlier move. A small γ shrinks that last "
-                 "reward below the costs, a large γ keeps it big enough to outweigh them.",
-            "c": "the trip being scored is fixed (walk right to the dock): γ does not change which moves "
-                 "the robot makes, only how much each later reward counts.",
-            "d": "the transition rules are the same for every γ: γ belongs to the objective, not to the world."})
+            "a": "Patience is what γ measures, and a bigger reward needs less of it: at the old break-even γ the "
+                 "trip's score was 0, and doubling the last reward makes that score positive.",
+            "b": "Right. The costs arrive first, with weights close to 1; the dock's reward arrives last, with "
+                 "the smallest weight, one factor γ per earlier move. Doubling it doubles the only positive "
+                 "term, so a smaller γ already lifts it above the costs.",
+            "c": "The powers of γ are the same, but they multiply rewards of different sizes: the score is "
+                 "−0.1·(1 + γ + γ² + γ³) + R·γ⁴, and R moved.",
+            "d": "At γ = 0 only the first reward counts, and the first move costs −0.1 whatever the dock pays: "
+                 "staying put, at 0, still wins there."})

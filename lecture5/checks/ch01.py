@@ -96,12 +96,12 @@ def check_quiz(choice) -> None:
     check_choice(
         choice, label="Chapter 1 question", answer="e276aa60701eaf59",
         feedback={
-            "a": "stationarity is about rules not changing over time; the question is about which "
-                 "past states the next state may depend on.",
-            "b": "full observability is a different assumption (it is what a POMDP drops); "
-                 "p(s'|s,a) would read the same in a POMDP.",
-            "c": "p(s'|s,a) is a distribution: it allows several next states, so it does not "
-                 "assume determinism.",
-            "d": "That is the Markov property: the present state already carries everything the "
-                 "past could tell about the future. It lets the policy, the values and the "
-                 "planning work with s and a alone instead of whole histories."})
+            "a": "Fewer data per entry is a real cost of the bigger table, but the question is when the extra "
+                 "index carries no information, and that depends on the world, not on the amount of data.",
+            "b": "That is the case of a state that is not Markov (chapter 1's slippery floor). When the tile "
+                 "already holds everything that matters, the previous tile adds nothing.",
+            "c": "Randomness is not the point: p(s'|s,a) is a distribution either way. What matters is whether "
+                 "that distribution changes with the tile the robot came from.",
+            "d": "Right. The Markov property says p(s' | s, a, s_prev) = p(s' | s, a): the previous tile changes "
+                 "no row, so P2 repeats the same row of P for every s_prev. That is what the property buys: "
+                 "one row per (state, action) instead of one per history."})

@@ -145,9 +145,12 @@ def check_quiz(choice) -> None:
     check_choice(
         choice, label="Chapter 2 question", answer="904a0e23dc94ec57",
         feedback={
-            "a": "the policy is stochastic: the same state gives the same probabilities, not the same action.",
-            "b": "once on the dock nothing changes any more; the differences, if any, come earlier.",
-            "c": "Each step draws a fresh random action, so the two lives can split from the very "
-                 "first step. What they share is the distribution: over many robots, the same "
-                 "fraction steps right on tile 3, and the same fraction reaches the dock in time.",
-            "d": "a step left only delays the robot: from tile 2 it can still come back and reach the dock."})
+            "a": "That holds for a deterministic policy. This one gives probabilities: the same tile gives the "
+                 "same odds, not the same move.",
+            "b": "The policy steps left with probability 0.2 on every tile, blocked or not: four moves right and "
+                 "two left is a perfectly possible run of it.",
+            "c": "Right. Each step draws a fresh action from π(· | s), so one policy yields a whole distribution "
+                 "of trajectories: 2 moves with probability 0.8², longer runs with smaller chances. Running it "
+                 "again samples another trajectory, not another policy.",
+            "d": "The hallway's moves are deterministic: a step right always lands one tile to the right. The "
+                 "randomness here is in the policy's own draws."})

@@ -29,14 +29,15 @@ _HAND_HINTS = {
 
 _QUIZ = "92026fa23494898c"
 _QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
-    "a": "Preferring sooner over later is what γ < 1 *means* as a modelling choice; the question asks what "
-         "goes wrong in the mathematics when γ = 1.",
-    "b": "γ^t gets small but never reaches exactly zero, so the infinite sum keeps all its terms.",
-    "c": "With |r_t| ≤ r_max the terms |γ^t r_t| are at most γ^t r_max, a geometric series that sums to "
-         "r_max / (1 − γ) when γ < 1. So every policy's return is a finite number and returns can be "
-         "compared. With γ = 1 an endless stream of, say, −0.1 per step sums to −∞, and two such policies "
-         "cannot be told apart.",
-    "d": "r_max / (1 − γ) is only an upper bound: a reward sequence that is not always r_max sums to less.",
+    "a": "Both sums are endless streams of +1: each of them is +∞, and ∞ − ∞ is not 2. Bounded rewards "
+         "do not make an endless undiscounted sum finite.",
+    "b": "Each reward is bounded, but there are infinitely many of them: at γ = 1 the sum of +1s grows "
+         "without limit. A bound r_max / (1 − γ) exists only for γ < 1.",
+    "c": "Right. At γ = 1 both sums of endless +1s are +∞, so the return cannot rank them, although X is "
+         "at least as good at every step. For γ < 1 every return is at most r_max / (1 − γ) in size, and "
+         "the two differ only at step 0, where the weight is γ⁰ = 1: X − Y = 1 − (−1) = 2.",
+    "d": "At γ = 1 every step weighs the same, but Y's later rewards are the same as X's later rewards; "
+         "Y's step 0 is worse and nothing makes it up. The trouble is that both sums are infinite.",
 }
 
 

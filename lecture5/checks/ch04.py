@@ -23,13 +23,15 @@ _N_SE = 5.0  # a correct estimate lands within 5 standard errors except with pro
 
 _QUIZ = "24f2fdcc34785f57"
 _QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
-    "a": "V^π(s) is about one starting state s, not an average over the states the robot visits.",
-    "b": "A value is the expected return *if the robot keeps acting by π*. Change π and the future rewards "
-         "change, and so does every value: under 'stay put' every hallway tile is worth 0, under 'toward "
-         "the dock' the same tiles are worth a lot. A state on its own has no value.",
-    "c": "The value of the best policy has its own name, V*; V^π is the value of whatever policy π you give"
-         " it.",
-    "d": "The policy chooses the first action and every later one, so it shapes the whole future return.",
+    "a": "V^π(s) looks only forward: it is the expected return from s on. What happened before the robot "
+         "reached s is not part of it.",
+    "b": "Right. V^π(s) is the expected return if the robot keeps acting by π from s. The MDP and γ are the "
+         "same, so only the policies can differ: under 'stay put' every hallway tile is worth 0, under "
+         "'toward the dock' the same tiles are worth a lot. A tile on its own has no value.",
+    "c": "Discounting counts from the moment the robot stands on s, whatever the start of the episode; the "
+         "value of s does not depend on where the episode began.",
+    "d": "An expectation is a fixed number, and evaluate_exact solves a linear system for it: no sampling, no "
+         "chance. Sampled estimates vary, exact values do not.",
 }
 
 

@@ -241,16 +241,16 @@ def check_rmse_off_band(value, fit_clone=None) -> None:
 
 _QUIZ = "9395d2cf01401250"  # answer_hash of the right letter
 _QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
-    "a": "BC is supervised regression: inputs are the states the expert visited, labels are the expert's "
-         "actions, and the loss is the mismatch between them. The reward r never enters, so BC cannot tell "
-         "a harmless mismatch from a fatal one, and it learns only on the expert's state distribution. RL "
-         "optimises the expected return from rewards collected by running its own policy.",
-    "b": "BC never looks at a reward, not even a learned one: its loss compares the clone's action with the"
-         " expert's, state by state.",
-    "c": "Using a neural network or a linear model is a choice of function class; RL methods use both. The "
-         "difference lies in what signal the learner gets.",
-    "d": "Neither needs the transition model p of the world; and BC does use data, the expert's. Think about "
-         "what each learner is told about how good its behaviour is.",
+    "a": "Right. BC is supervised regression: inputs are the expert's states, labels the expert's actions, "
+         "the loss their mismatch. The reward never enters, even when it was logged, so BC cannot tell a "
+         "harmless mismatch from a fatal one. Methods that weigh actions by what they earn (RL, or "
+         "reward-weighted variants of imitation) are something else.",
+    "b": "Weighting pairs by reward is a different method (reward-weighted regression). Plain BC gives every "
+         "demonstrated pair the same weight: it copies, it does not judge.",
+    "c": "At test time there is no reward to feed in before acting, and BC's input is the state alone: it "
+         "maps states to the expert's actions.",
+    "d": "That would be policy evaluation followed by a selection, an RL-style step. BC does neither: it "
+         "never computes a value.",
 }
 
 

@@ -110,18 +110,18 @@ def check_mean_fraction(value) -> None:
 
 _QUIZ = "30d09b59f1cdba0c"  # answer_hash of the right letter
 _QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
-    "a": "Correlation alone does no harm here: the demonstrations are whole drives too, as correlated as the "
-         "clone's own, and least squares still recovered the expert's rule from them in chapter 6. What "
-         "differs between training and test is which states are visited, not how they follow each other.",
-    "b": "A richer model would fit the expert better where there are data, but off the band there are no "
-         "data to fit; the same failure happens with any function class.",
-    "c": "The lane world is Markov: the next state depends only on the current state and action. The "
-         "assumption that breaks belongs to supervised learning, not to the MDP.",
-    "d": "Supervised learning's guarantee (given enough data and a suitable model class) needs the test "
-         "inputs to come from the distribution the model was fit on. BC fits on the expert's state "
-         "distribution d_π*, but at test time the clone's own actions choose its next states, so it is "
-         "tested on its own distribution d_πθ; every slip it does not correct moves d_πθ further from d_π*, "
-         "into states the data never covered.",
+    "a": "Snapshots from different drives are independent, and even whole correlated drives did no harm in "
+         "chapter 6: least squares recovered the expert's rule from them. What differs between training and "
+         "test is which states are visited.",
+    "b": "More snapshots of the same kind fill in the expert's own states ever more densely, but the clone's "
+         "slips still take it where no snapshot was taken.",
+    "c": "The lane world is Markov: the next state depends only on the current state and action, so a clone "
+         "that sees the present state is given all it needs. The broken assumption belongs to supervised "
+         "learning, not to the MDP.",
+    "d": "Right. Independence was repaired, but the guarantee also needs the test inputs to come from the "
+         "training distribution. The snapshots follow the expert's state distribution d_π*; in closed loop "
+         "the clone's own actions choose its states, so it is tested on d_πθ, and every slip it does not "
+         "correct moves d_πθ further from d_π*.",
 }
 
 
