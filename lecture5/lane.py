@@ -73,7 +73,7 @@ __all__ = ["EXPERT_GAINS", "expert_action", "lane_rule", "LINEAR_EXPERT_GAINS", 
            "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
            "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
            "steps_in_band", "policy_episode", "RecoveryComparison", "compare_recovery",
-           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger", "shoulder_gaps",
+           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "steered_from", "dagger_round", "DaggerRun", "dagger", "shoulder_gaps",
            "rollout_many", "LEARNER_LABELS", "learner_label", "LearnerCosts", "learner_costs", "compare_learners"]
 
 #: Time step of the lane-keeping dynamics, in seconds.
@@ -744,6 +744,43 @@ def _visited(offsets, headings) -> np.ndarray:
     y, th = np.asarray(offsets)[:, :-1], np.asarray(headings)[:, :-1]
     on_road = np.abs(y) <= CLIFF_OFFSET
     return np.column_stack([y[on_road], th[on_road]])
+
+
+def steered_from(offsets) -> str:
+    """One episode's states s_0..s_H, each marked kept or dropped by DAgger's rule, as a text table.
+
+    A DAgger round labels the states the clone *steered from*: s_0..s_{H−1} while the
+    car is still on the road. s_H is where the episode ends (no action is taken there),
+    and a car past CLIFF_OFFSET is frozen in the ditch and steers no more. The rule is
+    the one :func:`dagger_round` applies.
+
+    Parameters
+    ----------
+    offsets : array_like, shape (H + 1,)
+        One episode's offsets, as from :func:`rollout_offsets`.
+
+    Examples
+    --------
+    >>> print(steered_from([0.0, 1.0, 2.5, 2.5]))
+      t | offset (m) | labelled?
+      0 |     +0.000 | kept
+      1 |     +1.000 | kept
+      2 |     +2.500 | dropped: off the road, frozen in the ditch
+      3 |     +2.500 | dropped: s_H, the episode ends here
+    """
+    y = np.asarray(offsets, dtype=float).reshape(-1)
+    if y.size < 2:
+        raise ValueError(f"offsets must hold s_0..s_H of one episode, at least two states; got {y.size}")
+    lines = [f"{'t':>3} | {'offset (m)':>10} | labelled?"]
+    for t, v in enumerate(y.tolist()):
+        if t == y.size - 1:
+            why = "dropped: s_H, the episode ends here"
+        elif abs(v) > CLIFF_OFFSET:
+            why = "dropped: off the road, frozen in the ditch"
+        else:
+            why = "kept"
+        lines.append(f"{t:>3} | {v:>+10.3f} | {why}")
+    return "\n".join(lines)
 
 
 def dagger_round(w, states, actions, kicks, expert=expert_action) -> tuple:

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .style import COLORS
+from ..lane import LANE_HALF_WIDTH
+from .style import BOUNDARIES, COLORS
 
 __all__ = ["draw_demo_states", "draw_clone_vs_expert", "update_clone_vs_expert", "draw_policy_slice",
            "draw_clone_panels"]
@@ -16,7 +17,7 @@ __all__ = ["draw_demo_states", "draw_clone_vs_expert", "update_clone_vs_expert",
 def _shade_band(ax, band, *, axis="x", label="demonstrated band"):
     low, high = band
     span = ax.axvspan if axis == "x" else ax.axhspan
-    return span(low, high, color=COLORS["green"], alpha=0.15, lw=0, label=label, zorder=0)
+    return span(low, high, color=BOUNDARIES["band"]["color"], alpha=0.15, lw=0, label=label, zorder=0)
 
 
 def draw_demo_states(ax, states, band=None):
@@ -93,11 +94,17 @@ def draw_policy_slice(ax, offsets, expert_actions, clone_actions, band, *, extra
     ``extra`` may map a label to a further array of actions (e.g. a clone trained
     with recoveries), drawn dashed.
 
-    Returns a dict of the Line2D artists by name, plus ``band``.
+    Returns a dict of the Line2D artists by name, plus ``band`` and, where the offsets reach it,
+    ``lane_edge`` (the first of the dashed lane-edge lines, in the colour of ``style.BOUNDARIES``).
     """
     y = np.asarray(offsets, dtype=float)
     band_artist = _shade_band(ax, band)
     out = {"band": band_artist}
+    for sign in (-1.0, 1.0):   # the expert's kink: beyond the lane edge it also cancels the shoulder's push
+        if y.min() <= sign * LANE_HALF_WIDTH <= y.max():
+            edge = ax.axvline(sign * LANE_HALF_WIDTH, color=BOUNDARIES["lane_edge"]["color"], lw=1.3, ls="--",
+                              label=BOUNDARIES["lane_edge"]["label"] if "lane_edge" not in out else None)
+            out.setdefault("lane_edge", edge)
     out["expert"], = ax.plot(y, expert_actions, color=COLORS["black"], lw=2, label="expert a*(y, θ=0)")
     out["clone"], = ax.plot(y, clone_actions, color=COLORS["vermillion"], lw=2,
                             label="clone fit on the band")

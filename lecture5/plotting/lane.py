@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..lane import CLIFF_OFFSET, LANE_HALF_WIDTH
-from .style import COLORS
+from .style import BOUNDARIES, COLORS
 
 __all__ = ["PATH_STYLES", "draw_cliff_walk", "update_cliff_walk", "draw_recovery_comparison"]
 
@@ -44,14 +44,15 @@ def draw_cliff_walk(ax, band, road_length: float, policies=tuple(PATH_STYLES)):
         edge = sign * CLIFF_OFFSET
         ax.fill_between([0.0, road_length], edge, sign * _YMAX, color=COLORS["grey"], alpha=0.35, lw=0,
                         hatch="//", edgecolor=COLORS["black"])
-        ax.axhline(edge, color=COLORS["black"], lw=1.2)
+        ax.axhline(edge, color=BOUNDARIES["road_edge"]["color"], lw=1.2,
+                   label=BOUNDARIES["road_edge"]["label"] if sign > 0 else None)
         ax.text(0.01 * road_length, sign * (CLIFF_OFFSET + 0.3), "off the road", fontsize=8, va="center",
                 bbox=dict(facecolor="white", edgecolor="none", pad=1.0))
-    band_artist = ax.axhspan(low, high, color=COLORS["green"], alpha=0.25, lw=0,
-                             label="states the expert demonstrated")
+    band_artist = ax.axhspan(low, high, color=BOUNDARIES["band"]["color"], alpha=0.25, lw=0,
+                             label=BOUNDARIES["band"]["label"] + " (the expert's states)")
     for sign in (-1.0, 1.0):
-        ax.axhline(sign * LANE_HALF_WIDTH, color=COLORS["green"], lw=1.0, ls="--",
-                   label="lane edge (shoulder beyond)" if sign > 0 else None)
+        ax.axhline(sign * LANE_HALF_WIDTH, color=BOUNDARIES["lane_edge"]["color"], lw=1.3, ls="--",
+                   label=BOUNDARIES["lane_edge"]["label"] if sign > 0 else None)
     ax.axhline(0.0, color=COLORS["grey"], lw=0.6, ls=":")
     paths, dots = {}, {}
     for name in policies:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["COLORS", "caption", "new_figure"]
+__all__ = ["COLORS", "BOUNDARIES", "caption", "new_figure"]
 
 #: Okabe & Ito (2008) colours, safe for the common colour-vision deficiencies.
 COLORS = {
@@ -15,6 +15,15 @@ COLORS = {
     "purple": "#CC79A7",
     "black": "#000000",
     "grey": "#999999",
+}
+
+#: The lane world's three boundaries, each with one colour and one name wherever it is drawn
+#: (chapters 6, 7 and 10): the band of demonstrated offsets, the lane edge at ±LANE_HALF_WIDTH
+#: (the shoulder's push begins beyond it), and the road edge at ±CLIFF_OFFSET (off the road).
+BOUNDARIES = {
+    "band": dict(color=COLORS["green"], label="demonstrated band"),
+    "lane_edge": dict(color=COLORS["orange"], label="lane edge (shoulder beyond)"),
+    "road_edge": dict(color=COLORS["black"], label="road edge (off the road beyond)"),
 }
 
 

@@ -213,3 +213,16 @@ def test_the_lane_experts_rows_repeat_chapter_10s_comparison():
     i = costs.index(l5.lane.HORIZON)
     assert swap.outside["kinked"]["clone"] == costs.mean("clone")[i]
     assert swap.outside["kinked"]["expert"] == costs.mean("expert")[i]
+
+
+def test_steered_from_marks_the_states_a_dagger_round_labels(world):
+    kicks = np.array([[1.5, 1.5, 1.5] + [0.0] * 7])
+    y, th = l5.lane.rollout_offsets(world.w_clone, kicks)
+    rows = l5.lane.steered_from(y[0]).splitlines()[1:]
+    kept = [r for r in rows if r.endswith("kept")]
+    # the same count as the states the library's own round appends
+    _, S, _ = l5.lane.dagger_round(world.w_clone, np.zeros((0, 2)), np.zeros(0), kicks)
+    assert len(kept) == len(S) and len(rows) == kicks.shape[1] + 1
+    assert "ditch" in rows[-2] and "s_H" in rows[-1]
+    with pytest.raises(ValueError):
+        l5.lane.steered_from([0.0])

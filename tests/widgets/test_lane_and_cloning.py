@@ -214,3 +214,23 @@ def test_refresh_all_picks_up_a_change_to_a_still_artist(box):
     assert box.image.value == png
     box.image.refresh_all()
     assert box.image.value != png
+
+
+def test_the_three_boundaries_keep_one_colour_and_one_name_in_every_figure(world):
+    """Band, lane edge and road edge: drawn in style.BOUNDARIES' colours by the cliff walk and the policy slice."""
+    from matplotlib.colors import to_hex
+    want = {k: to_hex(v["color"]) for k, v in style.BOUNDARIES.items()}
+    assert len(set(want.values())) == 3, "one colour each"
+    fig, ax = style.new_figure()
+    art = draw_cliff_walk(ax, world.band, 200.0)
+    assert to_hex(art["band"].get_facecolor()) == want["band"]
+    labelled = {line.get_label(): to_hex(line.get_color()) for line in ax.get_lines()}
+    assert labelled[style.BOUNDARIES["lane_edge"]["label"]] == want["lane_edge"]
+    assert labelled[style.BOUNDARIES["road_edge"]["label"]] == want["road_edge"]
+    edges = sorted(line.get_ydata()[0] for line in ax.get_lines() if to_hex(line.get_color()) == want["lane_edge"])
+    assert edges == [-l5.lane.LANE_HALF_WIDTH, l5.lane.LANE_HALF_WIDTH]
+    fig2, ax2 = style.new_figure()
+    y = np.linspace(-2.0, 2.0, 41)
+    out = draw_policy_slice(ax2, y, np.zeros_like(y), np.zeros_like(y), world.band)
+    assert to_hex(out["band"].get_facecolor()) == want["band"]
+    assert to_hex(out["lane_edge"].get_color()) == want["lane_edge"]
