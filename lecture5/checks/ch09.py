@@ -151,8 +151,9 @@ def check_dagger(choice) -> None:
         choice, label="Self-test 8", answer="a4c0d2ddfdbf4d02",
         feedback={
             "a": "Let the clone drive, have the expert label the states the clone actually reaches, and retrain "
-                 "on all the data: the labels then land where the clone's errors take it, so the training "
-                 "distribution follows the clone. That is DAgger, the first remedy of Lecture 6.",
+                 "on all the data: the labels then land where the clone's errors take it, and the data set "
+                 "becomes a mixture of the demonstrations and of the states every round's clone visited. That "
+                 "is DAgger, the first remedy of Lecture 6.",
             "b": "More drives of the expert add states from the expert's own distribution, the one the clone "
                  "already fits well. Where does the clone get lost?",
             "c": "The hand wobble is not what makes the clone drift: even noiseless labels on the expert's "
