@@ -49,7 +49,7 @@ def draw_cliff_walk(ax, band, road_length: float, policies=tuple(PATH_STYLES)):
         ax.text(0.01 * road_length, sign * (CLIFF_OFFSET + 0.3), "off the road", fontsize=8, va="center",
                 bbox=dict(facecolor="white", edgecolor="none", pad=1.0))
     band_artist = ax.axhspan(low, high, color=BOUNDARIES["band"]["color"], alpha=0.25, lw=0,
-                             label=BOUNDARIES["band"]["label"] + " (the expert's states)")
+                             label=BOUNDARIES["band"]["label"])
     for sign in (-1.0, 1.0):
         ax.axhline(sign * LANE_HALF_WIDTH, color=BOUNDARIES["lane_edge"]["color"], lw=1.3, ls="--",
                    label=BOUNDARIES["lane_edge"]["label"] if sign > 0 else None)
