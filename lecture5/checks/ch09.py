@@ -58,8 +58,9 @@ def check_iid(choice) -> None:
                  "still come from the expert's distribution. Where does the clone's own test data come from?",
             "c": "More demonstrations of the same kind fill in the expert's states ever more densely, but the "
                  "clone still drifts to states that no such demonstration visits.",
-            "d": "Squared error is a fine loss for steering; the failure shows up on states where the clone "
-                 "was never trained, whatever the loss.",
+            "d": "Overfitting would show on the held-out frames, and there the error is tiny. Regularising "
+                 "trades a little fit on the expert's states for smoothness; it cannot teach the clone what to "
+                 "do on states no run ever visited.",
         })
 
 
