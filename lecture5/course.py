@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -260,7 +261,35 @@ def tag_expected_errors(nb) -> dict:
 PUBLISHED_FILES = ("README.md", "pyproject.toml", "constraints.txt", "run.py", "Makefile")
 
 
-def publish(dest, verify: bool = True) -> Path:
+_REPO = re.compile(r"^[A-Za-z0-9](?:[A-Za-z0-9-]{0,38})/[A-Za-z0-9._-]{1,100}$")
+#: The Binder badge's target in the course repository's README, and the note under it.
+BADGE_PLACEHOLDER = "mybinder.org/v2/gh/OWNER/REPO/"
+_BADGE_NOTE = re.compile(r"\n<!-- Replace OWNER/REPO[^\n]*-->")
+
+
+def point_badge(readme: str, repo: str) -> str:
+    r"""The README text with its Binder badge pointing at GitHub's ``repo`` (``OWNER/NAME``).
+
+    Examples
+    --------
+    >>> text = "[![Binder](b.svg)](https://mybinder.org/v2/gh/OWNER/REPO/main?urlpath=lab)\n<!-- Replace OWNER/REPO x -->\n"
+    >>> point_badge(text, "uni-ml/lecture5-students")
+    '[![Binder](b.svg)](https://mybinder.org/v2/gh/uni-ml/lecture5-students/main?urlpath=lab)\n'
+    >>> point_badge(text, "not a repo")
+    Traceback (most recent call last):
+    ...
+    SystemExit: --repo must be GitHub's OWNER/NAME of the published copy (for example uni-ml/lecture5-students), not 'not a repo'
+    """
+    if not _REPO.match(repo or ""):
+        raise SystemExit("--repo must be GitHub's OWNER/NAME of the published copy (for example "
+                         f"uni-ml/lecture5-students), not {repo!r}")
+    if BADGE_PLACEHOLDER not in readme:
+        raise SystemExit("the README has no Binder badge to point (expected a link to "
+                         f"https://{BADGE_PLACEHOLDER}main)")
+    return _BADGE_NOTE.sub("", readme.replace(BADGE_PLACEHOLDER, f"mybinder.org/v2/gh/{repo}/"))
+
+
+def publish(dest, verify: bool = True, repo: str | None = None) -> Path:
     """Write the copy students and the Binder badge use into the new folder ``dest``.
 
     It holds ``notebooks/`` (the release, tagged for nbval), ``lecture5/`` (the library, with
@@ -275,6 +304,8 @@ def publish(dest, verify: bool = True) -> Path:
     if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
         raise SystemExit(f"{dest} exists and is not an empty folder: publish writes a new copy, "
                          "give a new folder")
+    if repo is not None:
+        point_badge((ROOT / "README.md").read_text(encoding="utf-8"), repo)   # refuse a bad --repo first
     problems = check() if verify else []
     if problems:
         raise SystemExit("notebooks/ is not a clean release of the masters; fix this first "
@@ -292,6 +323,9 @@ def publish(dest, verify: bool = True) -> Path:
             shutil.copy2(ROOT / name, dest / name)
     manifest = {"assignment": ASSIGNMENT, "chapters": chapters()}
     (dest / "lecture5" / MANIFEST.name).write_text(json.dumps(manifest, indent=1) + "\n", encoding="utf-8")
+    if repo is not None and (dest / "README.md").exists():
+        readme = dest / "README.md"
+        readme.write_text(point_badge(readme.read_text(encoding="utf-8"), repo), encoding="utf-8")
     return dest
 
 
@@ -305,14 +339,21 @@ def main(argv=None) -> int:
     sol.add_argument("out", nargs="?", type=Path, default=SOLUTIONS, help="folder (default build/solutions)")
     pub = sub.add_parser("publish", help="write the student copy (for students and the Binder badge)")
     pub.add_argument("dest", type=Path, help="a new (or empty) folder")
+    pub.add_argument("--repo", metavar="OWNER/NAME", help="the GitHub repository the copy is published to: "
+                                                          "the README's Binder badge points there")
     args = parser.parse_args(argv)
     if args.command == "solutions":
         for path in solutions(args.out):
             print(f"wrote {path}")
         return 0
     if args.command == "publish":
-        dest = publish(args.dest)
+        dest = publish(args.dest, repo=args.repo)
         print(f"wrote the student copy to {dest}: {', '.join(sorted(p.name for p in dest.iterdir()))}")
+        if args.repo is None:
+            print("note: its README's Binder badge still points at OWNER/REPO; give --repo OWNER/NAME "
+                  "(the repository you publish the copy to) to point it there")
+        else:
+            print(f"its README's Binder badge points at https://mybinder.org/v2/gh/{args.repo}/main")
         return 0
     if args.command == "release":
         for path in release(args.only):

@@ -147,3 +147,19 @@ def test_solutions_keep_the_solutions_and_lose_every_hidden_test(tmp_path):
                    resources={"metadata": {"path": str(tmp_path)}}).execute(env={"NBGRADER_EXECUTION": "validate"})
     outputs = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
     assert outputs.count("passed.") == sum(c.role == notebook.GRADE for c in notebook.cells(nb))
+
+
+def test_publish_points_the_binder_badge_at_the_published_repository(tmp_path):
+    dest = course.publish(tmp_path / "copy", verify=False, repo="uni-ml/lecture5-students")
+    readme = (dest / "README.md").read_text(encoding="utf-8")
+    assert "https://mybinder.org/v2/gh/uni-ml/lecture5-students/main?urlpath=lab/tree/notebooks/00_hallway.ipynb" in readme
+    assert "OWNER/REPO" not in readme
+    # the course repository's own README keeps the placeholder and says how to fill it
+    assert "--repo OWNER/NAME" in (course.ROOT / "README.md").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("repo", ["", "uni-ml", "a/b/c", "uni ml/x", "https://github.com/a/b"])
+def test_a_bad_repo_is_refused_before_anything_is_written(tmp_path, repo):
+    with pytest.raises(SystemExit, match="OWNER/NAME"):
+        course.publish(tmp_path / "copy", verify=False, repo=repo)
+    assert not (tmp_path / "copy").exists()
