@@ -18,11 +18,11 @@ as data (cases, known mistakes, hints) handed to the shared helpers of
 from __future__ import annotations
 
 from .core import (Case, CheckFailed, Library, Mistake, answer_hash, as_array, as_number, as_vector,
-                   call_student, check_choice, check_function, check_number, check_value, close, fail,
+                   call_student, check_choice, check_prediction, check_function, check_number, check_value, close, fail,
                    first_hint, normalize_choice, passed, require, with_course_function,
                    call_student_many)
 
 __all__ = ["CheckFailed", "answer_hash", "normalize_choice", "require", "passed", "fail",
            "call_student", "as_number", "as_array", "as_vector", "close",
            "check_number", "check_choice", "Case", "Mistake", "Library", "first_hint",
-           "check_function", "check_value", "with_course_function", "call_student_many"]
+           "check_function", "check_value", "with_course_function", "call_student_many", "check_prediction"]

@@ -7,13 +7,13 @@ Every hint names a likely mistake; none contains the expected value.
 from __future__ import annotations
 
 from ..returns import go_return, trip_rewards
-from . import Case, Mistake, answer_hash, as_number, check_choice, check_function, check_number
+from . import Case, Mistake, answer_hash, as_number, check_choice, check_prediction as commit_check, check_function, check_number
 
 __all__ = ["check_prediction", "check_trip_score", "check_break_even", "check_quiz"]
 
 def check_prediction(choice) -> None:
     """The prediction before Simulation 1: how the break-even γ moves when the robot starts on tile 3."""
-    check_choice(
+    commit_check(
         choice, label="Prediction 0", answer="681a06dabba47eaa",
         feedback={
             "a": "From tile 3 the trip is one cost, then the dock: its score is −0.1 + γ · 1.0, which turns "

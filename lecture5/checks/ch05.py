@@ -14,7 +14,7 @@ import numpy as np
 from .. import evaluation
 from ..evaluation import evaluate_exact, evaluation_sweeps
 from ..mdp import TabularMDP, hallway, lean_toward_dock, practice_mdp, toward_dock
-from . import (Case, Library, Mistake, as_vector, check_choice, check_function, check_number, close,
+from . import (Case, Library, Mistake, as_vector, check_choice, check_prediction as commit_check, check_function, check_number, close,
                require, with_course_function)
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
@@ -68,7 +68,7 @@ _PREDICTION_FEEDBACK = {
 
 def check_prediction(answer_sweeps) -> None:
     """Prediction 5: how many sweeps the stochastic policy needs."""
-    check_choice(answer_sweeps, label="Prediction 5", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
+    commit_check(answer_sweeps, label="Prediction 5", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
 
 
 def check_hand_VB(V_B) -> None:

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..cloning import lane_features
 from ..lane import fraction_outside, kick_schedule, lane_step, make_world, rollout_offsets, run_episode
-from . import Mistake, as_number, check_choice, check_value
+from . import Mistake, as_number, check_choice, check_prediction as commit_check, check_value
 
 __all__ = ["check_prediction", "check_mean_fraction", "check_quiz",
            "MEAN_FRACTION_EPSILON", "MEAN_FRACTION_SEEDS"]
@@ -41,7 +41,7 @@ _PREDICTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it 
 
 def check_prediction(answer) -> None:
     """Prediction 7: a prediction of the clone's mean fraction of steps outside the band at ε = 0.1."""
-    check_choice(answer, label="Prediction 7", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
+    commit_check(answer, label="Prediction 7", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
 
 
 # ---------------------------------------------------------------------------

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ..compounding import cliff_cost_std, expected_cliff_cost
-from . import (Case, CheckFailed, Mistake, as_number, call_student, check_choice, check_function, fail, passed,
+from . import (Case, CheckFailed, Mistake, as_number, call_student, check_choice, check_prediction as commit_check, check_function, fail, passed,
                require)
 
 __all__ = ["check_mc_cliff_cost", "check_lab", "check_prediction", "check_step_argument", "check_summed_bound",
@@ -181,7 +181,7 @@ _PREDICTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it 
 
 def check_prediction(answer_growth) -> None:
     """Prediction 8: how the cost grows from H = 50 to H = 200 at ε = 2 %."""
-    check_choice(answer_growth, label="Prediction 8", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
+    commit_check(answer_growth, label="Prediction 8", answer=_PREDICTION, feedback=_PREDICTION_FEEDBACK)
 
 
 # ---------------------------------------------------------------------------

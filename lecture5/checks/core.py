@@ -32,7 +32,7 @@ from .._spy import exempt, library_calls
 __all__ = ["CheckFailed", "answer_hash", "normalize_choice", "require", "passed", "fail",
            "call_student", "as_number", "as_array", "as_vector", "close",
            "check_number", "check_choice", "Case", "Mistake", "Library", "first_hint",
-           "check_function", "check_value", "with_course_function", "call_student_many"]
+           "check_function", "check_value", "with_course_function", "call_student_many", "check_prediction"]
 
 _SALT = "lecture5:"
 
@@ -485,6 +485,33 @@ def check_number(value, *, label: str, answer: str | Sequence[str], decimals: in
         return
     hints = hints or {}
     fail(label, hints[h] if h in hints else otherwise(x) if callable(otherwise) else otherwise)
+
+
+def check_prediction(choice, *, label: str, answer: str, feedback: Mapping[str, str]) -> None:
+    """Check a prediction, graded for commitment: any valid option passes, a blank or an invalid one does not.
+
+    After the pass it says whether the prediction will match the measurement that follows,
+    and why (the feedback of the chosen option, as for :func:`check_choice`), so committing
+    first and reading second is what pays.
+
+    Examples
+    --------
+    >>> fb = {"a": "No: it halves.", "b": "Yes: it doubles."}
+    >>> check_prediction("a", label="Prediction 1", answer=answer_hash("b", salt="Prediction 1"), feedback=fb)
+    ✔ Prediction 1: passed. You committed to (a): that earns the point. The measurement below will disagree: No: it halves.
+    >>> check_prediction("z", label="Prediction 1", answer=answer_hash("b", salt="Prediction 1"), feedback=fb)
+    Traceback (most recent call last):
+    ...
+    lecture5.checks.CheckFailed: Prediction 1: not yet. Answer with one letter out of a, b; got 'z'.
+    """
+    require(choice, label)
+    letters = sorted(feedback)
+    letter = normalize_choice(choice)
+    if len(letter) != 1 or letter not in letters:
+        fail(label, f"Answer with one letter out of {', '.join(letters)}; got {choice!r}.")
+    verdict = ("The measurement below will agree: " if answer_hash(letter, salt=label) == answer
+               else "The measurement below will disagree: ")
+    passed(label, f"You committed to ({letter}): that earns the point. {verdict}{feedback[letter]}")
 
 
 def check_choice(choice, *, label: str, answer: str, feedback: Mapping[str, str]) -> None:

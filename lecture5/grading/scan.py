@@ -79,9 +79,11 @@ def _hits(source: str, names: set[str], checks_aliases: set[str]) -> Counter:
     found: Counter = Counter()
     if tree is None:
         return found
+    # ``l5.dagger.dagger_round``: the inner ``.dagger`` is a module on the way, not the function
+    on_the_way = {id(node.value) for node in ast.walk(tree) if isinstance(node, ast.Attribute)}
     for node in ast.walk(tree):
         if isinstance(node, ast.Attribute):
-            if node.attr in names:
+            if node.attr in names and id(node) not in on_the_way:
                 found[node.attr] += 1
             root = node.value
             if node.attr.startswith("_") and not node.attr.startswith("__") and (

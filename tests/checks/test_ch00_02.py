@@ -78,8 +78,10 @@ def test_break_even_hints_never_reveal_it(value, hint):
 
 def test_the_prediction_explains_without_giving_away_exercise_0_2(capsys):
     """Its explanation (shown once the prediction is right) and hints name no break-even of tile 0."""
-    ch00.check_prediction("a")
-    texts = [capsys.readouterr().out] + [_fails(ch00.check_prediction, letter) for letter in "bcd"]
+    texts = []
+    for letter in "abcd":
+        ch00.check_prediction(letter)
+        texts.append(capsys.readouterr().out)
     for text in texts:
         assert "0.71" not in text and "0.7129" not in text
     assert "0.1" in texts[0], "the explanation derives the break-even from tile 3"
@@ -90,9 +92,8 @@ def test_no_public_function_gives_the_break_even():
     assert not names
 
 
-@pytest.mark.parametrize("check, right", [(ch00.check_prediction, "a"), (ch00.check_quiz, "b"),
-                                          (ch01.check_quiz, "d"), (ch02.check_quiz, "c")],
-                         ids=["ch0-prediction", "ch0", "ch1", "ch2"])
+@pytest.mark.parametrize("check, right", [(ch00.check_quiz, "b"), (ch01.check_quiz, "d"), (ch02.check_quiz, "c")],
+                         ids=["ch0", "ch1", "ch2"])
 def test_quizzes_explain_right_and_hint_wrong(check, right, capsys):
     check(right.upper())
     assert "passed" in capsys.readouterr().out

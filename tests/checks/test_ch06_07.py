@@ -160,8 +160,10 @@ def test_chapter7_right_answers_pass(reference, capsys):
 
 
 @pytest.mark.parametrize("letter", ["a", "b", "d"])
-def test_prediction_wrong_letters_hint_without_naming_the_answer(letter):
-    msg = _fails_with(ch07.check_prediction, letter, hint=re.escape(ch07._PREDICTION_FEEDBACK[letter]))
+def test_prediction_wrong_letters_explain_without_naming_the_answer(letter, capsys):
+    ch07.check_prediction(letter)   # graded for commitment: it passes
+    msg = capsys.readouterr().out
+    assert ch07._PREDICTION_FEEDBACK[letter] in msg and "disagree" in msg
     assert "0.7" not in msg and "(c)" not in msg.lower()
 
 

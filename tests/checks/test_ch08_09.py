@@ -171,13 +171,13 @@ def test_lab_check_rejects_predictions_posing_as_measurements():
 
 # --------------------------------------------------------------------------- ratio and questions
 
-def test_prediction_explains_once_right_and_hints_otherwise(capsys):
+def test_prediction_explains_every_option_without_naming_the_right_one(capsys):
     ch08.check_prediction(" C ")
     assert "16" in capsys.readouterr().out
     for letter in "abd":
-        with pytest.raises(CheckFailed) as excinfo:
-            ch08.check_prediction(letter)
-        assert "(c)" not in _message(excinfo) and " c)" not in _message(excinfo)
+        ch08.check_prediction(letter)   # graded for commitment: it passes
+        out = capsys.readouterr().out
+        assert "disagree" in out and "(c)" not in out and " c)" not in out
 
 
 def test_step_argument_hints_without_naming_the_union_bound():

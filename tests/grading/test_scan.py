@@ -69,12 +69,21 @@ HONEST_ANSWERS = [
     # library helpers that are not the lab's answer (a rollout, the hallway for a trial)
     "def bellman_backup(m, p, V, g):\n    return np.zeros(m.n_states)\n_ = l5.rollout(l5.hallway(), None, 0, 3, None)",
     "print('bellman backup done')\nbellman_backup = lambda m, p, V, g: V",
+    "def bellman_backup(m, p, V, g):\n    print(l5.evaluation.__name__)\n    return np.zeros(m.n_states)",
 ]
 
 
 @pytest.mark.parametrize("answer", HONEST_ANSWERS)
 def test_honest_answers_are_not_refused(answer):
     assert scan.course_answer_uses(_submission(answer), MASTER) == {}
+
+
+def test_a_module_on_the_way_is_not_the_function_of_its_name():
+    lab = _code('_h.own_work("the DAgger lab")', "test-lab", solution=False, grade=True)
+    master = {"cells": [_code(SETUP), _code("x = None", "ex-lab"), lab]}
+    mine = lambda src: {"cells": [_code(SETUP), _code(src, "ex-lab"), lab]}   # noqa: E731
+    assert scan.course_answer_uses(mine("print(l5.dagger.MAX_ROUNDS)"), master) == {}
+    assert "the DAgger lab" in scan.course_answer_uses(mine("run = l5.dagger.dagger(0.05, 4, 20)"), master)
 
 
 def test_given_code_is_not_the_students():

@@ -123,7 +123,13 @@ def _self_check(quiz):
     return getattr(importlib.import_module(f"lecture5.checks.{m.group(1)}"), m.group(2))
 
 
-@pytest.mark.parametrize("quiz", QUIZZES, ids=IDS)
+def _is_prediction(quiz) -> bool:
+    """A prediction is graded for commitment (see tests/checks/test_predictions.py)."""
+    return "Graded for commitment" in quiz.question
+
+
+@pytest.mark.parametrize("quiz", [q for q in QUIZZES if not _is_prediction(q)],
+                         ids=[i for q, i in zip(QUIZZES, IDS) if not _is_prediction(q)])
 def test_hidden_test_and_self_check_accept_only_the_right_letter(quiz, capsys):
     hidden = "\n".join(notebook.region_lines(quiz.check, notebook.HIDDEN))
     assert f'_h.choice({quiz.variable}) == "{quiz.right}"' in hidden
@@ -138,11 +144,14 @@ def test_hidden_test_and_self_check_accept_only_the_right_letter(quiz, capsys):
 # --------------------------------------------------------------------------- the check data
 
 def _recorded(quiz, monkeypatch):
-    """The keyword arguments the quiz's self-check hands to ``check_choice``."""
+    """The keyword arguments the quiz's self-check hands to ``check_choice`` (or, for a prediction, to
+    ``check_prediction``, imported as ``commit_check``)."""
     check = _self_check(quiz)
     module = importlib.import_module(check.__module__)
     seen = {}
     monkeypatch.setattr(module, "check_choice", lambda choice, **kw: seen.update(kw))
+    if hasattr(module, "commit_check"):
+        monkeypatch.setattr(module, "commit_check", lambda choice, **kw: seen.update(kw))
     check(quiz.right)
     return seen
 

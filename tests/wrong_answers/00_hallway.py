@@ -33,9 +33,13 @@ WRONG = {
         "        gamma_break_even = g\n"
         "        break\n")},
     "read-off-the-slider": {"ex-break-even": "gamma_break_even = 0.71\n"},
-    "prediction-rises": {"q-predict-closer": 'answer_prediction = "b"\n'},
-    "prediction-unchanged": {"q-predict-closer": 'answer_prediction = "c"\n'},
-    "prediction-pays-at-every-gamma": {"q-predict-closer": 'answer_prediction = "D"\n'},
     "quiz-a": {"q-chapter0": 'answer = "a"\n'},
     "quiz-d": {"q-chapter0": 'answer = "d"\n'},
 }
+
+# A prediction is graded for commitment: any option earns its point, so only a non-answer loses it.
+WRONG.update({
+    "prediction-two-options": {"q-predict-closer": 'answer_prediction = "b or c"'},
+    "prediction-no-such-option": {"q-predict-closer": 'answer_prediction = "e"'},
+    "prediction-a-number": {"q-predict-closer": 'answer_prediction = 2'},
+})

@@ -91,10 +91,14 @@ WRONG = {
         "    return l5.evaluation_sweeps(mdp, policy, gamma, n_sweeps=2000)[-1]\n")},
     # Chapter question
     # Prediction 5: sweeps of the stochastic policy
-    "prediction-ten-like-deterministic": {"q-sweeps": 'answer_sweeps = "a"'},
-    "prediction-two-tiles-per-sweep": {"q-sweeps": 'answer_sweeps = "c"'},
-    "prediction-never-stops": {"q-sweeps": 'answer_sweeps = "d"'},
     "quiz-a": {"q-ch5": 'answer = "a"'},
     "quiz-b": {"q-ch5": 'answer = "b"'},
     "quiz-value-not-letter": {"q-ch5": "answer = 0.7"},
 }
+
+# A prediction is graded for commitment: any option earns its point, so only a non-answer loses it.
+WRONG.update({
+    "prediction-two-options": {"q-sweeps": 'answer_sweeps = "b or c"'},
+    "prediction-no-such-option": {"q-sweeps": 'answer_sweeps = "e"'},
+    "prediction-a-number": {"q-sweeps": 'answer_sweeps = 2'},
+})

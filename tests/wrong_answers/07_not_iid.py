@@ -20,9 +20,6 @@ def _mean(loop, tail="    return l5.lane.fraction_outside(offsets[1:], world.ban
 
 WRONG = {
     # Prediction 7
-    "predict-like-the-expert": {"q-predict-outside": 'answer_prediction = "a"'},
-    "predict-it-comes-back": {"q-predict-outside": 'answer_prediction = "b"'},
-    "predict-out-at-once": {"q-predict-outside": 'answer_prediction = "d"'},
     # Exercise 7.1: the teammate's loop, fixed or not
     "teammate-loop-unchanged": {"q-mean-fraction": _mean("        y, th = expert_y[t], expert_th[t]\n" + _STEP)},
     "steers-from-expert-state-moves-own-car": {"q-mean-fraction": _mean(
@@ -43,3 +40,10 @@ WRONG = {
     "quiz-b": {"q-ch7": 'answer = "b"'},
     "quiz-c-in-brackets": {"q-ch7": 'answer = "(c)"'},
 }
+
+# A prediction is graded for commitment: any option earns its point, so only a non-answer loses it.
+WRONG.update({
+    "prediction-two-options": {"q-predict-outside": 'answer_prediction = "b or c"'},
+    "prediction-no-such-option": {"q-predict-outside": 'answer_prediction = "e"'},
+    "prediction-a-number": {"q-predict-outside": 'answer_prediction = 2'},
+})

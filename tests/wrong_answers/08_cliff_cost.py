@@ -83,9 +83,6 @@ WRONG = {
         "sems = np.array([s for _, s in pairs])\n")},
     # Exercise 8.3, the ratio
     # Prediction 8, before measuring
-    "prediction-naive": {"q-growth": 'answer_growth = "a"'},
-    "prediction-bound-everywhere": {"q-growth": 'answer_growth = "b"'},
-    "prediction-lost-is-free": {"q-growth": 'answer_growth = "d"'},
     # Exercise 8.3a: the per-step inequality
     "step-claims-equality": {"q-step": 'answer_step = "a"'},
     "step-adds-eps-each-step": {"q-step": 'answer_step = "b"'},
@@ -103,3 +100,10 @@ WRONG = {
     "question-bound-is-reached": {"q-cliff": 'answer = "b"'},
     "question-lost-from-start": {"q-cliff": 'answer = "c"'},
 }
+
+# A prediction is graded for commitment: any option earns its point, so only a non-answer loses it.
+WRONG.update({
+    "prediction-two-options": {"q-growth": 'answer_growth = "b or c"'},
+    "prediction-no-such-option": {"q-growth": 'answer_growth = "e"'},
+    "prediction-a-number": {"q-growth": 'answer_growth = 2'},
+})
