@@ -8,7 +8,11 @@ One module per idea, each free of matplotlib and ipywidgets:
 - :mod:`lecture5.evaluation` — Bellman backups, policy evaluation (sweeps, stepper, exact)
   and Monte Carlo value estimates;
 - :mod:`lecture5.lane` — the lane-keeping world (one step function), its expert and
-  demonstrations, and the clone's closed loop of chapter 7;
+  demonstrations, the band, and its one policy type ``LanePolicy``;
+- :mod:`lecture5.cliffwalk` — chapter 7's closed loop: kicks, the one batched rollout,
+  episodes, the cliff walk's two clones and the recovery comparison;
+- :mod:`lecture5.dagger` — DAgger on that loop (``l5.dagger.dagger``) and chapter 10's
+  measurement of every learner against the horizon;
 - :mod:`lecture5.cloning` — behavior cloning by least squares;
 - :mod:`lecture5.compounding` — the compounding-error model of chapter 8 and its figure data;
 - :mod:`lecture5.text` — text formatting of numbers, Q tables and trajectories.
@@ -27,7 +31,7 @@ from .compounding import bc_bound, expected_cliff_cost, naive_cost, simulate_cli
 from .evaluation import (bellman_backup, evaluate_exact, evaluation_sweeps, policy_evaluation,
                          policy_reward, policy_transition, q_values)
 from .handin import handin  # l5.handin(), the function; it imports only the standard library
-from .lane import Demos, dagger, expert_action, expert_demos, lane_step
+from .lane import Demos, LanePolicy, expert_action, expert_demos, lane_step
 from .mdp import (HALLWAY_ACTIONS, LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway,
                   lean_toward_dock, stay_put, toward_dock)
 from .returns import Trajectory, discount_weights, discounted_return, return_bound, rollout
@@ -40,14 +44,14 @@ __all__ = [
     "discounted_return", "discount_weights", "return_bound", "Trajectory", "rollout",
     "bellman_backup", "policy_evaluation", "evaluation_sweeps", "evaluate_exact", "q_values",
     "policy_reward", "policy_transition",
-    "fit_bc", "predict", "lane_features", "expert_action", "lane_step", "Demos", "expert_demos", "dagger",
+    "fit_bc", "predict", "lane_features", "expert_action", "lane_step", "Demos", "expert_demos", "LanePolicy",
     "expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound",
     "handin",
 ]
 
 #: Submodules that ``lecture5.<name>`` imports on first use (PEP 562).
 _SUBMODULES = frozenset({
-    "mdp", "returns", "evaluation", "lane", "cloning", "compounding", "text",
+    "mdp", "returns", "evaluation", "lane", "cliffwalk", "dagger", "cloning", "compounding", "text",
     "plotting", "widgets", "checks", "grading", "course", "notebook",
 })
 

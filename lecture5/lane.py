@@ -1,7 +1,5 @@
-"""The lane-keeping world: dynamics, the expert and its demonstrations, and chapter 7's closed loop.
+"""The lane-keeping world: dynamics, the expert and its demonstrations, the band, and the lane's policies.
 
-The lane-keeping world
-----------------------
 A car drives along a straight road at ``SPEED`` m/s, seen from above. Its state
 is s = (offset, heading): the lateral offset y from the lane centre (m, left is
 positive) and the heading θ relative to the road (rad). The action a is the
@@ -23,57 +21,35 @@ harder the further out it is. The expert cancels the whole of d(y) and steers ba
 In the lane that is linear in φ(s) = (offset, heading, 1), with weights
 ``EXPERT_GAINS`` (the bias cancels the crosswind). The shoulder term appears only
 off the lane, so demonstrations that stay in the lane never reveal it: that is
-what makes the cloned policy fall off the road in the closed loop below.
+what makes the cloned policy fall off the road in chapter 7's closed loop.
 
-The dynamics are written once, in :func:`lane_step` (its arithmetic works on
-Python floats and on arrays alike): the expert's demonstrations, the vectorized
-closed loop and the fast single-episode loop all step through it.
+The dynamics are written once (:func:`lane_step`, and :func:`lane_advance`, its
+arithmetic on offset and heading arrays). Every driver of the road is one
+:class:`LanePolicy`: the expert, a linear clone from its weights, or any rule on
+states. The road's edge ``CLIFF_OFFSET`` and the length ``HORIZON`` of one drive
+belong to the world too.
 
-The closed loop (chapter 7)
----------------------------
-Simulation 5, the cliff walk, is a cloned policy driving itself off the states it was trained on.
-
-Nothing here is scripted. The cloned policy is fit by :func:`lecture5.cloning.fit_bc`
-on expert demonstrations restricted to the lane (the band of demonstrated
-states), then run in closed loop in this lane-keeping world:
-
-    s_{t+1} = lane_step(s_t, π(s_t) + k_t),
-
-where k_t is a steering kick of ±KICK_SIZE rad/s that happens with probability ε
-at each step (the clone's per-step mistake). In the lane the clone is as good as
-the expert. A few kicks in the same direction push it out of the band; there the
-shoulder pushes outwards, the expert would cancel that push, but the clone never
-saw it in its data and under-corrects, so it drifts until it leaves the road
-(|offset| > CLIFF_OFFSET). This is the closed loop breaking the i.i.d. assumption:
-the policy's own actions choose the states it is tested on (Ross & Bagnell 2010).
-
-Demonstrations that include mistakes and their corrections
-(:func:`expert_demos` with ``kick_prob > 0``) show the clone what
-to do off the band, and the same linear clone then stays in the band longer at
-the same ε and the same kicks (:func:`compare_recovery`).
-
-All random draws go through an explicit ``numpy.random.Generator``; the kicks of
-one seed are shared by every ε (common random numbers), so raising ε only adds
-kicks.
+What is not here: the steering kicks, the closed loop that drives policies
+under them (one batched rollout), the cliff walk's two clones (``make_world``)
+and its episodes live in :mod:`lecture5.cliffwalk`, chapter 7's idea; DAgger
+and chapter 10's measurement in :mod:`lecture5.dagger`. This module builds only
+on :mod:`lecture5.cloning` (the features φ(s)).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
 from . import cloning
-from ._validate import check_count, check_epsilon, check_horizon, check_probability, lane_states
+from ._validate import check_horizon, check_probability, lane_states
 
-__all__ = ["EXPERT_GAINS", "expert_action", "lane_rule", "road_yaw", "lane_step", "lane_states", "Demos", "expert_demos",
-           "off_lane_states", "DEMO_SEED", "demo_data",
-           "DT", "SPEED", "LANE_HALF_WIDTH", "CROSSWIND", "SHOULDER_PUSH", "K_OFFSET", "K_HEADING",
-           "KICK_SIZE", "CLIFF_OFFSET", "HORIZON", "CliffWalkWorld", "make_world", "demonstrated_band",
-           "kick_schedule", "rollout_offsets", "Episode", "run_episode", "fraction_outside",
-           "steps_in_band", "policy_episode", "RecoveryComparison", "compare_recovery",
-           "DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round", "DaggerRun", "dagger", "shoulder_gaps",
-           "rollout_many", "LEARNER_LABELS", "learner_label", "LearnerCosts", "learner_costs", "compare_learners"]
+__all__ = ["EXPERT_GAINS", "expert_action", "lane_rule", "road_yaw", "lane_step", "lane_advance", "lane_states",
+           "Demos", "expert_demos", "off_lane_states", "DEMO_SEED", "demo_data", "demonstrated_band", "check_band",
+           "LanePolicy", "DT", "SPEED", "LANE_HALF_WIDTH", "CROSSWIND", "SHOULDER_PUSH", "K_OFFSET", "K_HEADING",
+           "CLIFF_OFFSET", "HORIZON"]
 
 #: Time step of the lane-keeping dynamics, in seconds.
 DT = 0.1
@@ -94,8 +70,6 @@ EXPERT_GAINS = np.array([-K_OFFSET, -K_HEADING, -CROSSWIND])
 #: Seed of the demonstrations used in chapter 6 (and by the cliff walk of chapter 7).
 DEMO_SEED = 0
 
-#: Size of one steering mistake, in rad/s (applied for one step of DT).
-KICK_SIZE = 1.5
 #: Lateral offset beyond which the car has left the road, in m; it then stays there.
 CLIFF_OFFSET = 2.0
 #: Steps in one episode of the cliff walk (one step is 1 m of road).
@@ -129,14 +103,18 @@ def _road_yaw(y):
     return CROSSWIND + SHOULDER_PUSH * over
 
 
-def _expert(y, theta):
-    """a* = −K_OFFSET·y − K_HEADING·θ − d(y), for floats or arrays."""
-    return -K_OFFSET * y - K_HEADING * theta - _road_yaw(y)
+def lane_advance(offsets, headings, steering) -> tuple:
+    """One step of the dynamics on offset and heading arrays (or floats), without any checks.
 
+    y' = y + DT · SPEED · θ,  θ' = θ + DT · (a + d(y)): the arithmetic of :func:`lane_step`,
+    which the closed loop of :mod:`lecture5.cliffwalk` runs on all its episodes at once.
 
-def _advance(y, theta, steering):
-    """One step of the dynamics on offsets and headings (floats or arrays); see :func:`lane_step`."""
-    return y + DT * SPEED * theta, theta + DT * (steering + _road_yaw(y))
+    Examples
+    --------
+    >>> lane_advance(np.array([0.0]), np.array([0.1]), np.array([-0.3]))
+    (array([0.1]), array([0.1]))
+    """
+    return offsets + DT * SPEED * headings, headings + DT * (steering + _road_yaw(offsets))
 
 
 def expert_action(states, noise: float = 0.0, rng=None) -> np.ndarray:
@@ -160,7 +138,7 @@ def expert_action(states, noise: float = 0.0, rng=None) -> np.ndarray:
     array([-0.3, -2.2])
     """
     S = lane_states(states)
-    a = _expert(S[:, 0], S[:, 1])
+    a = _EXPERT.steer(S[:, 0], S[:, 1])
     if noise < 0:
         raise ValueError(f"noise must be a standard deviation >= 0; got {noise!r}")
     if noise:
@@ -189,7 +167,7 @@ def lane_step(states, actions) -> np.ndarray:
     y' = y + DT · SPEED · θ,  θ' = θ + DT · (a + d(y)).
 
     This is the world's one step function: the expert's demonstrations and the
-    closed loop (batched or one episode on Python floats) all use its arithmetic.
+    closed loop (through :func:`lane_advance`) all use its arithmetic.
 
     Parameters
     ----------
@@ -206,7 +184,7 @@ def lane_step(states, actions) -> np.ndarray:
     a = np.asarray(actions, dtype=float).reshape(-1)
     if a.shape[0] != S.shape[0]:
         raise ValueError(f"need one action per state: {S.shape[0]} states but {a.shape[0]} actions")
-    return np.column_stack(_advance(S[:, 0], S[:, 1], a))
+    return np.column_stack(lane_advance(S[:, 0], S[:, 1], a))
 
 
 @dataclass(frozen=True)
@@ -321,31 +299,6 @@ def demo_data() -> Demos:
     return expert_demos(rng=np.random.default_rng(DEMO_SEED))
 
 
-# -- the closed loop of chapter 7 (the cliff walk) ---------------------------------------
-
-@dataclass(frozen=True)
-class CliffWalkWorld:
-    """The two clones of the cliff walk and the data they were fit on.
-
-    Attributes
-    ----------
-    demos : Demos
-        Clean expert demonstrations, restricted to the lane.
-    recovery_demos : Demos
-        Demonstrations in which the expert was kicked and corrected itself.
-    w_clone, w_recovery : ndarray, shape (3,)
-        Least-squares clones on φ(s) = (offset, heading, 1), fit on each data set.
-    band : (float, float)
-        The lowest and highest demonstrated offset of ``demos``, in m.
-    """
-
-    demos: Demos
-    recovery_demos: Demos
-    w_clone: np.ndarray
-    w_recovery: np.ndarray
-    band: tuple
-
-
 def demonstrated_band(demos: Demos) -> tuple:
     """(lowest, highest) demonstrated offset in m: the band of states the clone was trained on.
 
@@ -360,802 +313,94 @@ def demonstrated_band(demos: Demos) -> tuple:
     return float(y.min()), float(y.max())
 
 
-def make_world(seed: int = 0, n_episodes: int = 20, horizon: int = 60) -> CliffWalkWorld:
-    """Collect both sets of demonstrations and fit both clones (a few ms).
-
-    The clean clone is fit with :func:`~lecture5.cloning.fit_bc` on expert demos
-    restricted to the lane (|y| ≤ LANE_HALF_WIDTH); the recovery clone on demos
-    whose executed steering was kicked with probability 0.1 per step.
+def check_band(band) -> tuple:
+    """``band`` as (low, high) floats with low ≤ high, or ``ValueError``.
 
     Examples
     --------
-    >>> world = make_world(seed=0)
-    >>> bool(world.band[1] <= LANE_HALF_WIDTH)
-    True
+    >>> check_band([-0.5, 0.5])
+    (-0.5, 0.5)
     """
-    rng = np.random.default_rng(seed)
-    demos = expert_demos(n_episodes, horizon, rng=rng).within(LANE_HALF_WIDTH)
-    recovery = expert_demos(n_episodes, horizon, kick_prob=0.1, rng=rng)
-    return CliffWalkWorld(demos=demos, recovery_demos=recovery,
-                          w_clone=cloning.fit_bc(demos.features, demos.actions),
-                          w_recovery=cloning.fit_bc(recovery.features, recovery.actions),
-                          band=demonstrated_band(demos))
-
-
-def kick_schedule(epsilon, horizon: int = HORIZON, n_episodes: int | None = None, rng=None) -> np.ndarray:
-    """The steering kicks k_t: ±KICK_SIZE with probability ε per step, else 0 (rad/s).
-
-    One uniform number and one sign are drawn per step whatever ε is, so for a
-    given generator state a larger ε keeps every kick of a smaller one and adds more.
-
-    Returns
-    -------
-    ndarray, shape (horizon,) or (n_episodes, horizon)
-
-    Examples
-    --------
-    >>> k = kick_schedule(0.1, 1000, rng=np.random.default_rng(0))
-    >>> sorted(set(np.abs(k).tolist())), bool(0.05 < np.mean(k != 0) < 0.15)
-    ([0.0, 1.5], True)
-    """
-    epsilon = check_epsilon(epsilon)
-    horizon = check_horizon(horizon)
-    shape = (horizon,) if n_episodes is None else (check_horizon(n_episodes, "n_episodes"), horizon)
-    rng = np.random.default_rng() if rng is None else rng
-    u = rng.random(shape)
-    signs = np.where(rng.random(shape) < 0.5, -1.0, 1.0)
-    return np.where(u < epsilon, signs * KICK_SIZE, 0.0)
-
-
-def _policy_fn(policy):
-    """(callable on states (N, 2), linear weights or None, is_expert)."""
-    if isinstance(policy, str):
-        if policy != "expert":
-            raise ValueError(f"policy must be a weight vector, a callable or 'expert'; got {policy!r}")
-        return expert_action, None, True
-    if callable(policy):
-        return policy, None, False
-    w = np.asarray(policy, dtype=float)
-    if w.shape != (3,):
-        raise ValueError(f"a linear clone needs 3 weights on (offset, heading, 1); got shape {w.shape}")
-    return (lambda S: cloning.lane_features(S) @ w), w, False
-
-
-def _steering_fn(policy):
-    """The policy as a function of (offsets, headings) arrays, for the batched loop.
-
-    A linear clone and the expert are evaluated with the same arithmetic as the
-    single-episode loop (no stacking of states at every step); any other callable
-    gets the states stacked as rows of (offset, heading).
-    """
-    pi, w, is_expert = _policy_fn(policy)
-    if is_expert:
-        return _expert
-    if w is not None:
-        w0, w1, w2 = (float(v) for v in w)
-        return lambda y, th: w0 * y + w1 * th + w2
-    return lambda y, th: pi(np.column_stack([y, th]))
-
-
-def rollout_offsets(policy, kicks, start=(0.0, 0.0)) -> tuple:
-    """Run ``policy`` in closed loop under ``kicks``; return offsets and headings.
-
-    s_{t+1} = lane_step(s_t, π(s_t) + k_t); once |offset| > CLIFF_OFFSET the car
-    has left the road and its state stays frozen for the rest of the episode.
-    Both loops, the batched one and the one on Python floats for a single
-    episode (so that a 200-step episode takes well under a millisecond), step
-    with the arithmetic of :func:`lane_step`.
-
-    Parameters
-    ----------
-    policy : ndarray of shape (3,) (a linear clone's weights), a callable
-        mapping states (N, 2) to actions (N,), or ``"expert"``.
-    kicks : array_like, shape (H,) or (n, H)
-    start : (offset, heading)
-
-    Returns
-    -------
-    offsets, headings : ndarray, shape (H + 1,) or (n, H + 1)
-
-    Examples
-    --------
-    >>> y, th = rollout_offsets("expert", np.zeros(5))
-    >>> y.shape, bool(np.all(np.abs(y) < 1e-12))
-    ((6,), True)
-    """
-    _, w, is_expert = _policy_fn(policy)
-    k = np.asarray(kicks, dtype=float)
-    single = k.ndim == 1
-    k = np.atleast_2d(k)
-    if k.ndim != 2:
-        raise ValueError(f"kicks must have shape (H,) or (n, H); got shape {np.shape(kicks)}")
-    n, horizon = k.shape
-    y0, th0 = (float(v) for v in np.asarray(start, dtype=float).reshape(2))
-    ys = np.empty((n, horizon + 1))
-    ths = np.empty((n, horizon + 1))
-    ys[:, 0], ths[:, 0] = y0, th0
-    if n == 1 and (w is not None or is_expert):
-        ys[0], ths[0] = _rollout_scalar(w, k[0].tolist(), y0, th0)
-    else:
-        _rollout_batch(_steering_fn(policy), k, ys, ths)
-    if single:
-        return ys[0], ths[0]
-    return ys, ths
-
-
-def _rollout_batch(steer, kicks, ys, ths):
-    """Fill ys[:, 1:], ths[:, 1:] by stepping all episodes at once; a crashed car stays frozen.
-
-    ``steer(offsets, headings)`` gives the policy's steering for every episode.
-    """
-    y, th = ys[:, 0].copy(), ths[:, 0].copy()
-    on_road = np.abs(y) <= CLIFF_OFFSET
-    horizon = kicks.shape[1]
-    by_step = np.ascontiguousarray(kicks.T)            # time-major: each step reads and writes one row
-    Y, TH = np.empty((horizon, y.size)), np.empty((horizon, y.size))
-    for t in range(horizon):
-        y_next, th_next = _advance(y, th, steer(y, th) + by_step[t])
-        np.copyto(y, y_next, where=on_road)            # a car off the road stays where it left it
-        np.copyto(th, th_next, where=on_road)
-        on_road &= np.abs(y) <= CLIFF_OFFSET
-        Y[t], TH[t] = y, th
-    ys[:, 1:], ths[:, 1:] = Y.T, TH.T
-
-
-def _rollout_scalar(w, kicks, y, th):
-    """The same loop on Python floats, for one episode of a linear clone (w) or of the expert (w None)."""
-    w0, w1, w2 = (float(v) for v in w) if w is not None else (0.0, 0.0, 0.0)
-    ys, ths = [y], [th]
-    on_road = abs(y) <= CLIFF_OFFSET
-    for kick in kicks:
-        if on_road:
-            a = _expert(y, th) if w is None else w0 * y + w1 * th + w2
-            y, th = _advance(y, th, a + kick)
-            on_road = abs(y) <= CLIFF_OFFSET
-        ys.append(y)
-        ths.append(th)
-    return ys, ths
-
-
-def _check_band(band):
     low, high = (float(b) for b in band)
     if not low <= high:
         raise ValueError(f"band must be (low, high) with low <= high; got {band!r}")
     return low, high
 
 
-def fraction_outside(offsets, band) -> float:
-    """Fraction of the given offsets that lie outside the band [low, high] (edges count as inside).
-
-    Examples
-    --------
-    >>> fraction_outside([0.0, 0.6, -0.5, 0.2], (-0.5, 0.5))
-    0.25
-    """
-    low, high = _check_band(band)
-    y = np.asarray(offsets, dtype=float).ravel()
-    if y.size == 0:
-        raise ValueError("offsets must hold at least one value; got none")
-    return float(np.mean((y < low) | (y > high)))
-
-
-def steps_in_band(offsets, band) -> np.ndarray:
-    """Number of steps t = 1..H whose offset lies in the band, per episode.
-
-    Parameters
-    ----------
-    offsets : array_like, shape (H + 1,) or (n, H + 1), as from :func:`rollout_offsets`
-
-    Examples
-    --------
-    >>> int(steps_in_band([0.0, 0.1, 0.7, 0.2], (-0.5, 0.5)))
-    2
-    """
-    low, high = _check_band(band)
-    y = np.asarray(offsets, dtype=float)[..., 1:]
-    return ((y >= low) & (y <= high)).sum(axis=-1)
-
+# -- the lane's one policy type -----------------------------------------------------------
 
 @dataclass(frozen=True)
-class Episode:
-    """One cliff-walk episode of one policy, as drawn by Simulation 5.
+class LanePolicy:
+    """A driver of the lane world: its steering π(s) in rad/s at s = (offset y, heading θ).
 
-    ``offsets``/``headings`` hold s_0..s_H; ``kicks`` the H kicks (rad/s);
-    ``distance`` the metres of road at each state; ``band`` the demonstrated band.
-    """
+    Either affine in φ(s) = (offset, heading, 1), with the road's yaw optionally cancelled,
 
-    offsets: np.ndarray
-    headings: np.ndarray
-    kicks: np.ndarray
-    band: tuple
+        π(s) = w₀ · y + w₁ · θ + w₂ − c · d(y),   c = 1 for the expert, 0 for a clone,
 
-    @property
-    def distance(self) -> np.ndarray:
-        """Distance along the road at s_0..s_H, in m."""
-        return np.arange(self.offsets.size) * DT * SPEED
-
-    @property
-    def outside(self) -> np.ndarray:
-        """Boolean mask over s_0..s_H: True where the offset is outside the band."""
-        low, high = self.band
-        return (self.offsets < low) | (self.offsets > high)
-
-    @property
-    def first_exit(self):
-        """First step at which the car is outside the band, or ``None`` if it never leaves."""
-        idx = np.flatnonzero(self.outside)
-        return int(idx[0]) if idx.size else None
-
-    @property
-    def fell_off(self):
-        """First step at which the car has left the road, or ``None``."""
-        idx = np.flatnonzero(np.abs(self.offsets) > CLIFF_OFFSET)
-        return int(idx[0]) if idx.size else None
-
-    @property
-    def steps_in_band(self) -> int:
-        return int(steps_in_band(self.offsets, self.band))
-
-    @property
-    def fraction_outside(self) -> float:
-        """Fraction of the steps s_1..s_H spent outside the band."""
-        return fraction_outside(self.offsets[1:], self.band)
-
-
-def run_episode(world: CliffWalkWorld, epsilon, seed: int = 0, policy: str = "clone",
-                horizon: int = HORIZON) -> Episode:
-    """One seeded episode of the clean clone, the recovery clone or the expert.
-
-    The kicks depend only on ``seed`` (and ε), so the three policies of one seed
-    face exactly the same mistakes.
-
-    Examples
-    --------
-    >>> world = make_world(0)
-    >>> a = run_episode(world, 0.1, seed=3)
-    >>> b = run_episode(world, 0.1, seed=3)
-    >>> bool(np.array_equal(a.offsets, b.offsets))
-    True
-    """
-    weights = {"clone": world.w_clone, "recovery": world.w_recovery, "expert": "expert"}
-    if policy not in weights:
-        raise ValueError(f"policy must be one of {sorted(weights)}; got {policy!r}")
-    kicks = kick_schedule(epsilon, horizon, rng=np.random.default_rng(seed))
-    y, th = rollout_offsets(weights[policy], kicks)
-    return Episode(offsets=y, headings=th, kicks=kicks, band=world.band)
-
-
-def policy_episode(policy, epsilon, seed: int = 0, band=None, horizon: int = HORIZON) -> Episode:
-    """One seeded episode of any policy (a clone's weights, ``"expert"``), under :func:`run_episode`'s kicks.
-
-    ``run_episode(world, ε, seed, policy="clone")`` and
-    ``policy_episode(world.w_clone, ε, seed, world.band)`` are the same episode, so a
-    DAgger clone can be driven next to the cliff walk's clones under the same kicks.
-
-    Examples
-    --------
-    >>> world = make_world(0)
-    >>> a = policy_episode(world.w_clone, 0.05, seed=2, band=world.band)
-    >>> bool(np.allclose(a.offsets, run_episode(world, 0.05, seed=2).offsets))
-    True
-    """
-    band = make_world(0).band if band is None else _check_band(band)
-    kicks = kick_schedule(epsilon, horizon, rng=np.random.default_rng(seed))
-    y, th = rollout_offsets(policy, kicks)
-    return Episode(offsets=y, headings=th, kicks=kicks, band=tuple(band))
-
-
-@dataclass(frozen=True)
-class RecoveryComparison:
-    """Mean steps in the band (of H) over seeded episodes, per ε, for each policy.
-
-    ``mean[name]`` and ``sem[name]`` are arrays over ``epsilons`` for
-    name in ("clone", "recovery", "expert"); ``left_band[name]`` is the fraction
-    of episodes that left the band at least once.
-    """
-
-    epsilons: np.ndarray
-    horizon: int
-    n_episodes: int
-    mean: dict
-    sem: dict
-    left_band: dict
-
-    def table(self) -> str:
-        """A plain-text table of the comparison, one row per ε."""
-        lines = [f"mean steps in the band (of {self.horizon}) over {self.n_episodes} seeded episodes",
-                 f"{'eps':>6} | {'clean demos':>16} | {'with recoveries':>16} | {'expert':>16}"]
-        for i, eps in enumerate(self.epsilons):
-            cells = [f"{self.mean[k][i]:7.1f} ± {self.sem[k][i]:4.1f}" for k in ("clone", "recovery", "expert")]
-            lines.append(f"{eps:6.2f} | " + " | ".join(f"{c:>16}" for c in cells))
-        return "\n".join(lines)
-
-
-def compare_recovery(world: CliffWalkWorld, epsilons=(0.02, 0.05, 0.1, 0.2), n_episodes: int = 300,
-                     horizon: int = HORIZON, seed: int = 0) -> RecoveryComparison:
-    """Mean steps in band of both clones and the expert, at each ε, under shared seeded kicks.
-
-    Examples
-    --------
-    >>> cmp = compare_recovery(make_world(0), epsilons=(0.05,), n_episodes=100)
-    >>> bool(cmp.mean["recovery"][0] > cmp.mean["clone"][0])
-    True
-    """
-    eps = np.array([check_epsilon(e) for e in np.atleast_1d(epsilons)])
-    n_episodes = check_horizon(n_episodes, "n_episodes")
-    policies = {"clone": world.w_clone, "recovery": world.w_recovery, "expert": "expert"}
-    mean = {k: np.empty(eps.size) for k in policies}
-    sem = {k: np.empty(eps.size) for k in policies}
-    left = {k: np.empty(eps.size) for k in policies}
-    for i, e in enumerate(eps):
-        kicks = kick_schedule(e, horizon, n_episodes, rng=np.random.default_rng(seed))
-        for name, pol in policies.items():
-            y, _ = rollout_offsets(pol, kicks)
-            counts = steps_in_band(y, world.band)
-            mean[name][i] = counts.mean()
-            sem[name][i] = counts.std(ddof=1) / np.sqrt(n_episodes) if n_episodes > 1 else 0.0
-            left[name][i] = np.mean(counts < horizon)
-    return RecoveryComparison(eps, horizon, n_episodes, mean, sem, left)
-
-
-# -- DAgger on the same closed loop (chapter 10) -----------------------------------------
-
-#: Episodes DAgger rolls out per round: as many as the demonstrations of :func:`make_world`.
-DAGGER_EPISODES = 20
-#: Rounds after which chapter 10 measures DAgger (it reports rounds 1..DAGGER_ROUNDS).
-DAGGER_ROUNDS = 5
-#: Horizons (steps) at which chapter 10 measures every learner's cost; HORIZON is among them.
-DAGGER_HORIZONS = (25, 50, 100, 200, 400, 800)
-
-
-def _visited(offsets, headings) -> np.ndarray:
-    """The states at which the policy chose an action: s_0..s_{H−1} while still on the road, as rows."""
-    y, th = np.asarray(offsets)[:, :-1], np.asarray(headings)[:, :-1]
-    on_road = np.abs(y) <= CLIFF_OFFSET
-    return np.column_stack([y[on_road], th[on_road]])
-
-
-def dagger_round(w, states, actions, kicks, expert=expert_action) -> tuple:
-    """One round of DAgger: roll out the clone, label what it visited, aggregate, refit.
-
-    1. roll out the linear clone ``w`` under ``kicks`` (:func:`rollout_offsets`);
-    2. label every state s_t (t = 0..H−1) at which it steered while still on
-       the road with ``expert(states)``;
-    3. append those pairs to the data set (aggregate, never replace);
-    4. refit by least squares: w' = argmin_w ‖Φ w − a‖² on the whole data set
-       (:func:`lecture5.cloning.fit_bc`), Ross, Gordon & Bagnell (2011), Algorithm 3.1.
-
-    Parameters
-    ----------
-    w : array_like, shape (3,)
-        The current clone's weights on φ(s) = (offset, heading, 1).
-    states : array_like, shape (N, 2)
-    actions : array_like, shape (N,)
-        The data set so far (N may be 0).
-    kicks : array_like, shape (n, H)
-        The steering kicks of this round's n episodes, as from :func:`kick_schedule`.
-    expert : callable
-        Maps states (M, 2) to the expert's actions (M,); :func:`expert_action` by default.
-
-    Returns
-    -------
-    w_new : ndarray, shape (3,)
-    states_new : ndarray, shape (N + M, 2)
-        The old states first, then the M visited ones, episode by episode.
-    actions_new : ndarray, shape (N + M,)
-
-    Examples
-    --------
-    >>> world = make_world(0)
-    >>> kicks = kick_schedule(0.05, 200, 20, rng=np.random.default_rng(1))
-    >>> w, S, A = dagger_round(world.w_clone, world.demos.states, world.demos.actions, kicks)
-    >>> len(S) > len(world.demos), bool(np.array_equal(S[:len(world.demos)], world.demos.states))
-    (True, True)
-    """
-    S0 = lane_states(states) if len(states) else np.zeros((0, 2))
-    A0 = np.asarray(actions, dtype=float).reshape(-1)
-    if A0.shape[0] != S0.shape[0]:
-        raise ValueError(f"need one action per state: {S0.shape[0]} states but {A0.shape[0]} actions")
-    k = np.asarray(kicks, dtype=float)
-    if k.ndim != 2:
-        raise ValueError(f"kicks must have shape (n_episodes, H), one row per episode; got shape {k.shape}")
-    offsets, headings = rollout_offsets(w, k)
-    visited = _visited(offsets, headings)
-    labels = np.asarray(expert(visited), dtype=float).reshape(-1)
-    S = np.concatenate([S0, visited])
-    A = np.concatenate([A0, labels])
-    if S.shape[0] == 0:
-        raise ValueError("the data set is empty: give at least one (state, action) pair or one visited state")
-    return cloning.fit_bc(cloning.lane_features(S), A), S, A
-
-
-@dataclass(frozen=True)
-class DaggerRun:
-    """What :func:`dagger` did, round by round (round 0 is behaviour cloning on the demonstrations).
+    or any ``rule`` mapping states (N, 2) to actions (N,). Build one with
+    :meth:`expert`, :meth:`linear` (a clone's weights) or :meth:`from_rule`; the closed
+    loop (:func:`lecture5.cliffwalk.rollout_offsets`) takes nothing else.
 
     Attributes
     ----------
-    epsilon : float
-        Per-step kick probability of the rollouts.
-    horizon, n_episodes : int
-        Steps per rollout, rollouts per round.
-    weights : tuple of ndarray, shape (3,) each
-        ``weights[i]`` is the clone after round i; ``weights[0]`` is BC's own fit.
-    n_samples : tuple of int
-        Size of the data set after each round; ``n_samples[0]`` is the number of demonstrations.
-    states, actions : ndarray
-        The final aggregated data set. Aggregation only appends, so the data set
-        after round i is its first ``n_samples[i]`` rows.
-    fit_rmse : tuple of float
-        Root-mean-square residual of each round's least-squares fit on its own data set.
-    """
-
-    epsilon: float
-    horizon: int
-    n_episodes: int
-    weights: tuple
-    n_samples: tuple
-    states: np.ndarray
-    actions: np.ndarray
-    fit_rmse: tuple
-
-    @property
-    def n_rounds(self) -> int:
-        return len(self.weights) - 1
-
-    def data(self, round_: int) -> tuple:
-        """(states, actions) of the data set after round ``round_``."""
-        n = self.n_samples[round_]
-        return self.states[:n], self.actions[:n]
-
-    def shoulder_gap(self, offset: float = 1.0) -> tuple:
-        """Each round's clone minus the expert, in rad/s, at (offset, heading 0) beyond the lane edge.
-
-        Positive: the clone steers back less hard than the expert (it under-corrects).
-        """
-        return shoulder_gaps(self.weights, offset)
-
-    def table(self, offset: float = 1.0) -> str:
-        """A plain-text table: per round, the data set size, the clone's weights, its fit and its shoulder gap."""
-        lines = [f"DAgger at eps = {self.epsilon:g}: {self.n_episodes} rollouts of {self.horizon} steps per round",
-                 f"{'round':>5} | {'pairs':>6} | {'w (offset, heading, 1)':>24} | {'RMS fit error':>13} | "
-                 f"{f'clone - expert at {offset:g} m':>22}"]
-        for i, (w, n, r, g) in enumerate(zip(self.weights, self.n_samples, self.fit_rmse, self.shoulder_gap(offset))):
-            ws = " ".join(f"{v:7.3f}" for v in w)
-            lines.append(f"{i:>5} | {n:>6} | {ws:>24} | {r:>13.3f} | {g:>+22.2f}")
-        return "\n".join(lines)
-
-
-def shoulder_gaps(weights, offset: float = 1.0) -> tuple:
-    """For each clone, φ(s)·w − a*(s) at s = (offset, 0): how much weaker than the expert it steers there.
+    weights : tuple of 3 floats
+        w on (offset, heading, 1); unused by a rule.
+    cancels_road : bool
+        Subtract d(y), as the expert does (a* = −K_OFFSET·y − K_HEADING·θ − d(y)).
+    rule : callable or None
+        States (N, 2) → actions (N,), for a driver that is not affine.
+    name : str
 
     Examples
     --------
-    >>> shoulder_gaps([EXPERT_GAINS], 1.0)
-    (1.5,)
-    """
-    s = np.array([[float(offset), 0.0]])
-    a_star = float(expert_action(s)[0])
-    return tuple(round(float((cloning.lane_features(s) @ np.asarray(w, float))[0]) - a_star, 12) for w in weights)
-
-
-def _rmse(w, S, A) -> float:
-    return float(np.sqrt(np.mean((cloning.lane_features(S) @ w - A) ** 2)))
-
-
-def dagger(epsilon, n_rounds: int, n_episodes: int = DAGGER_EPISODES, rng=None, *,
-           horizon: int = HORIZON, demos: Demos | None = None) -> DaggerRun:
-    """DAgger (Ross, Gordon & Bagnell 2011) on the cliff walk's closed loop.
-
-    Start from behaviour cloning on the clean demonstrations (round 0). Each
-    round i = 1..n_rounds then runs :func:`dagger_round`: ``n_episodes``
-    rollouts of the current clone from s_0 = (0, 0) under fresh kicks of
-    probability ε per step (the kicks of Simulation 5, :func:`kick_schedule`),
-    the expert's label on every state the clone steered from, aggregation,
-    and a least-squares refit:
-
-        D_i = D_{i−1} ∪ {(s, a*(s)) : s visited by π_{i−1}},   π_i = argmin_w Σ_{D_i} (φ(s)·w − a*(s))².
-
-    The clone stays linear in φ(s) = (offset, heading, 1), so DAgger can move
-    its training data to the states it visits, but not give it the expert's
-    kink at the lane edge.
-
-    Parameters
-    ----------
-    epsilon : float in [0, 1]
-        Per-step probability of a steering kick during the rollouts.
-    n_rounds : int >= 0
-    n_episodes : int >= 1
-        Rollouts per round, all rolled out at once (vectorized over episodes).
-    rng : numpy.random.Generator, optional
-        Source of every kick; a fresh unseeded generator if omitted.
-    horizon : int >= 1
-        Steps per rollout (the cliff walk's HORIZON).
-    demos : Demos, optional
-        The starting data set; by default the clean in-lane demonstrations of
-        ``make_world(0)``, so ``weights[0]`` is the cliff walk's clone.
-
-    Returns
-    -------
-    DaggerRun
-
-    Raises
-    ------
-    ValueError
-        If ε is outside [0, 1], ``n_rounds`` is negative, ``n_episodes`` or
-        ``horizon`` is not a positive integer, or ``demos`` holds no pairs.
-
-    Examples
-    --------
-    >>> run = dagger(0.05, 2, rng=np.random.default_rng(0))
-    >>> len(run.weights), run.n_samples[0], bool(np.allclose(run.weights[0], make_world(0).w_clone))
-    (3, 1200, True)
-    >>> all(a < b for a, b in zip(run.n_samples, run.n_samples[1:]))
-    True
-    """
-    epsilon = check_epsilon(epsilon)
-    n_rounds = check_count(n_rounds, "n_rounds")
-    n_episodes = check_horizon(n_episodes, "n_episodes")
-    horizon = check_horizon(horizon)
-    demos = make_world(0).demos if demos is None else demos
-    if len(demos) == 0:
-        raise ValueError("demos must hold at least one (state, action) pair to fit round 0; got an empty data set")
-    rng = np.random.default_rng() if rng is None else rng
-    S, A = lane_states(demos.states), np.asarray(demos.actions, dtype=float)
-    w = cloning.fit_bc(cloning.lane_features(S), A)
-    weights, sizes, rmse = [w], [len(A)], [_rmse(w, S, A)]
-    for _ in range(n_rounds):
-        kicks = kick_schedule(epsilon, horizon, n_episodes, rng=rng)
-        w, S, A = dagger_round(w, S, A, kicks)
-        weights.append(w)
-        sizes.append(len(A))
-        rmse.append(_rmse(w, S, A))
-    return DaggerRun(epsilon=epsilon, horizon=horizon, n_episodes=n_episodes, weights=tuple(weights),
-                     n_samples=tuple(sizes), states=S, actions=A, fit_rmse=tuple(rmse))
-
-
-# -- chapter 10's measurement: every learner's cost against the horizon ------------------
-
-def _steer_many(policies, n):
-    """One steering function for len(policies) policies of n episodes each, stacked as rows.
-
-    Linear clones and the expert are evaluated on all rows at once (with their
-    own arithmetic); any other callable on its own block of rows.
-    """
-    kinds = [_policy_fn(p) for p in policies]
-    if any(not is_expert and w is None for _, w, is_expert in kinds):
-        fns = [_steering_fn(p) for p in policies]
-        blocks = [slice(i * n, (i + 1) * n) for i in range(len(policies))]
-
-        def steer(y, th):
-            out = np.empty_like(y)
-            for fn, rows in zip(fns, blocks):
-                out[rows] = fn(y[rows], th[rows])
-            return out
-        return steer
-    # the expert is a* = (−K_OFFSET, −K_HEADING, 0)·φ(s) − d(y): a linear row minus the road's yaw
-    # (the same floating-point operations as _expert, so the same values bit for bit)
-    lane_rule_w = np.array([-K_OFFSET, -K_HEADING, 0.0])
-    W = np.repeat(np.array([lane_rule_w if is_expert else w for _, w, is_expert in kinds]), n, axis=0)
-    w0, w1, w2 = W[:, 0].copy(), W[:, 1].copy(), W[:, 2].copy()
-    experts = np.repeat([float(is_expert) for _, _, is_expert in kinds], n)
-    if not experts.any():
-        return lambda y, th: w0 * y + w1 * th + w2
-    return lambda y, th: w0 * y + w1 * th + w2 - experts * _road_yaw(y)
-
-
-def rollout_many(policies, kicks, start=(0.0, 0.0)) -> tuple:
-    """:func:`rollout_offsets` of several policies under the same kicks, stepped as one batch.
-
-    Parameters
-    ----------
-    policies : sequence of weight vectors (3,), ``"expert"`` or callables
-    kicks : array_like, shape (n, H)
-
-    Returns
-    -------
-    offsets, headings : ndarray, shape (len(policies), n, H + 1)
-
-    Examples
-    --------
-    >>> k = kick_schedule(0.1, 50, 4, rng=np.random.default_rng(0))
-    >>> y, _ = rollout_many(["expert", EXPERT_GAINS], k)
-    >>> y.shape, bool(np.allclose(y[0], rollout_offsets("expert", k)[0]))
-    ((2, 4, 51), True)
-    """
-    policies = list(policies)
-    if not policies:
-        raise ValueError("policies must name at least one policy; got none")
-    k = np.asarray(kicks, dtype=float)
-    if k.ndim != 2:
-        raise ValueError(f"kicks must have shape (n_episodes, H); got shape {k.shape}")
-    n, horizon = k.shape
-    rows = len(policies) * n
-    ys, ths = np.empty((rows, horizon + 1)), np.empty((rows, horizon + 1))
-    ys[:, 0], ths[:, 0] = (float(v) for v in np.asarray(start, dtype=float).reshape(2))
-    _rollout_batch(_steer_many(policies, n), np.tile(k, (len(policies), 1)), ys, ths)
-    shape = (len(policies), n, horizon + 1)
-    return ys.reshape(shape), ths.reshape(shape)
-
-
-#: How :class:`LearnerCosts` tables and figures name each learner.
-LEARNER_LABELS = {"clone": "BC, clean demos", "recovery": "BC, demos with recoveries", "expert": "expert"}
-
-
-def learner_label(name: str) -> str:
-    """``"dagger 3"`` → ``"DAgger, 3 rounds"``; the others from :data:`LEARNER_LABELS`."""
-    if name.startswith("dagger "):
-        k = int(name.split()[1])
-        return f"DAgger, {k} round{'s' if k != 1 else ''}"
-    return LEARNER_LABELS.get(name, name)
-
-
-@dataclass(frozen=True)
-class LearnerCosts:
-    """Each learner's cost at each horizon H: mean ± standard error over the same seeded episodes.
-
-    Two costs, both over the steps t = 1..H of an H-step episode:
-
-    * ``"off_road"``: whether the episode left the road (|offset| > CLIFF_OFFSET),
-      so its mean is the chance of leaving the road;
-    * ``"outside"``: the number of steps spent outside the demonstrated band
-      (chapter 8's cost: steps spent off the expert's states).
-
-    ``per_episode[cost][name]`` holds one row per episode and one column per
-    horizon; :meth:`mean` and :meth:`sem` (std/√n) summarise it. ``names`` lists the
-    learners in display order; ``run`` is the :class:`DaggerRun` of the DAgger
-    learners (or None).
+    >>> LanePolicy.expert()([[0.0, 0.0], [1.0, 0.0]])
+    array([-0.3, -2.2])
+    >>> LanePolicy.linear(EXPERT_GAINS)([[1.0, 0.0]])
+    array([-0.7])
     """
 
-    epsilon: float
-    horizons: np.ndarray
-    n_episodes: int
-    band: tuple
-    names: tuple
-    per_episode: dict
-    run: DaggerRun | None = None
+    weights: tuple = (0.0, 0.0, 0.0)
+    cancels_road: bool = False
+    rule: Callable | None = None
+    name: str = "policy"
 
-    def mean(self, name: str, cost: str = "outside") -> np.ndarray:
-        """Mean cost of learner ``name`` at each horizon."""
-        return self.per_episode[cost][name].mean(axis=0)
+    def __post_init__(self):
+        if self.rule is not None and not callable(self.rule):
+            raise ValueError(f"rule must be a callable on states (N, 2); got {type(self.rule).__name__}")
+        w = np.asarray(self.weights, dtype=float)
+        if w.shape != (3,) or not np.all(np.isfinite(w)):
+            raise ValueError(f"a linear clone needs 3 finite weights on (offset, heading, 1); got shape {w.shape}")
+        object.__setattr__(self, "weights", tuple(float(v) for v in w))
 
-    def sem(self, name: str, cost: str = "outside") -> np.ndarray:
-        """Standard error of that mean at each horizon (0 for a single episode)."""
-        return _sem(self.per_episode[cost][name])
+    @classmethod
+    def expert(cls) -> "LanePolicy":
+        """The expert: w = (−K_OFFSET, −K_HEADING, 0) and the road's yaw cancelled."""
+        return cls(weights=(-K_OFFSET, -K_HEADING, 0.0), cancels_road=True, name="expert")
 
-    def index(self, horizon: int) -> int:
-        """Position of ``horizon`` in ``horizons`` (ValueError if it was not measured)."""
-        hits = np.flatnonzero(self.horizons == int(horizon))
-        if not hits.size:
-            raise ValueError(f"horizon {horizon} was not measured; measured: {self.horizons.tolist()}")
-        return int(hits[0])
+    @classmethod
+    def linear(cls, weights, name: str = "linear clone") -> "LanePolicy":
+        """A linear clone π(s) = φ(s) · w, from its weights w (3,) on (offset, heading, 1)."""
+        return cls(weights=weights, name=name)
 
-    def gain(self, better: str, worse: str = "clone", horizon: int = HORIZON, cost: str = "outside") -> tuple:
-        """(how much lower ``better``'s cost is than ``worse``'s, its standard error) at one horizon.
+    @classmethod
+    def from_rule(cls, rule, name: str = "rule") -> "LanePolicy":
+        """Any steering rule: ``rule(states)`` maps rows of (offset, heading) to actions."""
+        if not callable(rule):
+            raise ValueError(f"rule must be a callable on states (N, 2); got {type(rule).__name__}")
+        return cls(rule=rule, name=name)
 
-        Both learners drive the same episodes under the same kicks, so the
-        standard error is that of the per-episode differences (paired).
-        """
-        i = self.index(horizon)
-        diff = self.per_episode[cost][worse][:, i] - self.per_episode[cost][better][:, i]
-        return float(diff.mean()), float(_sem(diff))
+    def steer(self, offsets, headings):
+        """π at each (offset, heading) pair of two equal-length arrays (or two floats)."""
+        if self.rule is not None:
+            return np.asarray(self.rule(np.column_stack([offsets, headings])), dtype=float).reshape(-1)
+        w0, w1, w2 = self.weights
+        a = w0 * offsets + w1 * headings + w2
+        return a - _road_yaw(offsets) if self.cancels_road else a
 
-    def growth(self, name: str, h_from: int, h_to: int, cost: str = "outside") -> float:
-        """Log–log slope of a learner's cost between two horizons: 1 is linear in H, 2 quadratic.
-
-        ``log(C(h_to) / C(h_from)) / log(h_to / h_from)``; NaN where a cost is 0.
-        """
-        m = self.mean(name, cost)
-        a, b = m[self.index(h_from)], m[self.index(h_to)]
-        if a <= 0 or b <= 0:
-            return float("nan")
-        return float(np.log(b / a) / np.log(h_to / h_from))
-
-    def only(self, names) -> "LearnerCosts":
-        """The same measurement restricted to some learners (in the order given)."""
-        names = tuple(names)
-        missing = [n for n in names if n not in self.names]
-        if missing:
-            raise ValueError(f"no learner named {missing} in this measurement; it has {list(self.names)}")
-        per_episode = {cost: {n: v[n] for n in names} for cost, v in self.per_episode.items()}
-        return LearnerCosts(epsilon=self.epsilon, horizons=self.horizons, n_episodes=self.n_episodes,
-                            band=self.band, names=names, per_episode=per_episode, run=self.run)
-
-    def combined(self, other: "LearnerCosts") -> "LearnerCosts":
-        """These learners and ``other``'s in one table; both must come from the same episodes.
-
-        Raises ``ValueError`` unless ε, the horizons, the number of episodes and the
-        band agree (a measurement made with the same ``seed`` then saw the same kicks).
-        """
-        same = (self.epsilon == other.epsilon and np.array_equal(self.horizons, other.horizons)
-                and self.n_episodes == other.n_episodes and tuple(self.band) == tuple(other.band))
-        if not same:
-            raise ValueError("can only combine measurements of the same epsilon, horizons, episodes and band")
-        names = self.names + tuple(n for n in other.names if n not in self.names)
-        per_episode = {cost: {**self.per_episode[cost], **other.per_episode[cost]} for cost in self.per_episode}
-        return LearnerCosts(epsilon=self.epsilon, horizons=self.horizons, n_episodes=self.n_episodes,
-                            band=self.band, names=names, per_episode=per_episode, run=self.run or other.run)
-
-    def table(self, horizon: int = HORIZON) -> str:
-        """A plain-text table of both costs at one horizon, one row per learner."""
-        i = self.index(horizon)
-        lines = [f"eps = {self.epsilon:g}, H = {int(horizon)} steps, {self.n_episodes} episodes "
-                 "(the same kicks for every learner); mean ± standard error",
-                 f"{'learner':<26} | {'P(leave the road)':>18} | {'steps outside the band':>22}"]
-        for name in self.names:
-            p = f"{self.mean(name, 'off_road')[i]:.3f} ± {self.sem(name, 'off_road')[i]:.3f}"
-            o = f"{self.mean(name)[i]:.1f} ± {self.sem(name)[i]:.1f}"
-            lines.append(f"{learner_label(name):<26} | {p:>18} | {o:>22}")
-        return "\n".join(lines)
+    def __call__(self, states) -> np.ndarray:
+        """π(s) for rows of (offset, heading), shape (N,)."""
+        S = lane_states(states)
+        return self.steer(S[:, 0], S[:, 1])
 
 
-def _sem(x) -> np.ndarray:
-    """std/√n along the first axis (0 for a single row)."""
-    x = np.asarray(x, dtype=float)
-    if x.shape[0] < 2:
-        return np.zeros(x.shape[1:])
-    return x.std(axis=0, ddof=1) / np.sqrt(x.shape[0])
-
-
-def learner_costs(policies: dict, epsilon, horizons=DAGGER_HORIZONS, band=None, n_episodes: int = 1000,
-                  seed: int = 0, run: DaggerRun | None = None) -> LearnerCosts:
-    """Measure every policy's cost at each horizon under the same seeded kicks.
-
-    All policies drive the same ``n_episodes`` episodes of max(horizons) steps
-    (kicks from ``kick_schedule(ε, max(horizons), n_episodes, default_rng(seed))``);
-    the cost at a shorter horizon H is read off the first H steps of each episode.
-
-    Parameters
-    ----------
-    policies : dict
-        Name → weight vector (3,) or ``"expert"`` (see :func:`rollout_offsets`).
-    band : (low, high), optional
-        The demonstrated band; ``make_world(0).band`` by default.
-
-    Examples
-    --------
-    >>> world = make_world(0)
-    >>> c = learner_costs({"clone": world.w_clone, "expert": "expert"}, 0.05, (50, 200), n_episodes=200)
-    >>> c.mean("expert", "off_road").tolist(), bool(c.mean("clone", "off_road")[1] > c.mean("clone", "off_road")[0])
-    ([0.0, 0.0], True)
-    """
-    epsilon = check_epsilon(epsilon)
-    H = np.array(sorted({check_horizon(h) for h in np.atleast_1d(horizons).tolist()}), dtype=int)
-    n_episodes = check_horizon(n_episodes, "n_episodes")
-    if not policies:
-        raise ValueError("policies must map at least one name to a policy; got none")
-    band = make_world(0).band if band is None else _check_band(band)
-    names = tuple(policies)
-    kicks = kick_schedule(epsilon, int(H.max()), n_episodes, rng=np.random.default_rng(seed))
-    ys, _ = rollout_many([policies[k] for k in names], kicks)
-    y = ys[:, :, 1:]                                            # s_1..s_Hmax
-    fell = np.logical_or.accumulate(np.abs(y) > CLIFF_OFFSET, axis=2)[:, :, H - 1].astype(float)
-    outside = np.cumsum((y < band[0]) | (y > band[1]), axis=2, dtype=np.int32)[:, :, H - 1].astype(float)
-    per_episode = {"off_road": dict(zip(names, fell)), "outside": dict(zip(names, outside))}
-    return LearnerCosts(epsilon=epsilon, horizons=H, n_episodes=n_episodes, band=tuple(band), names=names,
-                        per_episode=per_episode, run=run)
-
-
-def compare_learners(epsilon=0.05, n_rounds: int = DAGGER_ROUNDS, horizons=DAGGER_HORIZONS,
-                     n_episodes: int = 1000, seed: int = 0, train_seed: int = 100,
-                     world: CliffWalkWorld | None = None) -> LearnerCosts:
-    """Chapter 10's measurement: BC (clean), BC (with recoveries), DAgger after 1..k rounds, the expert.
-
-    DAgger is trained by :func:`dagger` at this ε on rollouts of the cliff walk's
-    HORIZON, with kicks from ``default_rng(train_seed)``; every learner is then
-    measured by :func:`learner_costs` on other kicks (from ``seed``), the same
-    for all of them.
-
-    Examples
-    --------
-    >>> c = compare_learners(0.05, n_rounds=1, horizons=(200,), n_episodes=300)
-    >>> c.names
-    ('clone', 'recovery', 'dagger 1', 'expert')
-    >>> bool(c.mean("dagger 1", "off_road")[0] < c.mean("clone", "off_road")[0])
-    True
-    """
-    world = make_world(0) if world is None else world
-    run = dagger(epsilon, n_rounds, rng=np.random.default_rng(train_seed), demos=world.demos)
-    policies = {"clone": world.w_clone, "recovery": world.w_recovery,
-                **{f"dagger {i}": run.weights[i] for i in range(1, run.n_rounds + 1)}, "expert": "expert"}
-    return learner_costs(policies, epsilon, horizons, world.band, n_episodes, seed, run=run)
+_EXPERT = LanePolicy.expert()
