@@ -3,7 +3,7 @@
 One module per idea, named like the domain module whose arrays it draws:
 :mod:`~lecture5.plotting.mdp` (the MDP loop), :mod:`~lecture5.plotting.returns` (the hallway
 trip, trajectories, partial sums), :mod:`~lecture5.plotting.evaluation` (values, Q grid,
-Monte Carlo convergence, backup bars), :mod:`~lecture5.plotting.lane` (the cliff walk),
+Monte Carlo convergence, backup bars), :mod:`~lecture5.plotting.cliffwalk` (the cliff walk),
 :mod:`~lecture5.plotting.cloning` (demonstrations and the clone),
 :mod:`~lecture5.plotting.compounding` (cost against horizon), :mod:`~lecture5.plotting.dagger`
 (chapter 10: DAgger's clone and every learner's cost against H) and
@@ -14,7 +14,7 @@ use, so ``l5.plotting.returns.draw_partial_sums`` works after ``import lecture5 
 
 import importlib
 
-_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "lane", "cloning", "compounding", "dagger", "ladder",
+_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "cliffwalk", "cloning", "compounding", "dagger", "ladder",
                          "style"})
 
 

@@ -101,7 +101,7 @@ def update_cliff_walk(artists, episodes: dict, upto: int | None = None, title: s
 def draw_recovery_comparison(ax, comparison):
     """Mean steps in the band against ε, with ±1 standard-error bars, for each policy.
 
-    ``comparison`` is a :class:`lecture5.lane.RecoveryComparison`.
+    ``comparison`` is a :class:`lecture5.cliffwalk.RecoveryComparison`.
     Returns a dict of the errorbar containers by policy name.
     """
     out = {}

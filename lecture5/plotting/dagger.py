@@ -1,8 +1,8 @@
 """Drawing for chapter 10 (DAgger): the DAgger clone's path next to BC's, and each learner's cost against H.
 
-``draw_dagger_road`` is Simulation 5's road (:func:`lecture5.plotting.lane.draw_cliff_walk`)
+``draw_dagger_road`` is Simulation 5's road (:func:`lecture5.plotting.cliffwalk.draw_cliff_walk`)
 with one more path, the DAgger clone's; ``update_dagger_road`` moves the paths in place.
-``draw_cost_curves`` draws one cost of a :class:`lecture5.lane.LearnerCosts` against
+``draw_cost_curves`` draws one cost of a :class:`lecture5.dagger.LearnerCosts` against
 the horizon on log–log axes, next to chapter 8's guides ε·H and ε·H² (and the ceiling H);
 ``update_cost_curves`` changes it in place, so a slider never rebuilds the figure.
 ``dagger_cost_figure`` puts both costs side by side for the notebook.
@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..compounding import bc_bound, naive_cost
-from ..lane import learner_label
-from .lane import PATH_STYLES, draw_cliff_walk, update_cliff_walk
+from ..dagger import learner_label
+from .cliffwalk import PATH_STYLES, draw_cliff_walk, update_cliff_walk
 from .style import COLORS, caption, new_figure
 
 __all__ = ["LEARNER_STYLES", "draw_dagger_road", "update_dagger_road", "draw_cost_curves",
@@ -55,7 +55,7 @@ def _style(name: str, shade: float = 1.0) -> dict:
 def draw_dagger_road(ax, band, road_length: float) -> dict:
     """Simulation 5's road with the clean clone's, the DAgger clone's and the expert's paths.
 
-    Returns the artists of :func:`~lecture5.plotting.lane.draw_cliff_walk`, whose
+    Returns the artists of :func:`~lecture5.plotting.cliffwalk.draw_cliff_walk`, whose
     ``paths`` and ``dots`` gain a ``"dagger"`` entry; the legend sits under the axes.
     """
     artists = draw_cliff_walk(ax, band, road_length, policies=("clone", "expert"))
@@ -102,7 +102,7 @@ def draw_cost_curves(ax, costs, names=None, cost: str = "outside", legend: str |
 
     Parameters
     ----------
-    costs : :class:`lecture5.lane.LearnerCosts`
+    costs : :class:`lecture5.dagger.LearnerCosts`
     names : learners to draw (default: all of ``costs.names``); each is a curve slot
         that :func:`update_cost_curves` can later fill with another learner of the same style
     cost : ``"outside"`` (steps outside the band, log–log, with ε·H, ε·H² and the ceiling H)

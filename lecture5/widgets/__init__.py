@@ -4,7 +4,7 @@ A test can build one, set ``slider.value`` or call ``button.click()``, and read
 the figure's artists, all without a browser. One module per idea, named like the
 domain and plotting modules it wires: :mod:`~lecture5.widgets.mdp`,
 :mod:`~lecture5.widgets.returns`, :mod:`~lecture5.widgets.evaluation`,
-:mod:`~lecture5.widgets.lane`, :mod:`~lecture5.widgets.compounding` and
+:mod:`~lecture5.widgets.cliffwalk`, :mod:`~lecture5.widgets.compounding` and
 :mod:`~lecture5.widgets.dagger`. Each is
 imported on first use (``l5.widgets.evaluation.backup_stepper_widget``).
 
@@ -20,7 +20,7 @@ from ._common import Simulation, figure_image, grading_mode, show
 
 __all__ = ["Simulation", "figure_image", "grading_mode", "show"]
 
-_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "lane", "compounding", "dagger"})
+_SUBMODULES = frozenset({"mdp", "returns", "evaluation", "cliffwalk", "compounding", "dagger"})
 
 
 def __getattr__(name):

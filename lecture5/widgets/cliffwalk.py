@@ -4,17 +4,18 @@ The builder returns an ``ipywidgets.VBox`` whose controls are attributes
 (``epsilon_slider``, ``seed_box``, ``run_button``, ``next_button``,
 ``step_slider``, ``play``, ``recovery_box``, ``expert_box``, ``status``,
 ``output``, ``image``, ``figure``), so a test can drive it without a browser.
-The episodes come from :func:`lecture5.lane.run_episode`: the clone's own
-closed loop, never a scripted path.
+The episodes come from :func:`lecture5.cliffwalk.run_episodes`: the clone's own
+closed loop (all shown drivers in one batch, under the same kicks), never a scripted path.
 """
 
 from __future__ import annotations
 
 import ipywidgets as widgets
 
-from ..lane import HORIZON, Episode, make_world, run_episode
+from ..cliffwalk import Episode, make_world, run_episode, run_episodes
+from ..lane import HORIZON
 from ..plotting import style
-from ..plotting.lane import draw_cliff_walk, update_cliff_walk
+from ..plotting.cliffwalk import draw_cliff_walk, update_cliff_walk
 from ._common import Simulation
 
 __all__ = ["cliff_walk_widget", "episode_summary"]
@@ -103,7 +104,7 @@ def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool 
         Also drive the clone trained on demonstrations with recoveries.
     show_expert : bool
         Also drive the expert under the same kicks (a grey dashed path).
-    world : lecture5.lane.CliffWalkWorld, optional
+    world : lecture5.cliffwalk.CliffWalkWorld, optional
         Defaults to ``make_world(0)``.
     """
     world = make_world(0) if world is None else world
@@ -122,8 +123,9 @@ def cliff_walk_widget(epsilon: float = 0.05, seed: int = 2, show_recovery: bool 
     def new_episode():
         eps, s = float(c["epsilon_slider"].value), int(c["seed_box"].value)
         shown = {"clone": True, "recovery": c["recovery_box"].value, "expert": c["expert_box"].value}
-        state["episodes"] = {name: run_episode(world, eps, seed=s, policy=name, horizon=horizon) if on else None
-                             for name, on in shown.items()}
+        driven = run_episodes({name: world.policy(name) for name, on in shown.items() if on}, eps, s, world.band,
+                              horizon)
+        state["episodes"] = {name: driven.get(name) for name in shown}
         state["epsilon"], state["seed"] = eps, s
         status.value = episode_summary(state["episodes"], eps, s)
         if c["step_slider"].value != horizon:

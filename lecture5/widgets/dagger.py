@@ -4,9 +4,9 @@ The builder returns an ``ipywidgets.VBox`` whose controls are attributes
 (``epsilon_slider``, ``rounds_slider``, ``seed_box``, ``next_button``,
 ``expert_box``, ``status``, ``output``, ``image``, ``figure``), so a test can drive it
 without a browser. Everything shown is computed by the library: DAgger by
-:func:`lecture5.lane.dagger` (trained once per ε, all rounds at once), the
-episodes by :func:`lecture5.lane.policy_episode` (the kicks of Simulation 5), the
-curves by :func:`lecture5.lane.learner_costs`.
+:func:`lecture5.dagger.dagger` (trained once per ε, all rounds at once), the
+episodes by :func:`lecture5.cliffwalk.run_episodes` (the kicks of Simulation 5), the
+curves by :func:`lecture5.dagger.learner_costs`.
 """
 
 from __future__ import annotations
@@ -14,7 +14,9 @@ from __future__ import annotations
 import ipywidgets as widgets
 import numpy as np
 
-from ..lane import DAGGER_ROUNDS, HORIZON, dagger, learner_costs, make_world, policy_episode
+from ..cliffwalk import make_world, run_episodes
+from ..dagger import DAGGER_ROUNDS, dagger, learner_costs
+from ..lane import HORIZON, LanePolicy
 from ..plotting import style
 from ..plotting.dagger import cost_artists, draw_cost_curves, draw_dagger_road, update_cost_curves, \
     update_dagger_road
@@ -27,7 +29,7 @@ MAX_ROUNDS = DAGGER_ROUNDS
 #: Horizons and episodes of the widget's cost curves (fewer than the chapter's table, to stay fast).
 WIDGET_HORIZONS = (25, 50, 100, 200, 400)
 WIDGET_EPISODES = 100
-#: Seed of DAgger's own rollouts, as in :func:`lecture5.lane.compare_learners`.
+#: Seed of DAgger's own rollouts, as in :func:`lecture5.dagger.compare_learners`.
 TRAIN_SEED = 100
 DPI = 80
 #: Right end of the ε slider.
@@ -74,13 +76,52 @@ def _controls(epsilon, rounds, seed, show_expert) -> dict:
     }
 
 
+def _fixed_learners(world) -> dict:
+    """The learners whose curves do not depend on ε's DAgger run: both BC clones and the expert."""
+    return {"clone": world.policy("clone"), "recovery": world.policy("recovery"), "expert": LanePolicy.expert()}
+
+
+def _measure(state: dict, world, eps: float, k: int) -> None:
+    """Train DAgger at ε (every round) and measure the fixed learners and DAgger round k in one batch.
+
+    Other rounds' curves are measured when the rounds slider first reaches them, on the same kicks.
+    """
+    run = dagger(eps, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    fixed = _fixed_learners(world)
+    both = learner_costs({**fixed, f"dagger {k}": LanePolicy.linear(run.weights[k])}, eps, WIDGET_HORIZONS,
+                         world.band, WIDGET_EPISODES, seed=0)
+    state.update(run=run, epsilon=eps, base=both.only(fixed), by_round={k: both})
+
+
+def _costs_with(state: dict, world, k: int):
+    """The fixed learners and DAgger round k, on the same episodes (round 0 is the clean clone)."""
+    if k not in state["by_round"]:
+        extra = learner_costs({f"dagger {k}": LanePolicy.linear(state["run"].weights[k])}, state["epsilon"],
+                              WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
+        state["by_round"][k] = state["base"].combined(extra)
+    return state["by_round"][k]
+
+
+def _figure(world, costs, rounds: int):
+    """The road and the cost panel, drawn once; returns ``(fig, road, curves, moving)``."""
+    fig, (road_ax, cost_ax) = style.new_figure(11.5, 4.6, ncols=2, gridspec_kw={"width_ratios": [1.45, 1.0]})
+    road = draw_dagger_road(road_ax, world.band, float(HORIZON))
+    curves = draw_cost_curves(cost_ax, costs, names=("clone", "recovery", "dagger", "expert"),
+                              legend="below", labels={"dagger": "DAgger clone (rounds slider)"},
+                              slots={"dagger": f"dagger {rounds}"})
+    cost_ax.set_title("steps outside the band against H", fontsize=10)
+    style.caption(fig, "Left: one episode, the same kicks for every driver. Right: mean ± 1 s.e. over "
+                       f"{WIDGET_EPISODES} episodes, next to chapter 8's ε·H and ε·H² for this ε.")
+    moving = [*road["paths"].values(), *road["dots"].values(), road["kicks"], road["title"], *cost_artists(curves)]
+    return fig, road, curves, moving
+
+
 def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_expert: bool = False, world=None):
     """Build chapter 10's simulation and return it as a VBox (a :class:`~lecture5.widgets.Simulation`'s box).
 
-    The ε slider retrains DAgger at the new ε (all ``MAX_ROUNDS`` rounds) and
-    re-measures every learner's cost; the rounds slider picks which DAgger
-    clone drives and which curve is shown; the seed (box or Next seed) draws new
-    kicks for the paths. Every redraw is blitted over the cached road and axes.
+    The ε slider retrains DAgger at the new ε (all ``MAX_ROUNDS`` rounds) and re-measures
+    every learner's cost; the rounds slider picks which DAgger clone drives and which curve
+    is shown; the seed draws new kicks for the paths. Every redraw is blitted.
 
     Parameters
     ----------
@@ -92,7 +133,7 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
         Seed of the kicks of the paths (the same as Simulation 5's for one seed and ε).
     show_expert : bool
         Also drive the expert under the same kicks (a grey dashed path).
-    world : lecture5.lane.CliffWalkWorld, optional
+    world : lecture5.cliffwalk.CliffWalkWorld, optional
         Defaults to ``make_world(0)``.
     """
     if not 0.0 <= epsilon <= EPSILON_MAX:
@@ -101,36 +142,8 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
         raise ValueError(f"rounds must be between 0 and {MAX_ROUNDS}; got {rounds!r}")
     world = make_world(0) if world is None else world
     state = {}
-
-    def measure(eps, k):
-        """Train DAgger at ε (every round) and measure the fixed learners and DAgger round k in one batch.
-
-        Other rounds' curves are measured when the rounds slider first reaches them, on the same kicks.
-        """
-        run = dagger(eps, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
-        fixed = {"clone": world.w_clone, "recovery": world.w_recovery, "expert": "expert"}
-        both = learner_costs({**fixed, f"dagger {k}": run.weights[k]}, eps, WIDGET_HORIZONS, world.band,
-                             WIDGET_EPISODES, seed=0)
-        state.update(run=run, epsilon=eps, base=both.only(fixed), by_round={k: both})
-
-    def costs_with(k):
-        """The fixed learners and DAgger round k, on the same episodes (round 0 is the clean clone)."""
-        if k not in state["by_round"]:
-            extra = learner_costs({f"dagger {k}": state["run"].weights[k]}, state["epsilon"], WIDGET_HORIZONS,
-                                  world.band, WIDGET_EPISODES, seed=0)
-            state["by_round"][k] = state["base"].combined(extra)
-        return state["by_round"][k]
-
-    measure(float(epsilon), int(rounds))
-    fig, (road_ax, cost_ax) = style.new_figure(11.5, 4.6, ncols=2, gridspec_kw={"width_ratios": [1.45, 1.0]})
-    road = draw_dagger_road(road_ax, world.band, float(HORIZON))
-    curves = draw_cost_curves(cost_ax, costs_with(int(rounds)), names=("clone", "recovery", "dagger", "expert"),
-                              legend="below", labels={"dagger": "DAgger clone (rounds slider)"},
-                              slots={"dagger": f"dagger {int(rounds)}"})
-    cost_ax.set_title("steps outside the band against H", fontsize=10)
-    style.caption(fig, "Left: one episode, the same kicks for every driver. Right: mean ± 1 s.e. over "
-                       f"{WIDGET_EPISODES} episodes, next to chapter 8's ε·H and ε·H² for this ε.")
-    moving = [*road["paths"].values(), *road["dots"].values(), road["kicks"], road["title"], *cost_artists(curves)]
+    _measure(state, world, float(epsilon), int(rounds))
+    fig, road, curves, moving = _figure(world, _costs_with(state, world, int(rounds)), int(rounds))
     sim = Simulation(fig, {"road": road, "curves": curves}, moving=moving, dpi=DPI)
     c = _controls(float(epsilon), int(rounds), int(seed), show_expert)
     sim.control(**c)
@@ -138,19 +151,19 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
 
     def redraw():
         eps, k, s = state["epsilon"], int(c["rounds_slider"].value), int(c["seed_box"].value)
-        run = state["run"]
-        state["episodes"] = {
-            "clone": policy_episode(world.w_clone, eps, s, world.band),
-            "dagger": policy_episode(run.weights[k], eps, s, world.band),
-            "expert": policy_episode("expert", eps, s, world.band) if c["expert_box"].value else None}
+        drivers = {"clone": world.policy("clone"), "dagger": LanePolicy.linear(state["run"].weights[k], "dagger")}
+        if c["expert_box"].value:
+            drivers["expert"] = LanePolicy.expert()
+        driven = run_episodes(drivers, eps, s, world.band)
+        state["episodes"] = {**driven, "expert": driven.get("expert")}
         update_dagger_road(road, state["episodes"], title=f"seed {s} · ε = {eps:.2f} · DAgger rounds: {k}")
-        state["costs"] = costs_with(k)
+        state["costs"] = _costs_with(state, world, k)
         update_cost_curves(curves, state["costs"], slots={"dagger": f"dagger {k}"})
         status.value = _status(state, eps, s, k)
         sim.refresh()
 
     def new_epsilon():
-        measure(float(c["epsilon_slider"].value), int(c["rounds_slider"].value))
+        _measure(state, world, float(c["epsilon_slider"].value), int(c["rounds_slider"].value))
         redraw()
 
     def next_seed():
