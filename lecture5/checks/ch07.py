@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..cloning import lane_features
-from ..lane import fraction_outside, kick_schedule, lane_step, make_world, rollout_offsets, run_episode
+from ..cliffwalk import fraction_outside, kick_schedule, make_world, rollout_offsets
+from ..lane import LanePolicy, lane_step
 from . import Mistake, as_number, check_choice, check_value
 
 __all__ = ["check_prediction", "check_mean_fraction", "check_quiz",
@@ -47,13 +48,16 @@ def check_prediction(answer) -> None:
 # ---------------------------------------------------------------------------
 # Exercise 7.2: mean_fraction_outside, a number.
 
+def _kicks():
+    """The kicks of ``run_episode`` for the seeds 0..MEAN_FRACTION_SEEDS−1, one row per seed."""
+    return np.array([kick_schedule(MEAN_FRACTION_EPSILON, rng=np.random.default_rng(seed))
+                     for seed in range(MEAN_FRACTION_SEEDS)])
+
+
 def _fractions(policy, start=1):
     world = make_world(0)
-    out = []
-    for seed in range(MEAN_FRACTION_SEEDS):
-        ep = run_episode(world, MEAN_FRACTION_EPSILON, seed=seed, policy=policy)
-        out.append(fraction_outside(ep.offsets[start:], world.band))
-    return np.array(out)
+    offsets, _ = rollout_offsets(world.policy(policy), _kicks())   # run_episode of every seed, as one batch
+    return np.array([fraction_outside(y[start:], world.band) for y in offsets])
 
 
 def _teammate_fractions():
@@ -61,9 +65,8 @@ def _teammate_fractions():
     expert's state of that step (one step of the clone from d_π*, never its own drive)."""
     world = make_world(0)
     out = []
-    for seed in range(MEAN_FRACTION_SEEDS):
-        kicks = kick_schedule(MEAN_FRACTION_EPSILON, rng=np.random.default_rng(seed))
-        ys, ths = rollout_offsets("expert", kicks)
+    every_kick = _kicks()
+    for kicks, ys, ths in zip(every_kick, *rollout_offsets(LanePolicy.expert(), every_kick)):
         S = np.column_stack([ys[:-1], ths[:-1]])
         nxt = lane_step(S, lane_features(S) @ world.w_clone + kicks)
         out.append(fraction_outside(nxt[:, 0], world.band))

@@ -2,8 +2,8 @@
 
 Each check passes, or raises :class:`~lecture5.checks.CheckFailed` with a hint that
 names the likely mistake. No message contains an expected value: the checks compare
-with the library's own round (:func:`lecture5.lane.dagger_round`) and DAgger
-(:func:`lecture5.dagger`) internally and report only what kind of difference they see.
+with the library's own round (:func:`lecture5.dagger.dagger_round`) and DAgger
+(:func:`lecture5.dagger.dagger`) internally and report only what kind of difference they see.
 """
 
 from __future__ import annotations
@@ -11,16 +11,18 @@ from __future__ import annotations
 import numpy as np
 
 from ..cloning import fit_bc, lane_features
-from ..lane import (CLIFF_OFFSET, DAGGER_EPISODES, HORIZON, dagger, dagger_round, expert_action, kick_schedule,
-                    lane_rule, make_world, rollout_offsets, shoulder_gaps)
+from ..cliffwalk import kick_schedule, make_world, rollout_offsets
+from ..dagger import DAGGER_EPISODES, dagger, dagger_round, shoulder_gaps
+from ..lane import CLIFF_OFFSET, HORIZON, LanePolicy, expert_action, lane_rule
 from . import Library, as_array, call_student, check_choice, fail, passed, require
 
 __all__ = ["check_dagger_round", "check_lab", "show_rounds", "check_question", "ROUND_HELPERS", "LAB"]
 
 #: Library functions a DAgger round may use (rolling out, the expert, the fit) and the helpers they call.
 #: Calling the library's own round (``dagger_round``, ``dagger``) is what the exercise rules out.
-ROUND_HELPERS = ("rollout_offsets", "_policy_fn", "_steering_fn", "_rollout_batch", "_rollout_scalar",
-                 "_advance", "_road_yaw", "_expert", "expert_action", "lane_rule", "lane_states",
+ROUND_HELPERS = ("rollout_offsets", "rollout_many", "_check_policy", "_closed_loop", "_stacked_steering",
+                 "lane_advance", "_road_yaw", "road_yaw", "linear", "expert", "from_rule", "__post_init__",
+                 "__call__", "steer", "expert_action", "lane_rule", "lane_states",
                  "lane_features", "fit_bc", "predict", "<lambda>", "<genexpr>", "<listcomp>")
 
 #: Exercise 10.2's set-up: ε, rounds, episodes per round and the seed of the one generator.
@@ -62,8 +64,8 @@ def _same_data(S, A, S_want, A_want) -> bool:
         _rows(S, A), _rows(S_want, A_want), rtol=_RTOL, atol=1e-9)
 
 
-def _visited(w, kicks, upto_last=False, on_road_only=True):
-    y, th = rollout_offsets(w, kicks)
+def _visited(policy, kicks, upto_last=False, on_road_only=True):
+    y, th = rollout_offsets(policy, kicks)
     if not upto_last:
         y, th = y[:, :-1], th[:, :-1]
     keep = np.abs(y) <= CLIFF_OFFSET if on_road_only else np.ones(y.shape, bool)
@@ -102,15 +104,15 @@ def _diagnose(args, w_new, S, A):
     old_first = len(A) >= n0 and np.allclose(S[:n0], S0) and np.allclose(A[:n0], A0)
     if len(A) != len(A_want):
         extra = len(A) - n0
-        if extra == _visited(w, kicks, upto_last=True).shape[0]:
+        if extra == _visited(LanePolicy.linear(w), kicks, upto_last=True).shape[0]:
             return ("you also labelled the last state s_H: the clone steers from s_0 .. s_(H-1); s_H is where "
                     "the episode ends (offsets[:, :-1]).")
-        by_expert = _visited("expert", kicks)
+        by_expert = _visited(LanePolicy.expert(), kicks)
         if old_first and extra == len(by_expert) and np.allclose(_rows(S[n0:], 0 * A[n0:]),
                                                                  _rows(by_expert, np.zeros(len(by_expert)))):
             return ("those are the states the expert visits: DAgger rolls out the *current clone* w, so that the "
                     "expert labels the states the clone itself gets into.")
-        if extra == _visited(w, kicks, on_road_only=False).shape[0]:
+        if extra == _visited(LanePolicy.linear(w), kicks, on_road_only=False).shape[0]:
             return ("you labelled the states after the car left the road too: once |offset| > CLIFF_OFFSET the "
                     "car is frozen in the ditch and steers no more; keep only the states still on the road.")
         return ("the number of new pairs is not the number of on-road states s_0 .. s_(H-1) of your rollouts: "
@@ -129,7 +131,8 @@ def _diagnose(args, w_new, S, A):
                 "expert(states) returns one action per state.")
     else:
         return ("the new states are not the ones your clone visits under these kicks: roll out w itself "
-                "(l5.lane.rollout_offsets(w, kicks)), one row per state s_t with t < H still on the road.")
+                "(l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)), one row per state s_t with t < H "
+                "still on the road.")
     if np.allclose(w_new, np.asarray(w, float), rtol=_RTOL, atol=1e-9) and not np.allclose(w_want, w):
         return "w_new is the old w: refit by least squares on the whole aggregated data set."
     if np.allclose(w_new, fit_bc(lane_features(S_new), A_new), rtol=_RTOL, atol=1e-8):
@@ -232,7 +235,7 @@ def check_lab(lab_weights, lab_sizes) -> None:
     if any(b <= a for a, b in zip(sizes, sizes[1:])):
         fail(label, "the data set must grow every round: each round adds the states the clone visited.")
     fail(label, f"your rounds differ from DAgger's: one generator rng = np.random.default_rng(seed) before the "
-                f"loop; each round kicks = l5.lane.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng), "
+                f"loop; each round kicks = l5.cliffwalk.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng), "
                 f"then your dagger_round with l5.expert_action on the newest clone and the aggregated data.")
 
 
