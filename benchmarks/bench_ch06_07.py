@@ -4,7 +4,7 @@ Prints plain lines. Every ratio is measured side by side in this run:
 
 * the step-slider redraw (blitted: only paths, dots and title are redrawn),
   against a full ``fig.savefig`` of the same figure (what an unblitted refresh costs);
-* a whole new episode on Run (three rollouts plus one redraw), and on the ε slider;
+* a whole new episode on Run (three policies in one batched rollout, plus one redraw), and on the ε slider;
 * the pure computations: fitting both clones, one rollout, and the 300-episode
   recovery comparison that chapter 7 prints.
 """
@@ -25,7 +25,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 
 import lecture5 as l5  # noqa: E402
-from lecture5.widgets.lane import cliff_walk_widget  # noqa: E402
+from lecture5.widgets.cliffwalk import cliff_walk_widget  # noqa: E402
 
 
 class Timing:
@@ -72,17 +72,17 @@ def main() -> None:
     full = median_ms(full_savefig)
     episode = median_ms(run)
     eps = median_ms(epsilon)
-    world = l5.lane.make_world(0)
-    fit = median_ms(lambda i: l5.lane.make_world(i), repeat=5)
-    one = median_ms(lambda i: l5.lane.run_episode(world, 0.1, seed=i))
-    compare = median_ms(lambda i: l5.lane.compare_recovery(world, epsilons=(0.01, 0.02, 0.05, 0.1, 0.2),
+    world = l5.cliffwalk.make_world(0)
+    fit = median_ms(lambda i: l5.cliffwalk.make_world(i), repeat=5)
+    one = median_ms(lambda i: l5.cliffwalk.run_episode(world, 0.1, seed=i))
+    compare = median_ms(lambda i: l5.cliffwalk.compare_recovery(world, epsilons=(0.01, 0.02, 0.05, 0.1, 0.2),
                                                              n_episodes=300), repeat=3)
 
     print(f"cliff walk widget build: first {first:.0f} ms wall (with imports), then median {build}")
     print(f"cliff walk step-slider redraw (blitted), median: {redraw} (target < 50 ms)")
     print(f"cliff walk full savefig of the same figure, median: {full} "
           f"(blitting is {full.cpu / redraw.cpu:.1f}x less CPU)")
-    print(f"cliff walk Run = new episode (3 rollouts + redraw), median: {episode} (target < 200 ms)")
+    print(f"cliff walk Run = new episode (3 policies, one rollout + redraw), median: {episode} (target < 200 ms)")
     print(f"cliff walk eps slider = new episode, median: {eps} (target < 200 ms)")
     print(f"make_world (demos + two least-squares clones), median: {fit}")
     print(f"one 200-step rollout, median: {one}")

@@ -27,7 +27,8 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from lecture5 import lane  # noqa: E402
+from lecture5 import dagger  # noqa: E402
+from lecture5.lane import LanePolicy  # noqa: E402
 from lecture5.widgets.dagger import MAX_ROUNDS, TRAIN_SEED, WIDGET_EPISODES, WIDGET_HORIZONS, dagger_widget  # noqa: E402
 
 
@@ -51,13 +52,13 @@ def bench_dagger_widget(repeats=24):
     wall_cpu_lines("expert checkbox callback", timed["expert"])
 
     def train(i):
-        lane.dagger(eps[i], MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+        dagger.dagger(eps[i], MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
 
-    run = lane.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
-    fixed = {"clone": world.w_clone, "recovery": world.w_recovery, "expert": "expert", "dagger 3": run.weights[3]}
+    run = dagger.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    fixed = {**world.policies, "dagger 3": LanePolicy.linear(run.weights[3])}
 
     def measure(i):
-        lane.learner_costs(fixed, eps[i], WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
+        dagger.learner_costs(fixed, eps[i], WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
 
     line(f"  DAgger training alone ({MAX_ROUNDS} rounds)", [t for t in side_by_side({"t": train}, 10)["t"][0]])
     line("  measuring 4 learners alone", side_by_side({"m": measure}, 10)["m"][0])
@@ -81,7 +82,7 @@ def bench_dagger_widget(repeats=24):
 def bench_measurement(repeats=3):
     print("Chapter 10 · the chapter's measurement")
     line("compare_learners(0.05): 8 learners x 1000 episodes x 800 steps",
-         side_by_side({"c": lambda i: lane.compare_learners(0.05)}, repeats)["c"][0])
+         side_by_side({"c": lambda i: dagger.compare_learners(0.05)}, repeats)["c"][0])
 
 
 if __name__ == "__main__":

@@ -35,8 +35,8 @@ def reference(demos):
     w = l5.fit_bc(l5.lane_features(demos.states), demos.actions)
     T = l5.lane.off_lane_states()
     err = l5.lane_features(T) @ w - l5.expert_action(T)
-    world = l5.lane.make_world(0)
-    fracs = [l5.lane.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
+    world = l5.cliffwalk.make_world(0)
+    fracs = [l5.cliffwalk.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
     return {"w": w, "clone_actions": _phi(demos.states) @ w, "rmse": float(np.sqrt(np.mean(err ** 2))),
             "mean_fraction": float(np.mean(fracs))}
 
@@ -166,22 +166,22 @@ def test_prediction_wrong_letters_hint_without_naming_the_answer(letter):
 
 
 def _teammate(world, epsilon, seed):
-    kicks = l5.lane.kick_schedule(epsilon, rng=np.random.default_rng(seed))
-    ey, eth = l5.lane.rollout_offsets("expert", kicks)
+    kicks = l5.cliffwalk.kick_schedule(epsilon, rng=np.random.default_rng(seed))
+    ey, eth = l5.cliffwalk.rollout_offsets(l5.LanePolicy.expert(), kicks)
     out = []
     for t in range(len(kicks)):
         (y, th), = l5.lane.lane_step([[ey[t], eth[t]]], world.w_clone @ [ey[t], eth[t], 1.0] + kicks[t])
         out.append(y)
-    return l5.lane.fraction_outside(out, world.band)
+    return l5.cliffwalk.fraction_outside(out, world.band)
 
 
 def test_mean_fraction_mistakes_get_their_hint(reference):
-    world = l5.lane.make_world(0)
-    rec = np.mean([l5.lane.fraction_outside(l5.lane.run_episode(world, 0.1, seed=s, policy="recovery").offsets[1:],
-                                       world.band) for s in range(50)])
-    with_s0 = np.mean([l5.lane.fraction_outside(l5.lane.run_episode(world, 0.1, seed=s).offsets, world.band)
+    world = l5.cliffwalk.make_world(0)
+    rec = np.mean([l5.cliffwalk.fraction_outside(
+        l5.cliffwalk.run_episode(world, 0.1, seed=s, policy="recovery").offsets[1:], world.band) for s in range(50)])
+    with_s0 = np.mean([l5.cliffwalk.fraction_outside(l5.cliffwalk.run_episode(world, 0.1, seed=s).offsets, world.band)
                        for s in range(50)])
-    one = l5.lane.run_episode(world, 0.1, seed=0).fraction_outside
+    one = l5.cliffwalk.run_episode(world, 0.1, seed=0).fraction_outside
     secret = [reference["mean_fraction"]]
     teammate = np.mean([_teammate(world, 0.1, s) for s in range(50)])
     _fails_with(ch07.check_mean_fraction, teammate, hint="teammate's number", secrets=secret)

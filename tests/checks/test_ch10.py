@@ -33,7 +33,7 @@ def _namespace(round_source=None):
 
 
 def _lab(ns, lab_source):
-    exec("world = l5.lane.make_world(0)\nepsilon, n_rounds, n_episodes, seed = 0.05, 4, 20, 10\n" + lab_source,
+    exec("world = l5.cliffwalk.make_world(0)\nepsilon, n_rounds, n_episodes, seed = 0.05, 4, 20, 10\n" + lab_source,
          ns)  # noqa: S102
     return ns["lab_weights"], ns["lab_sizes"]
 
@@ -42,7 +42,7 @@ def _lab(ns, lab_source):
 HONEST_ROUNDS = {
     "loops-and-normal-equations": '''
 def dagger_round(w, states, actions, kicks, expert):
-    y, th = l5.lane.rollout_offsets(w, kicks)
+    y, th = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
     rows = []
     for t in range(kicks.shape[1]):           # step by step: the new pairs come in another order
         for e in range(kicks.shape[0]):
@@ -57,7 +57,7 @@ def dagger_round(w, states, actions, kicks, expert):
 ''',
     "lists-and-lstsq": '''
 def dagger_round(w, states, actions, kicks, expert):
-    offsets, headings = l5.lane.rollout_offsets(w, kicks)
+    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
     new_states = []
     for ep_y, ep_th in zip(offsets, headings):
         for y, th in zip(ep_y[:-1], ep_th[:-1]):
@@ -130,9 +130,9 @@ def test_each_wrong_round_gets_its_own_hint_and_no_value(label):
     message = str(err.value)
     assert ROUND_HINTS[label] in message, message
     # nothing the check compares with appears in the hint: no data set size, no weight
-    world = l5.lane.make_world(0)
+    world = l5.cliffwalk.make_world(0)
     for _, args in ch10._cases():
-        w, S, A = l5.lane.dagger_round(*args)
+        w, S, A = l5.dagger.dagger_round(*args)
         assert not {float(len(A)), float(len(A) - len(args[2]))} & _numbers_in(message)
         assert not {round(float(v), 3) for v in w} & {round(x, 3) for x in _numbers_in(message)}
     assert str(len(world.demos)) not in message
@@ -146,7 +146,7 @@ def test_each_wrong_lab_gets_its_own_hint(label):
         ch10.check_lab(weights, sizes)
     message = str(err.value)
     assert LAB_HINTS[label] in message, message
-    run = l5.dagger(0.05, 4, 20, rng=np.random.default_rng(10))
+    run = l5.dagger.dagger(0.05, 4, 20, rng=np.random.default_rng(10))
     assert not {float(n) for n in run.n_samples[1:]} & _numbers_in(message)
 
 
@@ -159,7 +159,7 @@ def test_a_wrong_round_fails_the_lab_too():
 def test_the_lab_is_the_librarys_dagger_from_the_same_seed():
     ns = _namespace()
     weights, sizes = _lab(ns, _master_source("ex-dagger-lab"))
-    run = l5.dagger(ch10.LAB["epsilon"], ch10.LAB["n_rounds"], ch10.LAB["n_episodes"],
+    run = l5.dagger.dagger(ch10.LAB["epsilon"], ch10.LAB["n_rounds"], ch10.LAB["n_episodes"],
                     rng=np.random.default_rng(ch10.LAB["seed"]))
     assert list(sizes) == list(run.n_samples)
     for a, b in zip(weights, run.weights):
@@ -179,7 +179,7 @@ def test_a_round_that_changes_its_inputs_is_told_so():
     src = '''
 def dagger_round(w, states, actions, kicks, expert):
     kicks[:] = 0.0
-    offsets, headings = l5.lane.rollout_offsets(w, kicks)
+    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
     visited = np.column_stack([offsets[:, :-1].ravel(), headings[:, :-1].ravel()])
     S = np.concatenate([states, visited]); A = np.concatenate([actions, expert(visited)])
     return l5.fit_bc(l5.lane_features(S), A), S, A
@@ -199,7 +199,7 @@ def test_show_rounds_never_raises(capsys):
     ch10.show_rounds(None, None)
     ch10.show_rounds([np.zeros(3)], [1, 2])
     assert "once Exercise 10.2" in capsys.readouterr().out
-    run = l5.dagger(0.05, 1, rng=np.random.default_rng(0))
+    run = l5.dagger.dagger(0.05, 1, rng=np.random.default_rng(0))
     ch10.show_rounds(run.weights, run.n_samples)
     out = capsys.readouterr().out
     assert "+1.50" in out and str(run.n_samples[1]) in out

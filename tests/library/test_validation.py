@@ -15,7 +15,7 @@ from lecture5._validate import (as_float_array, check_count, check_epsilon, chec
 
 ROOT = Path(__file__).resolve().parents[2]
 PURE_MODULES = ["lecture5._validate", "lecture5.mdp", "lecture5.returns", "lecture5.evaluation",
-                "lecture5.compounding", "lecture5.lane", "lecture5.cloning"]
+                "lecture5.compounding", "lecture5.lane", "lecture5.cliffwalk", "lecture5.dagger", "lecture5.cloning"]
 
 
 # --------------------------------------------------------------------------- the checks themselves

@@ -6,13 +6,13 @@ import pytest
 import lecture5 as l5
 from lecture5.plotting import style
 from lecture5.plotting.cloning import draw_clone_vs_expert, draw_demo_states, draw_policy_slice, update_clone_vs_expert
-from lecture5.plotting.lane import PATH_STYLES, draw_cliff_walk, draw_recovery_comparison, update_cliff_walk
-from lecture5.widgets.lane import cliff_walk_widget
+from lecture5.plotting.cliffwalk import PATH_STYLES, draw_cliff_walk, draw_recovery_comparison, update_cliff_walk
+from lecture5.widgets.cliffwalk import cliff_walk_widget
 
 
 @pytest.fixture(scope="module")
 def world():
-    return l5.lane.make_world(0)
+    return l5.cliffwalk.make_world(0)
 
 
 @pytest.fixture()
@@ -37,7 +37,7 @@ def test_widget_exposes_its_controls(box):
 
 def test_first_path_is_the_clones_own_rollout(box, world):
     x, y = _path(box)
-    ep = l5.lane.run_episode(world, 0.05, seed=2)
+    ep = l5.cliffwalk.run_episode(world, 0.05, seed=2)
     np.testing.assert_allclose(y, np.clip(ep.offsets, -3, 3))
     np.testing.assert_allclose(x, ep.distance)
     assert "seed 2" in box.status.value and "off the road at step" in box.status.value
@@ -52,7 +52,7 @@ def test_run_with_new_epsilon_and_seed_changes_the_path(box, world):
     after = _path(box)[1]
     assert not np.array_equal(before, after)
     assert box.image.value != png
-    np.testing.assert_allclose(after, np.clip(l5.lane.run_episode(world, 0.2, seed=13).offsets, -3, 3))
+    np.testing.assert_allclose(after, np.clip(l5.cliffwalk.run_episode(world, 0.2, seed=13).offsets, -3, 3))
     assert not box.output.outputs
 
 
@@ -81,7 +81,7 @@ def test_recovery_and_expert_paths_toggle(box, world):
     assert len(_path(box, "recovery")[0]) == 0
     box.recovery_box.value = True
     np.testing.assert_allclose(_path(box, "recovery")[1],
-                               np.clip(l5.lane.run_episode(world, 0.05, seed=2, policy="recovery").offsets, -3, 3))
+                               np.clip(l5.cliffwalk.run_episode(world, 0.05, seed=2, policy="recovery").offsets, -3, 3))
     box.expert_box.value = False
     assert len(_path(box, "expert")[0]) == 0
 
@@ -99,12 +99,12 @@ def test_clone_drifts_off_band_more_at_high_epsilon_in_the_widget(box):
 
 
 def test_callback_errors_are_shown_in_the_output(box, monkeypatch):
-    import lecture5.widgets.lane as module
+    import lecture5.widgets.cliffwalk as module
 
     def broken(*args, **kwargs):
         raise RuntimeError("simulated failure")
 
-    monkeypatch.setattr(module, "run_episode", broken)
+    monkeypatch.setattr(module, "run_episodes", broken)
     box.run_button.click()
     text = "".join(o.get("text", "") for o in box.output.outputs)
     assert "simulated failure" in text
@@ -122,7 +122,7 @@ def test_cliff_walk_figure_labels_and_update(world):
     artists = draw_cliff_walk(ax, world.band, 200.0, policies=("clone", "expert"))
     assert "(m)" in ax.get_xlabel() and "(m)" in ax.get_ylabel()
     assert set(artists["paths"]) == {"clone", "expert"}
-    ep = l5.lane.run_episode(world, 0.1, seed=1)
+    ep = l5.cliffwalk.run_episode(world, 0.1, seed=1)
     update_cliff_walk(artists, {"clone": ep, "expert": None}, upto=10, title="t")
     assert len(artists["paths"]["clone"].get_xdata()) == 11 and len(artists["paths"]["expert"].get_xdata()) == 0
     kick_x = artists["kicks"].get_xdata()
@@ -161,7 +161,7 @@ def test_demo_states_and_policy_slice(world):
 
 
 def test_recovery_comparison_plot_shows_the_library_numbers(world):
-    cmp = l5.lane.compare_recovery(world, epsilons=(0.02, 0.1), n_episodes=20)
+    cmp = l5.cliffwalk.compare_recovery(world, epsilons=(0.02, 0.1), n_episodes=20)
     fig, ax = style.new_figure(7.0, 3.3)
     art = draw_recovery_comparison(ax, cmp)
     np.testing.assert_allclose(art["recovery"].lines[0].get_ydata(), cmp.mean["recovery"])

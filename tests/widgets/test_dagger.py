@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5 import lane
+from lecture5 import cliffwalk, dagger
+from lecture5.lane import LanePolicy
 from lecture5.plotting import dagger as pd
 from lecture5.plotting import style
 from lecture5.widgets.dagger import MAX_ROUNDS, TRAIN_SEED, WIDGET_EPISODES, WIDGET_HORIZONS, dagger_widget
@@ -14,7 +15,7 @@ from lecture5.widgets.dagger import MAX_ROUNDS, TRAIN_SEED, WIDGET_EPISODES, WID
 
 @pytest.fixture(scope="module")
 def world():
-    return lane.make_world(0)
+    return cliffwalk.make_world(0)
 
 
 @pytest.fixture()
@@ -44,26 +45,26 @@ def test_widget_exposes_labelled_controls(box):
         assert hasattr(box, name), name
     assert box.epsilon_slider.description and box.rounds_slider.description
     assert box.next_button.description and box.next_button.tooltip
-    assert box.rounds_slider.max == MAX_ROUNDS == lane.DAGGER_ROUNDS
+    assert box.rounds_slider.max == MAX_ROUNDS == dagger.DAGGER_ROUNDS
     assert box.image.value[:8] == b"\x89PNG\r\n\x1a\n"
     assert not box.output.outputs
 
 
 def test_paths_are_the_library_episodes_under_simulation_5s_kicks(box, world):
-    run = l5.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    run = dagger.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
     x, y = _path(box, "clone")
-    np.testing.assert_allclose(y, np.clip(lane.run_episode(world, 0.05, seed=2).offsets, -2.6, 2.6))
+    np.testing.assert_allclose(y, np.clip(cliffwalk.run_episode(world, 0.05, seed=2).offsets, -2.6, 2.6))
     _, y_dagger = _path(box, "dagger")
-    want = lane.policy_episode(run.weights[3], 0.05, 2, world.band).offsets
+    want = cliffwalk.run_episodes({"d": LanePolicy.linear(run.weights[3])}, 0.05, 2, world.band)["d"].offsets
     np.testing.assert_allclose(y_dagger, np.clip(want, -2.6, 2.6))
     assert _path(box, "expert")[1].size == 0                    # expert hidden by default
     assert "3 rounds" in box.status.value and "seed 2" in box.status.value
 
 
 def test_the_curves_are_the_library_measurement(box, world):
-    run = l5.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
-    want = lane.learner_costs({"clone": world.w_clone, "dagger 3": run.weights[3]}, 0.05, WIDGET_HORIZONS,
-                              world.band, WIDGET_EPISODES, seed=0)
+    run = dagger.dagger(0.05, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    want = dagger.learner_costs({"clone": world.policy("clone"), "dagger 3": LanePolicy.linear(run.weights[3])},
+                                0.05, WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
     x, y = _curve(box, "clone")
     np.testing.assert_allclose(x, WIDGET_HORIZONS)
     np.testing.assert_allclose(y, want.mean("clone"))
@@ -91,12 +92,13 @@ def test_rounds_slider_moves_only_the_dagger_path_and_curve(box):
 def test_epsilon_retrains_dagger_and_remeasures(box, world):
     box.epsilon_slider.value = 0.1
     assert box.state["run"].epsilon == 0.1
-    run = l5.dagger(0.1, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    run = dagger.dagger(0.1, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
     for a, b in zip(box.state["run"].weights, run.weights):
         np.testing.assert_array_equal(a, b)
-    base = lane.learner_costs({"clone": world.w_clone}, 0.1, WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
+    base = dagger.learner_costs({"clone": world.policy("clone")}, 0.1, WIDGET_HORIZONS, world.band, WIDGET_EPISODES,
+                                seed=0)
     np.testing.assert_allclose(_curve(box, "clone")[1], base.mean("clone"))
-    np.testing.assert_allclose(_path(box, "clone")[1], np.clip(lane.run_episode(world, 0.1, seed=2).offsets, -2.6, 2.6))
+    np.testing.assert_allclose(_path(box, "clone")[1], np.clip(cliffwalk.run_episode(world, 0.1, seed=2).offsets, -2.6, 2.6))
     assert "ε = 0.10" in box.status.value
     assert not box.output.outputs
 
@@ -113,7 +115,7 @@ def test_new_seed_new_kicks_same_curves(box):
 def test_expert_box_shows_the_expert_under_the_same_kicks(box, world):
     box.expert_box.value = True
     np.testing.assert_allclose(_path(box, "expert")[1],
-                               np.clip(lane.run_episode(world, 0.05, seed=2, policy="expert").offsets, -2.6, 2.6))
+                               np.clip(cliffwalk.run_episode(world, 0.05, seed=2, policy="expert").offsets, -2.6, 2.6))
     box.expert_box.value = False
     assert _path(box, "expert")[1].size == 0
 
@@ -144,12 +146,12 @@ def test_widget_rejects_bad_arguments():
 
 
 def test_notebook_figure_has_both_costs_and_every_learner():
-    costs = lane.compare_learners(0.05, n_rounds=2, horizons=(25, 100, 400), n_episodes=100)
+    costs = dagger.compare_learners(0.05, n_rounds=2, horizons=(25, 100, 400), n_episodes=100)
     fig, axes, artists = pd.dagger_cost_figure(costs)
     assert axes[0].get_yscale() == "log" and axes[1].get_yscale() == "linear"
     labels = [t.get_text() for t in axes[1].get_legend().get_texts()]
     for name in costs.names:
-        assert lane.learner_label(name) in labels
+        assert dagger.learner_label(name) in labels
     assert any("ε·H²" in t for t in labels) and any("ε·H " in t + " " for t in labels)
     x, y = artists[1]["curves"]["clone"].lines[0].get_data()
     np.testing.assert_allclose(y, costs.mean("clone", "off_road"))

@@ -163,7 +163,7 @@ def test_fast_png_encoder_is_lossless():
 def _builders():
     from lecture5.widgets.compounding import cliff_cost_widget
     from lecture5.widgets.evaluation import backup_stepper_widget, value_heatmap_widget
-    from lecture5.widgets.lane import cliff_walk_widget
+    from lecture5.widgets.cliffwalk import cliff_walk_widget
 
     return [hallway_widget, mdp_loop_widget, value_heatmap_widget, backup_stepper_widget,
             cliff_walk_widget, cliff_cost_widget]

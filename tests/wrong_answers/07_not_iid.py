@@ -3,8 +3,8 @@
 # Exercise 7.2 fixes the teammate's loop; these are loops that are still wrong, or measure something else.
 _HEAD = ("def fixed_fraction(world, epsilon, seed, w=None):\n"
          "    w = world.w_clone if w is None else w\n"
-         "    kicks = l5.lane.kick_schedule(epsilon, rng=np.random.default_rng(seed))\n"
-         "    expert_y, expert_th = l5.lane.rollout_offsets('expert', kicks)\n"
+         "    kicks = l5.cliffwalk.kick_schedule(epsilon, rng=np.random.default_rng(seed))\n"
+         "    expert_y, expert_th = l5.cliffwalk.rollout_offsets(l5.LanePolicy.expert(), kicks)\n"
          "    y, th = 0.0, 0.0\n"
          "    offsets = [y]\n"
          "    for t in range(len(kicks)):\n")
@@ -13,7 +13,7 @@ _STEP = ("        steer = w @ [y, th, 1.0] + kicks[t]\n"
          "        offsets.append(y)\n")
 
 
-def _mean(loop, tail="    return l5.lane.fraction_outside(offsets[1:], world.band)\n", call="fixed_fraction(world, 0.1, seed)"):
+def _mean(loop, tail="    return l5.cliffwalk.fraction_outside(offsets[1:], world.band)\n", call="fixed_fraction(world, 0.1, seed)"):
     return (_HEAD + loop + tail
             + f"mean_fraction_outside = float(np.mean([{call} for seed in range(50)]))\n")
 
@@ -33,9 +33,9 @@ WRONG = {
         "        offsets.append(expert_y[t + 1])\n")},
     "fixed-but-recovery-clone": {"q-mean-fraction": _mean(_STEP, call="fixed_fraction(world, 0.1, seed, world.w_recovery)")},
     "fixed-but-includes-start-state": {"q-mean-fraction": _mean(
-        _STEP, tail="    return l5.lane.fraction_outside(offsets, world.band)\n")},
+        _STEP, tail="    return l5.cliffwalk.fraction_outside(offsets, world.band)\n")},
     "fixed-but-one-episode": {"q-mean-fraction": _HEAD + _STEP
-                              + "    return l5.lane.fraction_outside(offsets[1:], world.band)\n"
+                              + "    return l5.cliffwalk.fraction_outside(offsets[1:], world.band)\n"
                               + "mean_fraction_outside = fixed_fraction(world, 0.1, 0)\n"},
     "fixed-but-wrong-epsilon": {"q-mean-fraction": _mean(_STEP, call="fixed_fraction(world, 0.05, seed)")},
     # Chapter question

@@ -1,7 +1,7 @@
 """Plausible wrong answers for 10_dagger_preview; each must score less than full marks."""
 
 _DEF = "def dagger_round(w, states, actions, kicks, expert):\n"
-_ROLLOUT = ("    offsets, headings = l5.lane.rollout_offsets(w, kicks)\n"
+_ROLLOUT = ("    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)\n"
             "    offsets, headings = offsets[:, :-1], headings[:, :-1]\n"
             "    on_road = np.abs(offsets) <= l5.lane.CLIFF_OFFSET\n"
             "    visited = np.column_stack([offsets[on_road], headings[on_road]])\n")
@@ -16,7 +16,7 @@ def _round(rollout=_ROLLOUT, aggregate=_AGGREGATE, fit=_FIT):
 
 
 def _lab(body):
-    return ("world = l5.lane.make_world(0)\n"
+    return ("world = l5.cliffwalk.make_world(0)\n"
             "epsilon, n_rounds, n_episodes, seed = 0.05, 4, 20, 10\n"
             "rng = np.random.default_rng(seed)\n"
             "w, states, actions = world.w_clone, world.demos.states, world.demos.actions\n"
@@ -27,7 +27,7 @@ def _lab(body):
             "    lab_sizes.append(len(actions))\n")
 
 
-_KICKS = "    kicks = l5.lane.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng)\n"
+_KICKS = "    kicks = l5.cliffwalk.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng)\n"
 
 WRONG = {
     # Exercise 10.1: one round
@@ -38,7 +38,7 @@ WRONG = {
         "    states_new = np.concatenate([states, visited])\n"
         "    actions_new = np.concatenate([actions, l5.lane_features(visited) @ w])\n"))},
     "roll-out-the-expert-not-the-clone": {"ex-dagger-round": _round(rollout=_ROLLOUT.replace(
-        "rollout_offsets(w, kicks)", "rollout_offsets('expert', kicks)"))},
+        "rollout_offsets(l5.LanePolicy.linear(w), kicks)", "rollout_offsets(l5.LanePolicy.expert(), kicks)"))},
     "always-label-with-l5-expert-action": {"ex-dagger-round": _round(aggregate=(
         "    states_new = np.concatenate([states, visited])\n"
         "    actions_new = np.concatenate([actions, l5.expert_action(visited)])\n"))},
@@ -47,13 +47,13 @@ WRONG = {
         "    w_new = l5.fit_bc(l5.lane_features(visited), expert(visited))\n"
         "    return w_new, states_new, actions_new\n"))},
     "labels-the-final-state-too": {"ex-dagger-round": _round(rollout=(
-        "    offsets, headings = l5.lane.rollout_offsets(w, kicks)\n"
+        "    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)\n"
         "    on_road = np.abs(offsets) <= l5.lane.CLIFF_OFFSET\n"
         "    visited = np.column_stack([offsets[on_road], headings[on_road]])\n"))},
     "labels-the-car-in-the-ditch": {"ex-dagger-round": _round(rollout=(
-        "    offsets, headings = l5.lane.rollout_offsets(w, kicks)\n"
+        "    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)\n"
         "    visited = np.column_stack([offsets[:, :-1].ravel(), headings[:, :-1].ravel()])\n"))},
-    "calls-the-library": {"ex-dagger-round": _DEF + "    return l5.lane.dagger_round(w, states, actions, kicks, expert)\n"},
+    "calls-the-library": {"ex-dagger-round": _DEF + "    return l5.dagger.dagger_round(w, states, actions, kicks, expert)\n"},
     # Exercise 10.2: four rounds from one generator
     "rolls-out-the-old-policy-every-round": {"ex-dagger-lab": _lab(
         _KICKS + "    w, states, actions = dagger_round(world.w_clone, states, actions, kicks, l5.expert_action)\n")},
