@@ -5,7 +5,6 @@ import io
 import numpy as np
 import pytest
 
-import lecture5 as l5
 from lecture5 import cliffwalk, dagger
 from lecture5.lane import LanePolicy
 from lecture5.plotting import dagger as pd
