@@ -27,17 +27,17 @@ def test_chapters_7_and_10_say_what_epsilon_is_in_each_model():
     for stem in ("07_not_iid", "10_dagger_preview"):
         text = _markdown(stem)
         assert "kick rate" in text and r"d_{\pi^*}" in text, stem
-    assert "l5.lane.mistake_rate(" in _code("10_dagger_preview")
+    assert "l5.shift.mistake_rate(" in _code("10_dagger_preview")
 
 
 def test_chapter_10_measures_the_linear_expert_and_types_none_of_its_numbers():
-    assert "l5.lane.swap_in_linear_expert(" in _code("10_dagger_preview")
+    assert "l5.shift.swap_in_linear_expert(" in _code("10_dagger_preview")
     text = _markdown("10_dagger_preview")
-    world = l5.lane.make_world(0)
-    rate = l5.lane.mistake_rate(world.w_clone, 0.05)
+    world = l5.cliffwalk.make_world(0)
+    rate = l5.shift.mistake_rate(l5.LanePolicy.linear(world.w_clone), 0.05)
     for written in (f"{rate:.3f}", f"{rate:.2f}", f"{100 * rate:.1f}"):
         assert written not in text, f"the mistake rate {written} is typed in the prose; print it from the library"
-    assert np.isclose(l5.lane.swap_in_linear_expert(0.05, n_episodes=100).remaining(), 0.0, atol=0.01)
+    assert np.isclose(l5.shift.swap_in_linear_expert(0.05, n_episodes=100).remaining(), 0.0, atol=0.01)
 
 
 def test_the_dagger_guarantee_is_stated_with_its_conditions_where_it_is_taught():
