@@ -8,8 +8,11 @@ nbformat's ``NotebookNode``, which is a dict) and imports nothing of nbgrader.
 * :data:`ASSIGNMENT`: the nbgrader assignment (and course) name, ``lecture5``.
 * :func:`load`, :func:`write`: a notebook file as a dict, and back, the way the
   release writes ``notebooks/``.
+* :func:`read_notebook`: the one reader of notebook *bytes* someone else wrote (a student's
+  file, an upload): the notebook, or the reason it is none.
 * :class:`Cell`: a view of one cell: its :attr:`~Cell.role` (``answer``, ``grade``,
   ``locked``, or its plain cell type), grade id, points, flags and source as one string.
+* :func:`grade_ids`: the nbgrader grade ids of a notebook's cells, in order.
 * :func:`region_lines`, :func:`visible_lines`: what is inside the solution or
   hidden-test regions of a source, and what is outside all of them.
 * :func:`secret_lines`: the one rule for the lines that must never reach students or
@@ -40,7 +43,7 @@ from pathlib import Path
 from typing import Iterable, Mapping
 
 __all__ = ["ASSIGNMENT", "SOLUTION", "HIDDEN", "MARKERS", "ANSWER", "GRADE", "LOCKED",
-           "load", "write", "Cell", "cells", "find", "cell_label", "region_lines",
+           "load", "write", "read_notebook", "Cell", "cells", "grade_ids", "find", "cell_label", "region_lines",
            "visible_lines", "solution_lines", "hidden_test_lines", "is_distinctive",
            "secret_lines", "python_source"]
 
@@ -82,6 +85,42 @@ def write(nb: Mapping, dest) -> None:
     """
     Path(dest).write_text(json.dumps(nb, indent=1, sort_keys=True, ensure_ascii=False) + "\n",
                           encoding="utf-8")
+
+
+def read_notebook(data: bytes):
+    """Parse notebook bytes: ``(nb, None)``, or ``(None, why it is not a notebook)``.
+
+    ``nb`` is an nbformat ``NotebookNode`` (a dict) of format 4. The reason completes a
+    sentence that starts with the file's name (``05_bellman.ipynb is not a notebook
+    (invalid JSON)``); the hand-in and the grader's intake both say it that way.
+
+    Examples
+    --------
+    >>> nb, why = read_notebook(b'{"cells": [], "metadata": {}, "nbformat": 4, "nbformat_minor": 5}')
+    >>> nb["cells"], why
+    ([], None)
+    >>> read_notebook(b""), read_notebook(b"{ not json"), read_notebook(b'{"a": 1}')
+    ((None, 'is empty'), (None, 'is not a notebook (invalid JSON)'), (None, 'is not a notebook (JSON without notebook cells)'))
+    """
+    import nbformat
+
+    if not data.strip():
+        return None, "is empty"
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        return None, "is not a notebook (not UTF-8 text)"
+    try:
+        raw = json.loads(text)
+    except json.JSONDecodeError:
+        return None, "is not a notebook (invalid JSON)"
+    if not isinstance(raw, dict) or not isinstance(raw.get("cells"), list):
+        return None, "is not a notebook (JSON without notebook cells)"
+    try:
+        nb = nbformat.reads(text, as_version=4)
+    except Exception as exc:  # noqa: BLE001 - any failure of nbformat is a reason, never a crash
+        return None, f"is not a notebook ({type(exc).__name__})"
+    return nb, None
 
 
 def _text(source) -> str:
@@ -175,6 +214,24 @@ class Cell:
 def cells(nb: Mapping) -> list[Cell]:
     """Every cell of ``nb`` as a :class:`Cell`."""
     return [Cell(c) for c in nb.get("cells", [])]
+
+
+def grade_ids(nb: Mapping, roles: Iterable[str] | None = None) -> list[str]:
+    """The grade ids of ``nb``'s cells in cell order; only of cells whose role is in ``roles``.
+
+    The one extraction of grade ids: the chapter manifest, the chapter matcher and the tests
+    ask it.
+
+    Examples
+    --------
+    >>> nb = {"cells": [{"cell_type": "markdown", "source": ""},
+    ...     {"cell_type": "code", "source": "", "metadata": {"nbgrader": {"grade_id": "ex-1", "solution": True}}},
+    ...     {"cell_type": "code", "source": "", "metadata": {"nbgrader": {"grade_id": "test-1", "grade": True}}}]}
+    >>> grade_ids(nb), grade_ids(nb, roles=[ANSWER])
+    (['ex-1', 'test-1'], ['ex-1'])
+    """
+    wanted = None if roles is None else set(roles)
+    return [c.grade_id for c in cells(nb) if c.grade_id and (wanted is None or c.role in wanted)]
 
 
 def find(nb: Mapping, grade_id: str) -> Cell:
