@@ -119,7 +119,7 @@ def main(argv: list[str]) -> int:
     if command in ("solutions", "publish"):
         return _run([BIN / "python", "-m", "lecture5.course", command, *rest])
     if command == "handin":
-        return _run([BIN / "python", "-m", "lecture5.handin", *rest])
+        return _run([BIN / "python", "-m", "lecture5.student.cli", *rest])
     return _run([BIN / "lecture5-grade", *rest])
 
 

@@ -14,8 +14,8 @@ One module per idea, each free of matplotlib and ipywidgets:
 - :mod:`lecture5.text` — text formatting of numbers, Q tables and trajectories.
 
 Drawing lives in :mod:`lecture5.plotting` and widget wiring in :mod:`lecture5.widgets`,
-one module per idea with the same names; self-check feedback in :mod:`lecture5.checks`
-and TA grading in :mod:`lecture5.grading`. ``import lecture5 as l5`` is all a notebook
+one module per idea with the same names; self-check feedback in :mod:`lecture5.checks`, the
+hand-in in :mod:`lecture5.student` and TA grading in :mod:`lecture5.grading`. ``import lecture5 as l5`` is all a notebook
 needs: every submodule is imported on first use (``l5.widgets.evaluation``, ``l5.lane``).
 See docs/architecture.md for the layers and what may import what.
 """
@@ -26,7 +26,7 @@ from .cloning import fit_bc, lane_features, predict
 from .compounding import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
 from .evaluation import (bellman_backup, evaluate_exact, evaluation_sweeps, policy_evaluation,
                          policy_reward, policy_transition, q_values)
-from .handin import handin  # l5.handin(), the function; it imports only the standard library
+from .student import handin  # l5.handin(), the function; it imports only the standard library
 from .lane import Demos, dagger, expert_action, expert_demos, lane_step
 from .mdp import (HALLWAY_ACTIONS, LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway,
                   lean_toward_dock, stay_put, toward_dock)
@@ -48,7 +48,7 @@ __all__ = [
 #: Submodules that ``lecture5.<name>`` imports on first use (PEP 562).
 _SUBMODULES = frozenset({
     "mdp", "returns", "evaluation", "lane", "cloning", "compounding", "text",
-    "plotting", "widgets", "checks", "grading", "course", "notebook",
+    "plotting", "widgets", "checks", "student", "grading", "course", "notebook",
 })
 
 

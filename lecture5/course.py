@@ -28,15 +28,11 @@ import tempfile
 from pathlib import Path
 
 from .notebook import ASSIGNMENT, MARKERS, cells, load, secret_lines, write
+from .student.manifest import COURSE, MANIFEST, NOTEBOOKS, ROOT, SOURCE, chapter_paths, chapters
 
 __all__ = ["ROOT", "COURSE", "SOURCE", "NOTEBOOKS", "masters", "scratch_course", "nbgrader",
-           "release_to", "release", "check", "MANIFEST", "chapters", "SOLUTIONS", "solutions",
+           "release_to", "release", "check", "SOLUTIONS", "solutions",
            "RAISES", "tag_expected_errors", "PUBLISHED_FILES", "publish"]
-
-ROOT = Path(__file__).resolve().parent.parent
-COURSE = ROOT / "autograder"
-SOURCE = COURSE / "source" / ASSIGNMENT
-NOTEBOOKS = ROOT / "notebooks"
 
 _MARKERS = tuple(marker for pair in MARKERS.values() for marker in pair)
 
@@ -49,7 +45,7 @@ def masters(only=None) -> list[Path]:
     >>> [p.name for p in masters(["03_return"])]
     ['03_return.ipynb']
     """
-    paths = sorted(SOURCE.glob("[0-9][0-9]_*.ipynb"))
+    paths = chapter_paths(SOURCE)
     if only:
         wanted = {Path(name).stem for name in only}
         unknown = wanted - {p.stem for p in paths}
@@ -170,39 +166,6 @@ def check() -> list[str]:
     return problems + [p for path in paths for p in _leaks(path)]
 
 
-# --------------------------------------------------------------------------- the chapter list
-
-#: The chapter list a student copy carries instead of the masters (written by :func:`publish`).
-MANIFEST = Path(__file__).resolve().parent / "release.json"
-
-
-def chapters() -> list[dict]:
-    """The course's chapters, in order: ``[{"file": "00_hallway.ipynb", "grade_ids": [...]}]``.
-
-    From the masters where they are (the course's own repository), else from the
-    manifest ``lecture5/release.json`` that the student copy carries. The grade ids (of the
-    answer and check cells, the same in master and release) let a hand-in recognise a
-    chapter saved under another name; they are no secret, every released cell carries one.
-
-    Examples
-    --------
-    >>> [c["file"] for c in chapters()][:2]
-    ['00_hallway.ipynb', '01_mdp_tuple.ipynb']
-    >>> "test-return" in chapters()[3]["grade_ids"]
-    True
-    """
-    paths = masters()
-    if paths:
-        return [{"file": p.name, "grade_ids": [c.grade_id for c in cells(load(p)) if c.grade_id]}
-                for p in paths]
-    if MANIFEST.exists():
-        import json
-
-        return json.loads(MANIFEST.read_text(encoding="utf-8"))["chapters"]
-    return [{"file": p.name, "grade_ids": [c.grade_id for c in cells(load(p)) if c.grade_id]}
-            for p in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))]
-
-
 # --------------------------------------------------------------------------- solutions and the student copy
 
 SOLUTIONS = ROOT / "build" / "solutions"
@@ -264,7 +227,8 @@ def publish(dest, verify: bool = True) -> Path:
     """Write the copy students and the Binder badge use into the new folder ``dest``.
 
     It holds ``notebooks/`` (the release, tagged for nbval), ``lecture5/`` (the library, with
-    ``release.json``, the chapter list a hand-in needs), ``binder/``, the README,
+    ``release.json``, the chapter list of :mod:`lecture5.student.manifest` that a hand-in
+    needs), ``binder/``, the README,
     ``pyproject.toml`` and the pins: no masters, no tests, no git history. ``dest`` must not
     exist yet or be empty: nothing is ever overwritten. ``verify`` first runs :func:`check`
     (notebooks/ up to date with the masters, no leak).
@@ -279,7 +243,7 @@ def publish(dest, verify: bool = True) -> Path:
     if problems:
         raise SystemExit("notebooks/ is not a clean release of the masters; fix this first "
                          "(python3 run.py student):\n  " + "\n  ".join(problems))
-    released = sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
+    released = chapter_paths(NOTEBOOKS)
     dest.mkdir(parents=True, exist_ok=True)
     (dest / "notebooks").mkdir()
     for path in released:

@@ -30,7 +30,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..handin import handin_student, safe_name
+from ..student.names import handin_student, safe_name
 from ..notebook import cells
 
 __all__ = ["DEFAULT_REGEXP", "Submission", "NotebookPlan", "gather", "plan_student",

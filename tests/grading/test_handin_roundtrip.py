@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import copy
 import csv
-import importlib
 import io
 import os
 import re
@@ -23,10 +22,11 @@ import pytest
 import lecture5 as l5
 from lecture5 import course, notebook
 from lecture5.grading import intake
-from lecture5.handin import NOT_TRIED, NOT_YET, PASSED
+from lecture5.student import check_progress, manifest
+from lecture5.student.table import NOT_TRIED, NOT_YET, PASSED
 
 GRADE = str(Path(sys.executable).parent / "lecture5-grade")
-CHAPTERS = course.chapters()
+CHAPTERS = manifest.chapters()
 FILES = [c["file"] for c in CHAPTERS]
 pytestmark = [
     pytest.mark.skipif(len(FILES) < 10, reason="the course's ten chapters are not all there"),
@@ -118,7 +118,7 @@ def path(tmp_path_factory):
 
 def test_progress_table_says_what_each_exercise_is(path):
     text = path["ana_text"]
-    progress = importlib.import_module("lecture5.handin").check_progress(path["ana"], progress_bar=False)
+    progress = check_progress(path["ana"], progress_bar=False)
     want = {PASSED: 0, NOT_YET: 0, NOT_TRIED: 0}
     for i, plan in path["plans"].items():
         ch = progress.chapters[i]

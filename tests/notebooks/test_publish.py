@@ -22,6 +22,7 @@ import pytest
 from nbclient import NotebookClient
 
 from lecture5 import course, notebook
+from lecture5.student import manifest as chapter_manifest
 
 BIN = Path(sys.executable).parent
 MASTERS = course.masters()
@@ -44,9 +45,9 @@ def test_the_copy_holds_what_students_need_and_no_master(copy):
         ["notebooks", "lecture5", "binder", *[n for n in course.PUBLISHED_FILES if (course.ROOT / n).exists()]])
     assert not (copy / ".git").exists() and not (copy / "autograder").exists() and not (copy / "tests").exists()
     notebooks = sorted(p.relative_to(copy).as_posix() for p in copy.rglob("*.ipynb"))
-    assert notebooks == [f"notebooks/{c['file']}" for c in course.chapters()]
+    assert notebooks == [f"notebooks/{c['file']}" for c in chapter_manifest.chapters()]
     manifest = json.loads((copy / "lecture5" / "release.json").read_text())
-    assert manifest["chapters"] == course.chapters()
+    assert manifest["chapters"] == chapter_manifest.chapters()
     # the library is the repository's, file for file; publish adds only the chapter list
     repo_pkg = course.ROOT / "lecture5"
     for path in (copy / "lecture5").rglob("*"):
