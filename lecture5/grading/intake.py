@@ -15,23 +15,24 @@ SUBMISSIONS may be
   A zip in a student's subfolder belongs to that student; a loose one to the student its
   name matches with the regexp (the LMS's prefix), else to its hand-in ``<name>``.
 
-Each student's files are then matched to the released notebooks: by exact name first,
-then by content (the nbgrader cell ids a released notebook carries), then by name
-prefix (``03_return (1).ipynb``). Files that are not notebooks are named, never guessed.
+Each student's files are then matched to the released notebooks by the course's one chapter
+matcher, the hand-in's too (:func:`lecture5.student.find.match_chapters`): by exact name
+first, then by content (the nbgrader cell ids a released notebook carries), then by name
+(``03_return (1).ipynb``). Files that are not notebooks are named, never guessed.
 """
 
 from __future__ import annotations
 
 import hashlib
-import json
 import re
 import shutil
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..notebook import grade_ids, read_notebook
+from ..student.find import match_chapters
 from ..student.names import handin_student, safe_name
-from ..notebook import cells
 
 __all__ = ["DEFAULT_REGEXP", "Submission", "NotebookPlan", "gather", "plan_student",
            "safe_student_id", "read_notebook"]
@@ -221,29 +222,6 @@ def _BytesFile(data: bytes):
     return io.BytesIO(data)
 
 
-def read_notebook(data: bytes) -> tuple[dict | None, str | None]:
-    """Parse notebook bytes; return ``(nb, None)`` or ``(None, reason it is not a notebook)``."""
-    import nbformat
-
-    if not data.strip():
-        return None, "is empty"
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        return None, "is not a notebook (not UTF-8 text)"
-    try:
-        raw = json.loads(text)
-    except json.JSONDecodeError:
-        return None, "is not a notebook (invalid JSON)"
-    if not isinstance(raw, dict) or not isinstance(raw.get("cells"), list):
-        return None, "is not a notebook (JSON without notebook cells)"
-    try:
-        nb = nbformat.reads(text, as_version=4)
-    except Exception as exc:  # noqa: BLE001
-        return None, f"is not a notebook ({type(exc).__name__})"
-    return nb, None
-
-
 @dataclass
 class NotebookPlan:
     """What to grade for one student."""
@@ -255,60 +233,37 @@ class NotebookPlan:
     renamed: dict[str, str] = field(default_factory=dict)            # stem -> file
 
 
-def _grade_ids(nb) -> set[str]:
-    return {cell.grade_id for cell in cells(nb) if cell.grade_id}
-
-
 def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
-    """Match a student's files to the released notebooks ``{stem: released nb}``."""
+    """Match a student's files to the released notebooks ``{stem: released nb}``.
+
+    The match is :func:`lecture5.student.find.match_chapters`'s (the hand-in shows the same);
+    a chapter that stands under another name, and every file left over, are named in ``notes``.
+    """
     plan = NotebookPlan()
-    parsed = {}
-    for name, data in sub.files.items():
-        nb, reason = read_notebook(data) if name.endswith(".ipynb") else (None, "is not a notebook file")
-        parsed[name] = (nb, reason)
-    left = dict(parsed)
-    # 1. exact names
+    parsed = {name: read_notebook(data) if name.endswith(".ipynb") else (None, "is not a notebook file")
+              for name, data in sorted(sub.files.items())}
+    match = match_chapters({name: nb for name, (nb, _) in parsed.items()},
+                           {f"{stem}.ipynb": grade_ids(nb) for stem, nb in released.items()})
     for stem in released:
-        name = f"{stem}.ipynb"
-        if name in left:
-            nb, reason = left.pop(name)
-            if nb is None:
-                plan.unreadable[stem] = f"{name} {reason}"
-            else:
-                plan.use[stem] = (name, sub.files[name])
-    # 2. content: the released notebook whose cell ids the file carries
-    wanted = [s for s in released if s not in plan.use and s not in plan.unreadable]
-    ids = {s: _grade_ids(released[s]) for s in wanted}
-    for name, (nb, reason) in sorted(left.items()):
-        if nb is None or not wanted:
+        name = match.use.get(f"{stem}.ipynb")
+        if name is None:
+            plan.missing.append(stem)
             continue
-        overlap = {s: len(_grade_ids(nb) & ids[s]) for s in wanted}
-        best = max(overlap.values(), default=0)
-        hits = [s for s, n in overlap.items() if n == best]
-        if best > 0 and len(hits) == 1:
-            stem = hits[0]
-            plan.use[stem] = (name, sub.files[name])
+        nb, reason = parsed[name]
+        exact = name == f"{stem}.ipynb"
+        if nb is None:
+            plan.unreadable[stem] = f"{name} {reason}" if exact else f"{name} (submitted for {stem}) {reason}"
+            continue
+        plan.use[stem] = (name, sub.files[name])
+        if not exact:
             plan.renamed[stem] = name
-            wanted.remove(stem)
-            left.pop(name)
-    # 3. name prefix: "03_return (1).ipynb", "03_return-Copy1.ipynb"
-    for name, (nb, reason) in sorted(left.items()):
-        for stem in list(wanted):
-            if name.startswith(stem):
-                if nb is None:
-                    plan.unreadable[stem] = f"{name} (submitted for {stem}) {reason}"
-                else:
-                    plan.use[stem] = (name, sub.files[name])
-                    plan.renamed[stem] = name
-                wanted.remove(stem)
-                left.pop(name)
-                break
-    for stem, name in plan.renamed.items():
-        plan.notes.append(f"{stem} was submitted as {name!r}, graded as {stem}.ipynb")
-    plan.missing = [s for s in wanted if s not in plan.use and s not in plan.unreadable]
-    for name, (nb, reason) in sorted(left.items()):
-        what = "not a notebook" if nb is None else "matches no released notebook"
-        plan.notes.append(f"extra file {name!r} ignored ({what})")
+            plan.notes.append(f"{stem} was submitted as {name!r}, graded as {stem}.ipynb")
+    left = {name: "not a notebook" if parsed[name][0] is None else "matches no released notebook"
+            for name in match.extra}
+    for chapter, copies in match.copies.items():
+        left.update({name: f"another copy of {Path(chapter).stem}; {match.use[chapter]!r} stands for it"
+                     for name in copies})
+    plan.notes += [f"extra file {name!r} ignored ({why})" for name, why in sorted(left.items())]
     return plan
 
 

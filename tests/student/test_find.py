@@ -4,9 +4,12 @@ folder's chapters, and the grader's intake agreeing with both on the same files.
 from __future__ import annotations
 
 import os
+import shutil
 
 import pytest
 
+from lecture5 import notebook
+from lecture5.grading import intake
 from lecture5.student import find, manifest
 
 CHAPTERS = {"03_return.ipynb": ["ex-return", "test-return", "test-short"],
@@ -135,3 +138,33 @@ def test_notebook_folder(tmp_path, monkeypatch):
     monkeypatch.delenv("JPY_SESSION_NAME")
     monkeypatch.chdir(tmp_path)
     assert find.notebook_folder() == tmp_path.resolve()
+
+
+# -- the hand-in and the grader agree ---------------------------------------------------
+
+@pytest.mark.parametrize("stale_copy_of_3", [False, True])
+def test_hand_in_and_intake_see_the_same_chapter_in_a_misnamed_copy(tmp_path, stale_copy_of_3):
+    """``04_values-Copy1.ipynb`` holding chapter 3: the student's table and the grade both say
+    chapter 3 (or, next to a real ``03_return.ipynb``, a copy of it, and never chapter 4)."""
+    shutil.copy(manifest.NOTEBOOKS / "03_return.ipynb", tmp_path / "04_values-Copy1.ipynb")
+    shutil.copy(manifest.NOTEBOOKS / "05_bellman.ipynb", tmp_path / "05_bellman.ipynb")
+    if stale_copy_of_3:
+        shutil.copy(manifest.NOTEBOOKS / "03_return.ipynb", tmp_path / "03_return.ipynb")
+    found = find.find_chapters(tmp_path, manifest.chapters())
+    released = {p.stem: notebook.load(p) for p in manifest.chapter_paths(manifest.NOTEBOOKS)}
+    sub = intake.Submission("alice", {p.name: p.read_bytes() for p in tmp_path.iterdir()})
+    plan = intake.plan_student(sub, released)
+    handed_in = {ch: path.name for ch, path in found.paths.items()}
+    graded = {f"{stem}.ipynb": name for stem, (name, _) in plan.use.items()}
+    assert handed_in == graded
+    assert "04_values.ipynb" not in graded and "04_values" in plan.missing
+    if stale_copy_of_3:
+        assert graded["03_return.ipynb"] == "03_return.ipynb" and found.renamed == {} == plan.renamed
+        assert any("'04_values-Copy1.ipynb' also holds chapter 03_return" in w for w in found.warnings)
+        assert "extra file '04_values-Copy1.ipynb' ignored (another copy of 03_return; " \
+               "'03_return.ipynb' stands for it)" in plan.notes
+    else:
+        assert graded["03_return.ipynb"] == "04_values-Copy1.ipynb"
+        assert found.renamed == {"03_return.ipynb": "04_values-Copy1.ipynb"}
+        assert plan.renamed == {"03_return": "04_values-Copy1.ipynb"}
+        assert "03_return was submitted as '04_values-Copy1.ipynb', graded as 03_return.ipynb" in plan.notes
