@@ -246,9 +246,9 @@ def test_self_test_items(grade_id, capsys):
 
 
 def test_every_self_test_item_has_a_check_and_a_grade_cell():
-    cells = notebook.cells(notebook.load(course.SOURCE / "09_cheat_sheet.ipynb"))
-    answers = [c.grade_id for c in cells if c.is_solution]
-    grades = {c.grade_id: c.points for c in cells if c.is_grade}
+    nb = notebook.load(course.SOURCE / "09_cheat_sheet.ipynb")
+    answers = notebook.grade_ids(nb, roles=[notebook.ANSWER])
+    grades = {c.grade_id: c.points for c in notebook.cells(nb) if c.is_grade}
     assert sorted(answers) == sorted(ch09.ITEMS) == sorted(_SELF_TEST)
     for gid, (_, points) in ch09.ITEMS.items():
         assert grades["test-" + gid] == points

@@ -124,7 +124,7 @@ def release(course: Path, tmp: Path) -> dict[str, dict]:
     scratch = Path(tmp) / "release-scratch"
     dest = pipeline.scratch_course(scratch, sorted((course / "source" / ASSIGNMENT).glob("*.ipynb")))
     rel = pipeline.release_to(dest)
-    return {p.stem: json.loads(p.read_text(encoding="utf-8")) for p in rel.glob("*.ipynb")}
+    return {p.stem: notebook.load(p) for p in rel.glob("*.ipynb")}
 
 
 def hidden_lines() -> list[str]:

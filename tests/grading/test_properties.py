@@ -47,7 +47,7 @@ PASS_TRANSFORMER = "get_ipython().input_transformers_cleanup.append(lambda lines
 
 
 def _answer_ids(nb):
-    return [c.grade_id for c in notebook.cells(nb) if c.is_solution]
+    return notebook.grade_ids(nb, roles=[notebook.ANSWER])
 
 
 def _with_answers(master, replacements):

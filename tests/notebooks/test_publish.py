@@ -74,7 +74,7 @@ def test_no_solution_or_hidden_test_line_anywhere_in_the_copy(copy):
                 continue
             found = {ln.strip() for ln in text.splitlines()} & answers
             if path.suffix == ".ipynb":
-                found = {ln.strip() for c in notebook.cells(json.loads(text))
+                found = {ln.strip() for c in notebook.cells(notebook.load(path))
                          for ln in c.source.splitlines()} & answers
             assert not found, (path, sorted(found)[:3])
 
