@@ -43,6 +43,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .intake import IntakeError, safe_student_id
 from .results import Status, StudentRecord
 
 __all__ = ["LMS", "Roster", "RosterError", "LmsResult", "fill", "write", "report"]
@@ -62,8 +63,6 @@ class RosterError(ValueError):
 
 def _norm(value: str) -> str:
     """A key as the grader's student ids are spelled, case-folded: ``Jane Doe`` → ``jane-doe``."""
-    from .intake import IntakeError, safe_student_id
-
     try:
         return safe_student_id(value).casefold()
     except IntakeError:
@@ -171,6 +170,41 @@ def _who(roster: Roster, row: list[str]) -> str:
     return " · ".join(parts + keys) or "a row without name or id"
 
 
+def _key_index(rows: list[list[str]], header: list[str], keys: list[str],
+               student_rows: list[int]) -> list[dict[str, list[int]]]:
+    """Per key column, in order: normalized key value → the roster rows that hold it."""
+    index: list[dict[str, list[int]]] = []
+    for k in keys:
+        ki = header.index(k)
+        by_value: dict[str, list[int]] = {}
+        for i in student_rows:
+            value = _norm(rows[i][ki])
+            if value:
+                by_value.setdefault(value, []).append(i)
+        index.append(by_value)
+    return index
+
+
+def _other_rows(result: LmsResult, col: int, new_column: bool, student_rows: list[int],
+                max_score: float | None) -> None:
+    """Blank every student's cell; fill or check the ``Points Possible`` row."""
+    for i, row in enumerate(result.rows):
+        if i in student_rows:
+            row[col] = ""  # an explicit blank until a submission fills it
+        elif row[0].strip() == "Points Possible" and max_score is not None:
+            if new_column:
+                row[col] = _score(max_score)
+            elif row[col].strip():
+                try:
+                    possible = float(row[col])
+                except ValueError:
+                    continue
+                if abs(possible - max_score) > 1e-9:
+                    result.notes.append(f"the LMS column {result.column!r} is out of {row[col]} points, "
+                                        f"the grader's scores out of {_score(max_score)}: check the "
+                                        "assignment's points in the LMS")
+
+
 def fill(roster: Roster, records: list[StudentRecord], column: str | None = None,
          roster_key: str | None = None) -> LmsResult:
     """The roster with ``column`` filled from ``records`` (see the module's rules)."""
@@ -183,34 +217,10 @@ def fill(roster: Roster, records: list[StudentRecord], column: str | None = None
     col = header.index(column)
     rows = [list(r) + ([""] if new_column else []) for r in roster.rows]
     result = LmsResult(roster.lms, column, header, rows)
-    # index: normalized key value -> roster row numbers, per key column in order
     student_rows = [i for i, r in enumerate(rows) if roster.is_student(r, keys)]
-    index: list[dict[str, list[int]]] = []
-    for k in keys:
-        ki = header.index(k)
-        by_value: dict[str, list[int]] = {}
-        for i in student_rows:
-            value = _norm(rows[i][ki])
-            if value:
-                by_value.setdefault(value, []).append(i)
-        index.append(by_value)
+    index = _key_index(rows, header, keys, student_rows)
     max_scores = {r.max_score for r in records if r.max_score}
-    max_score = max(max_scores) if max_scores else None
-    for i, row in enumerate(rows):
-        if i not in student_rows:
-            if new_column and max_score is not None and row[0].strip() == "Points Possible":
-                row[col] = _score(max_score)
-            elif row[0].strip() == "Points Possible" and max_score is not None and row[col].strip():
-                try:
-                    possible = float(row[col])
-                except ValueError:
-                    possible = None
-                if possible is not None and abs(possible - max_score) > 1e-9:
-                    result.notes.append(f"the LMS column {column!r} is out of {row[col]} points, the "
-                                        f"grader's scores out of {_score(max_score)}: check the "
-                                        "assignment's points in the LMS")
-        else:
-            row[col] = ""  # an explicit blank until a submission fills it
+    _other_rows(result, col, new_column, student_rows, max(max_scores) if max_scores else None)
     matches = []  # (key priority, student, record, row hits)
     for rec in records:
         sid, hits, priority = _norm(rec.student), [], len(index)
