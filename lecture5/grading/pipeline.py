@@ -27,8 +27,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..notebook import ASSIGNMENT
+from .sandbox import KERNEL_NAME
+from .settings import GradingSettings
 
-__all__ = ["AUTOGRADE", "FEEDBACK", "configure", "point_at", "check", "PipelineError"]
+__all__ = ["AUTOGRADE", "FEEDBACK", "configure", "point_at", "check", "PipelineError", "nbgrader_config"]
 
 #: ``nbgrader autograde``: run with the grader's Execute (completion marker, transformer
 #: reset, event log, output cap, time budget), then nbgrader's own steps.
@@ -97,3 +99,39 @@ def check(c, where: str = "the course config") -> None:
     if wrong:
         raise PipelineError(f"{where} does not set up the grading pipeline ({', '.join(wrong)} "
                             "differ): it must call lecture5.grading.pipeline.configure(c, HERE)")
+
+
+def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: GradingSettings):
+    """The course's nbgrader_config.py, pointed at ``root``, ``db_url`` and the sandbox.
+
+    The course config sets up the pipeline (:func:`configure`); this only adds what is a
+    grader process's own: its folder, its gradebook, and the ``settings`` of the run
+    (timeout, time budget, output cap, sandbox kernel). Without a course config the
+    pipeline is set up here; a course config that sets up another pipeline raises
+    :class:`PipelineError`. The course build and every worker use it.
+    """
+    from traitlets.config import Config, PyFileConfigLoader  # traitlets comes with the course extra
+
+    course_config = Path(course_config)
+    if course_config.exists():
+        c = PyFileConfigLoader(course_config.name, path=str(course_config.parent)).load_config()
+    else:
+        c = Config()
+        configure(c, root)
+    check(c, str(course_config))
+    point_at(c, root)
+    c.CourseDirectory.root = str(root)
+    c.CourseDirectory.course_id = ASSIGNMENT if "course_id" not in c.CourseDirectory \
+        else c.CourseDirectory.course_id
+    c.CourseDirectory.db_url = db_url
+    c.CourseDirectory.assignment_id = ASSIGNMENT
+    c.Autograde.create_student = True
+    if settings.timeout:
+        c.Execute.timeout = int(settings.timeout)
+    c.GradingExecute.notebook_budget = int(settings.notebook_budget)
+    c.GradingExecute.max_output_bytes = int(settings.max_output_bytes)
+    if settings.sandbox:
+        c.Execute.kernel_name = KERNEL_NAME
+        c.KernelManager.transport = "ipc"
+        # KernelManager.ip and .connection_file: per kernel, in Grader._autograde_one
+    return c

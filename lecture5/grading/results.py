@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, fields
 from enum import Enum
 from pathlib import Path
 
-__all__ = ["Status", "StudentRecord", "StateStore", "DbStore", "write_csv", "summary",
+__all__ = ["Status", "ChapterState", "ChapterResult", "StudentRecord", "StateStore", "DbStore", "write_csv", "summary",
            "pending_record", "CSV_FIELDS"]
 
 CSV_FIELDS = ["student", "status", "score", "max_score", "problems"]
@@ -40,6 +40,70 @@ class Status(str, Enum):
         return self.value
 
 
+class ChapterState(str, Enum):
+    """What became of one chapter of a student's submission, as the state files spell it."""
+
+    GRADED = "graded"    # autograded: score, max_score and cells are known
+    MISSING = "missing"  # not submitted
+    FAILED = "failed"    # submitted, but not gradable (not a notebook, the kernel died, …)
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass
+class ChapterResult:
+    """One chapter of one student: its state, its points once graded, why not otherwise.
+
+    Stored in ``OUT/state/<student>.json`` as ``{"state": …, "score": …, "max_score": …,
+    "cells": {grade id: points}, "why": …}``, with the keys that are ``None`` left out (the
+    shape the grader has always written); keys this version does not know are kept.
+
+    Examples
+    --------
+    >>> c = ChapterResult.from_dict({"state": "graded", "max_score": 3.0, "score": 1.0,
+    ...                              "cells": {"test-return": 1.0}})
+    >>> c.state is ChapterState.GRADED, c.graded, c.to_dict()["score"]
+    (True, True, 1.0)
+    >>> ChapterResult(ChapterState.MISSING, why="05_bellman.ipynb is missing").to_dict()
+    {'state': 'missing', 'why': '05_bellman.ipynb is missing'}
+    """
+
+    state: ChapterState
+    score: float | None = None
+    max_score: float | None = None
+    cells: dict[str, float | None] | None = None
+    why: str | None = None
+    #: keys of a stored chapter this version does not know, kept as they were
+    extra: dict = field(default_factory=dict, repr=False)
+
+    def __post_init__(self):
+        self.state = ChapterState(self.state)
+
+    @property
+    def graded(self) -> bool:
+        return self.state is ChapterState.GRADED
+
+    def to_dict(self) -> dict:
+        out = {"state": self.state.value}
+        for name in ("score", "max_score", "cells", "why"):
+            if getattr(self, name) is not None:
+                out[name] = getattr(self, name)
+        out.update(self.extra)
+        return out
+
+    @classmethod
+    def from_dict(cls, data) -> "ChapterResult":
+        """A stored chapter; :class:`ValueError` if it is not one (the record is then graded again)."""
+        if isinstance(data, cls):
+            return data
+        if not isinstance(data, dict) or "state" not in data:
+            raise ValueError(f"not a chapter result: {data!r}")
+        names = {"state", "score", "max_score", "cells", "why"}
+        return cls(**{k: v for k, v in data.items() if k in names},
+                   extra={k: v for k, v in data.items() if k not in names})
+
+
 _WORDS = {Status.GRADED: "graded", Status.PROBLEMS: "graded, with problems",
           Status.MISSING: "missing notebooks", Status.NOT_GRADABLE: "not gradable",
           Status.PENDING: "not graded yet"}
@@ -49,9 +113,9 @@ _WORDS = {Status.GRADED: "graded", Status.PROBLEMS: "graded, with problems",
 class StudentRecord:
     """One student's result: a CSV row, ``OUT/state/<student>.json``, a row of the results table.
 
-    ``chapters`` maps a notebook stem to ``{"state": "graded" | "missing" | "failed", ...}``
-    with ``score``, ``max_score`` and ``cells`` once graded, ``why`` otherwise. ``score`` is
-    ``None`` when the student is not gradable or pending, never a made-up 0.
+    ``chapters`` maps a notebook stem to its :class:`ChapterResult` (dicts of the stored
+    form are accepted too). ``score`` is ``None`` when the student is not gradable or
+    pending, never a made-up 0.
 
     Examples
     --------
@@ -68,7 +132,7 @@ class StudentRecord:
     score: float | None = None
     max_score: float | None = None
     problems: list[str] = field(default_factory=list)
-    chapters: dict[str, dict] = field(default_factory=dict)
+    chapters: dict[str, ChapterResult] = field(default_factory=dict)
     seconds: float | None = None
     worker: int | None = None
     fingerprint: str | None = None
@@ -81,6 +145,9 @@ class StudentRecord:
 
     def __post_init__(self):
         self.status = Status(self.status)
+        if not isinstance(self.chapters, dict):
+            raise ValueError(f"chapters: a dict of chapter results, not {self.chapters!r}")
+        self.chapters = {stem: ChapterResult.from_dict(c) for stem, c in self.chapters.items()}
 
     def to_dict(self) -> dict:
         """The JSON form (the format of the state files and of the results table)."""
@@ -89,6 +156,8 @@ class StudentRecord:
             value = getattr(self, f.name)
             if f.name == "extra" or (f.name in self._OPTIONAL and value is None):
                 continue
+            if f.name == "chapters":
+                value = {stem: c.to_dict() for stem, c in value.items()}
             out[f.name] = value.value if isinstance(value, Status) else value
         out.update(self.extra)
         return out
@@ -198,7 +267,7 @@ def write_csv(path: Path, records: list[StudentRecord], chapters: list[str]) -> 
                "max_score": _points(rec.max_score), "problems": "; ".join(rec.problems)}
         for stem in chapters:
             c = rec.chapters.get(stem)
-            row[stem] = _points(c["score"]) if c and c.get("state") == "graded" else ""
+            row[stem] = _points(c.score) if c and c.graded else ""
         rows.append(row)
     fd, tmp = tempfile.mkstemp(dir=Path(path).parent, suffix=".csv.tmp")
     with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:

@@ -19,6 +19,10 @@ runs the ordinary ipykernel under
   root's capabilities, root-only files and other graders' kernels are out of reach and
   the process cap counts only this kernel's processes.
 
+The launcher reads three variables of its environment (:data:`SCRATCH_VAR`, :data:`UID_VAR`,
+:data:`STDERR_VAR`; :func:`set_kernel_env` sets them). :mod:`lecture5.grading.probe` starts
+kernels of this spec from the host and checks their walls.
+
 Every kernel gets a runtime folder of its own (:func:`prepare_runtime`, fresh, 0700, owned
 by the sandbox uid); the launcher refuses to start a kernel whose runtime folder holds
 anything besides its connection file, so no kernel sees what an earlier one left.
@@ -42,11 +46,21 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["KERNEL_NAME", "SandboxSettings", "SandboxError", "SandboxKernel", "install_kernel_spec",
-           "sandbox_uid", "prepare_scratch", "prepare_runtime", "probe", "missing_tools",
-           "interpreter_paths", "system_paths", "mount_plan", "bwrap_args"]
+from .settings import GradingSettings
+
+__all__ = ["KERNEL_NAME", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "SandboxSettings", "SandboxError",
+           "install_kernel_spec", "sandbox_uid", "prepare_scratch", "prepare_runtime", "missing_tools",
+           "interpreter_paths", "system_paths", "mount_plan", "bwrap_args", "set_kernel_env"]
 
 KERNEL_NAME = "lecture5-sandbox"
+
+# The launcher's environment protocol: what the grader sets for each kernel it starts.
+#: The kernel's one writable folder (required).
+SCRATCH_VAR = "L5_SANDBOX_SCRATCH"
+#: The unprivileged uid the kernel runs as (only when the grader is root; else unset).
+UID_VAR = "L5_SANDBOX_UID"
+#: A file the kernel's stdout and stderr are appended to (optional).
+STDERR_VAR = "L5_SANDBOX_STDERR"
 
 _TOOLS = ("bwrap", "prlimit")
 
@@ -80,8 +94,8 @@ class SandboxSettings:
         and runtime folders must lie inside one of them
     """
 
-    memory_bytes: int = 2 * 1024**3
-    nproc: int = 128
+    memory_bytes: int = GradingSettings.memory_bytes
+    nproc: int = GradingSettings.nproc
     fsize_bytes: int = 64 * 1024**2
     readonly: list[str] = field(default_factory=list)
     protected: list[str] = field(default_factory=list)
@@ -146,6 +160,23 @@ def _inside(path: str, folder: str) -> bool:
     return path == folder or folder == "/" or path.startswith(folder.rstrip("/") + "/")
 
 
+def _clean(path: str) -> str:
+    """``path`` without a trailing ``/`` (``/`` itself stays)."""
+    return path.rstrip("/") or "/"
+
+
+def _readonly_mounts(readonly, writable, protected, special) -> set[str]:
+    """The read-only paths :func:`mount_plan` binds: never ``/``, a protected folder's parent,
+    a special folder, nor a path already visible through another read-only one (with no
+    writable folder in between)."""
+    ro = {_clean(r) for r in readonly}
+    ro = {r for r in ro if r != "/" and r not in writable
+          and not any(_inside(p, r) for p in protected) and not any(_inside(s, r) for s in special)
+          and not _inside(r, "/dev") and not _inside(r, "/proc")}
+    return {r for r in ro if not any(o != r and _inside(r, o) and not any(
+        _inside(r, w) and _inside(w, o) for w in writable) for o in ro)}
+
+
 def mount_plan(readonly, writable=(), symlinks=None, protected=()) -> list[tuple[str, ...]]:
     """What bwrap mounts, in order, into an empty root: the sandbox's whole file system.
 
@@ -178,27 +209,18 @@ def mount_plan(readonly, writable=(), symlinks=None, protected=()) -> list[tuple
     ...
     ValueError: the writable folder /srv/out would expose /srv/out/work
     """
-    def clean(path):
-        return path.rstrip("/") or "/"
-
     special = ("/dev", "/proc", "/tmp")
-    protected = sorted({clean(p) for p in protected} - {"/"})
-    writable = sorted({clean(w) for w in writable})
+    protected = sorted({_clean(p) for p in protected} - {"/"})
+    writable = sorted({_clean(w) for w in writable})
     for w in writable:
         exposed = [p for p in protected if _inside(p, w)] + [s for s in special if _inside(s, w)]
         if exposed:
             raise ValueError(f"the writable folder {w} would expose {exposed[0]}")
-    ro = {clean(r) for r in readonly}
-    ro = {r for r in ro if r != "/" and r not in writable
-          and not any(_inside(p, r) for p in protected) and not any(_inside(s, r) for s in special)
-          and not _inside(r, "/dev") and not _inside(r, "/proc")}
-    # inside another read-only path, and no writable one in between: already visible
-    ro = {r for r in ro if not any(o != r and _inside(r, o) and not any(
-        _inside(r, w) and _inside(w, o) for w in writable) for o in ro)}
     plan = [("dev", "/dev"), ("proc", "/proc"), ("tmpfs", "/tmp")]
     made, bound = {"/", *special}, []
-    mounts = [("ro-bind", r) for r in ro] + [("bind", w) for w in writable]
-    mounts += [("symlink", target, clean(link)) for link, target in (symlinks or {}).items()]
+    mounts = [("ro-bind", r) for r in _readonly_mounts(readonly, writable, protected, special)]
+    mounts += [("bind", w) for w in writable]
+    mounts += [("symlink", target, _clean(link)) for link, target in (symlinks or {}).items()]
     for op in sorted(mounts, key=lambda m: (m[-1].count("/"), m[-1])):
         folder = ""
         for part in op[-1].split("/")[1:-1]:
@@ -242,6 +264,25 @@ def bwrap_args(plan) -> list[str]:
     return args
 
 
+def set_kernel_env(env, scratch, uid: int | None, stderr=None):
+    """Set the launcher's variables for one kernel in ``env`` (``os.environ`` or a copy); return it.
+
+    Examples
+    --------
+    >>> env = set_kernel_env({"PATH": "/usr/bin", UID_VAR: "61001"}, "/srv/out/work/w0/scratch/alice", None)
+    >>> sorted(env.items())
+    [('L5_SANDBOX_SCRATCH', '/srv/out/work/w0/scratch/alice'), ('PATH', '/usr/bin')]
+    """
+    for var in (SCRATCH_VAR, UID_VAR, STDERR_VAR):
+        env.pop(var, None)
+    env[SCRATCH_VAR] = str(scratch)
+    if uid is not None:
+        env[UID_VAR] = str(uid)
+    if stderr is not None:
+        env[STDERR_VAR] = str(stderr)
+    return env
+
+
 def sandbox_uid(worker: int) -> int | None:
     """An unprivileged uid for one worker's kernels (None when the grader is not root)."""
     if os.geteuid() != 0:
@@ -251,16 +292,18 @@ def sandbox_uid(worker: int) -> int | None:
 
 _LAUNCHER = r'''
 # Generated by lecture5.grading.sandbox: starts one grading kernel in the sandbox.
-# argv[1] is the connection file, alone in the kernel's own runtime folder; L5_SANDBOX_SCRATCH
-# the writable folder, L5_SANDBOX_UID the uid. The functions are copies of lecture5.grading.sandbox's.
+# argv[1] is the connection file, alone in the kernel's own runtime folder; the environment
+# names the writable folder (SCRATCH_VAR), the uid (UID_VAR) and the log (STDERR_VAR).
+# The constants and functions are copies of lecture5.grading.sandbox's.
 from __future__ import annotations
 import os, sys
 S = SETTINGS
+CONSTANTS
 FUNCTIONS
 conn = os.path.realpath(sys.argv[1])
 run = os.path.dirname(conn)
-scratch = os.path.realpath(os.environ["L5_SANDBOX_SCRATCH"])
-uid = os.environ.get("L5_SANDBOX_UID", "")
+scratch = os.path.realpath(os.environ[SCRATCH_VAR])
+uid = os.environ.get(UID_VAR, "")
 for what, path in (("connection file", conn), ("scratch folder", scratch)):
     if not any(_inside(path, p) and path != p for p in S["protected"]):
         sys.exit("lecture5 sandbox: the %s %s is outside the grader's folders" % (what, path))
@@ -270,8 +313,8 @@ try:
     plan = mount_plan(S["readonly"] + [conn], [scratch, run], S["symlinks"], S["protected"])
 except ValueError as exc:
     sys.exit("lecture5 sandbox: %s" % exc)
-if os.environ.get("L5_SANDBOX_STDERR"):
-    fd = os.open(os.environ["L5_SANDBOX_STDERR"], os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
+if os.environ.get(STDERR_VAR):
+    fd = os.open(os.environ[STDERR_VAR], os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
     os.dup2(fd, 2)
     os.dup2(fd, 1)
 args = ["prlimit", "--as=%d" % S["memory"], "--nproc=%d" % S["nproc"], "--fsize=%d" % S["fsize"],
@@ -309,8 +352,12 @@ def _launcher_settings(settings: SandboxSettings) -> dict:
 
 
 def _launcher_script(s: dict) -> str:
-    functions = "\n\n".join(inspect.getsource(f) for f in (_inside, mount_plan, bwrap_args))
-    return _LAUNCHER.replace("SETTINGS", json.dumps(s), 1).replace("FUNCTIONS", functions, 1)
+    functions = "\n\n".join(inspect.getsource(f) for f in (_inside, _clean, _readonly_mounts, mount_plan,
+                                                            bwrap_args))
+    constants = "\n".join(f"{name} = {value!r}" for name, value in
+                          (("SCRATCH_VAR", SCRATCH_VAR), ("UID_VAR", UID_VAR), ("STDERR_VAR", STDERR_VAR)))
+    return (_LAUNCHER.replace("SETTINGS", json.dumps(s), 1).replace("CONSTANTS", constants, 1)
+            .replace("FUNCTIONS", functions, 1))
 
 
 def install_kernel_spec(data_dir: Path, settings: SandboxSettings) -> Path:
@@ -361,183 +408,3 @@ def prepare_runtime(path: Path, uid: int | None) -> Path:
         os.chown(path, uid, uid)
     os.chmod(path, stat.S_IRWXU)
     return path
-
-
-class SandboxKernel:
-    """One sandboxed kernel of the spec in ``data_dir``, in ``folder`` (which must lie inside a
-    protected folder): a fresh ``folder/scratch`` and ``folder/runtime``, its stderr in
-    ``folder/kernel.log``. Scratch and runtime are removed when the kernel has stopped.
-
-    ``with SandboxKernel(...) as k: k.run("print(1)")`` → ``("ok", "1\\n")``.
-    """
-
-    def __init__(self, data_dir: Path, folder: Path, uid: int | None, timeout: float = 30.0):
-        self.data_dir, self.folder, self.uid, self.timeout = Path(data_dir), Path(folder), uid, timeout
-        self.scratch, self.runtime = self.folder / "scratch", self.folder / "runtime"
-        self.stderr_log = self.folder / "kernel.log"
-        self.km = self.kc = None
-
-    def __enter__(self) -> SandboxKernel:
-        from jupyter_client.kernelspec import KernelSpecManager
-        from jupyter_client.manager import KernelManager
-
-        missing = missing_tools()
-        if missing:
-            raise SandboxError(f"missing tools: {', '.join(missing)} (Debian: apt-get install "
-                               "bubblewrap util-linux)")
-        self.folder.mkdir(parents=True, exist_ok=True)
-        prepare_scratch(self.scratch, self.uid)
-        prepare_runtime(self.runtime, self.uid)
-        if self.stderr_log.exists():
-            self.stderr_log.unlink()
-        env = dict(os.environ, L5_SANDBOX_SCRATCH=str(self.scratch), L5_SANDBOX_STDERR=str(self.stderr_log))
-        env.pop("L5_SANDBOX_UID", None)
-        if self.uid is not None:
-            env["L5_SANDBOX_UID"] = str(self.uid)
-        ksm = KernelSpecManager(kernel_dirs=[str(self.data_dir / "kernels")])
-        self.km = KernelManager(kernel_name=KERNEL_NAME, kernel_spec_manager=ksm, transport="ipc",
-                                ip=str(self.runtime / "kernel"))
-        self.km.connection_file = str(self.runtime / "kernel.json")
-        try:
-            try:
-                self.km.start_kernel(env=env, cwd=str(self.scratch))
-            except Exception as exc:  # noqa: BLE001 — any failure to start is a refusal
-                raise SandboxError(f"the sandboxed kernel could not start: {exc}") from exc
-            self.kc = self.km.client()
-            self.kc.start_channels()
-            _wait_ready(self.km, self.kc, self.stderr_log, self.timeout)
-        except BaseException:
-            self.__exit__(None, None, None)
-            raise
-        return self
-
-    def run(self, code: str, timeout: float | None = None) -> tuple[str, str]:
-        """Execute ``code``; ``(status, printed text)`` (an error's ``ename: evalue`` is appended)."""
-        out = []
-
-        def hook(msg):
-            if msg["msg_type"] == "stream":
-                out.append(msg["content"].get("text", ""))
-
-        reply = self.kc.execute_interactive(code, timeout=timeout or self.timeout, output_hook=hook)
-        content = reply["content"]
-        if content["status"] != "ok":
-            out.append(f"{content.get('ename', '')}: {content.get('evalue', '')}")
-        return content["status"], "".join(out)
-
-    def __exit__(self, *exc) -> None:
-        try:
-            if self.kc is not None:
-                self.kc.stop_channels()
-            if self.km is not None and self.km.has_kernel:
-                self.km.shutdown_kernel(now=True)
-        finally:
-            for path in (self.scratch, self.runtime):
-                shutil.rmtree(path, ignore_errors=True)
-
-
-_PROBE = r"""
-import json, os, socket
-r = {"uid": os.getuid()}
-try:
-    socket.create_connection(("1.1.1.1", 53), timeout=1.0); r["network"] = True
-except OSError:
-    r["network"] = False
-def _seen(top):
-    # what of top the kernel sees besides its mounts and the empty folders that lead to them
-    def mine(p):
-        return any(p == a or p.startswith(a + "/") for a in ALLOWED)
-    def leads(p):
-        return any(a.startswith(p + "/") for a in ALLOWED)
-    if not os.path.lexists(top):
-        return []
-    if mine(top):  # a sensitive folder inside a mount: the mount shows it
-        return [top]
-    seen = []
-    for folder, dirs, files in os.walk(top):
-        for name in files:
-            p = os.path.join(folder, name)
-            if not mine(p):
-                seen.append(p)
-        keep = []
-        for name in dirs:
-            p = os.path.join(folder, name)
-            if leads(p) and not mine(p):
-                keep.append(name)
-            elif not mine(p):
-                seen.append(p)
-        dirs[:] = keep
-    return seen
-r["visible"] = {p: _seen(p)[:3] for p in SENSITIVE if _seen(p)}
-def _can_write(path):
-    try:
-        with open(path, "w") as fh:
-            fh.write("x")
-        os.unlink(path)
-        return True
-    except OSError:
-        return False
-r["writable"] = [p for p in WRITE_TESTS if _can_write(p)]
-r["scratch_writable"] = _can_write(os.path.join(os.getcwd(), "l5-probe-write-test"))
-print("L5PROBE" + json.dumps(r))
-"""
-
-
-def probe(data_dir: Path, folder: Path, uid: int | None, sensitive: list[str], write_tests: list[str],
-          timeout: float = 30.0) -> dict:
-    """Start one sandboxed kernel in ``folder`` (inside a protected folder), check its walls, stop it.
-
-    The kernel must not reach the network, must see nothing of the ``sensitive`` folders
-    besides the mounts inside them (of the spec, ``sandbox.json``: the venv may live in
-    the home folder; its own scratch and runtime folders) and the empty folders that
-    lead there, must not be able to create any of
-    the ``write_tests`` files, and must be able to write its scratch folder. Raises
-    :class:`SandboxError` with a readable reason otherwise, or if the kernel does not start.
-    """
-    spec = json.loads((Path(data_dir) / "kernels" / KERNEL_NAME / "sandbox.json").read_text())
-    with SandboxKernel(data_dir, folder, uid, timeout) as kernel:
-        allowed = [str(p) for p in spec["readonly"] + [str(kernel.scratch), str(kernel.runtime)]]
-        code = (f"ALLOWED = {allowed!r}\nSENSITIVE = {[str(p) for p in sensitive]!r}\n"
-                f"WRITE_TESTS = {[str(p) for p in write_tests]!r}\n" + _PROBE)
-        status, text = kernel.run(code, timeout)
-        if status != "ok" or "L5PROBE" not in text:
-            raise SandboxError(f"the sandbox probe failed: {text.strip()[-300:]}")
-        result = json.loads(text.split("L5PROBE", 1)[1].splitlines()[0])
-    _judge(result, uid)
-    return result
-
-
-def _wait_ready(km, kc, stderr_log: Path, timeout: float) -> None:
-    """Until the kernel answers; :class:`SandboxError` (with its last stderr lines) if it exits or hangs."""
-    import time
-
-    deadline = time.monotonic() + timeout
-    while True:
-        try:
-            kc.wait_for_ready(timeout=2)
-            return
-        except Exception as exc:  # noqa: BLE001
-            if not km.is_alive():
-                tail = stderr_log.read_text(errors="replace").strip().splitlines()[-3:] \
-                    if stderr_log.exists() else []
-                raise SandboxError("the sandboxed kernel exited at once: "
-                                   + (" / ".join(tail) or "no error output")) from exc
-            if time.monotonic() > deadline:
-                raise SandboxError(f"the sandboxed kernel did not answer within {timeout:.0f} s") from exc
-
-
-def _judge(result: dict, uid: int | None) -> None:
-    """:class:`SandboxError` naming every wall the probe found open."""
-    problems = []
-    if result["network"]:
-        problems.append("the kernel can reach the network")
-    for folder, seen in result["visible"].items():
-        problems.append(f"the kernel can see into {folder} ({', '.join(seen)})")
-    if result["writable"]:
-        problems.append(f"the kernel can write {', '.join(result['writable'])}")
-    if not result["scratch_writable"]:
-        problems.append("the kernel cannot write its scratch folder")
-    if uid is not None and result["uid"] != uid:
-        problems.append(f"the kernel runs as uid {result['uid']}, not {uid}")
-    if problems:
-        raise SandboxError("the sandbox leaks: " + "; ".join(problems))

@@ -25,58 +25,36 @@ from pathlib import Path
 
 from ..notebook import ASSIGNMENT, cell_label, cells, load
 from . import execute as ex
-from . import pipeline
+from . import sandbox
 from .intake import NotebookPlan, read_notebook
-from .results import Status, StudentRecord
+from .pipeline import nbgrader_config
+from .results import ChapterResult, ChapterState, Status, StudentRecord
 from .scan import changed_test_cells, course_answer_uses, scan_flags
+from .settings import GradingSettings
 
-__all__ = ["Grader", "status_of", "nbgrader_config"]
+__all__ = ["Grader", "status_of", "worker_main"]
 
 
-def status_of(chapters: dict, problems: list[str]) -> Status:
-    states = {c["state"] for c in chapters.values()}
-    if "failed" in states:
+def status_of(chapters: dict[str, ChapterResult], problems: list[str]) -> Status:
+    """A student's status from their chapters and the problems named.
+
+    A chapter that failed makes the student not gradable; else a missing chapter makes the
+    submission incomplete; else any problem is named in the status.
+
+    Examples
+    --------
+    >>> graded = ChapterResult(ChapterState.GRADED, 3.0, 3.0)
+    >>> status_of({"03_return": graded}, []), status_of({"03_return": graded}, ["renamed"])
+    (<Status.GRADED: 'graded'>, <Status.PROBLEMS: 'graded-with-problems'>)
+    >>> status_of({"03_return": graded, "05_bellman": ChapterResult(ChapterState.MISSING)}, [])
+    <Status.MISSING: 'missing-notebooks'>
+    """
+    states = {c.state for c in chapters.values()}
+    if ChapterState.FAILED in states:
         return Status.NOT_GRADABLE
-    if "missing" in states:
+    if ChapterState.MISSING in states:
         return Status.MISSING
     return Status.PROBLEMS if problems else Status.GRADED
-
-
-def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: dict):
-    """The course's nbgrader_config.py, pointed at ``root``, ``db_url`` and the sandbox.
-
-    The course config sets up the pipeline (:func:`lecture5.grading.pipeline.configure`);
-    this only adds what is the worker's own: its folder, its gradebook, and the
-    ``settings`` of the run (timeout, time budget, output cap, sandbox kernel). Without a
-    course config the pipeline is set up here; a course config that sets up another
-    pipeline raises :class:`~lecture5.grading.pipeline.PipelineError`.
-    """
-    from traitlets.config import Config, PyFileConfigLoader
-
-    if course_config.exists():
-        c = PyFileConfigLoader(course_config.name, path=str(course_config.parent)).load_config()
-    else:
-        c = Config()
-        pipeline.configure(c, root)
-    pipeline.check(c, str(course_config))
-    pipeline.point_at(c, root)
-    c.CourseDirectory.root = str(root)
-    c.CourseDirectory.course_id = ASSIGNMENT if "course_id" not in c.CourseDirectory \
-        else c.CourseDirectory.course_id
-    c.CourseDirectory.db_url = db_url
-    c.CourseDirectory.assignment_id = ASSIGNMENT
-    c.Autograde.create_student = True
-    if settings.get("timeout"):
-        c.Execute.timeout = int(settings["timeout"])
-    c.GradingExecute.notebook_budget = int(settings.get("notebook_budget", 300))
-    c.GradingExecute.max_output_bytes = int(settings.get("max_output_bytes", 2_000_000))
-    if settings.get("sandbox"):
-        from .sandbox import KERNEL_NAME
-
-        c.Execute.kernel_name = KERNEL_NAME
-        c.KernelManager.transport = "ipc"
-        # KernelManager.ip and .connection_file: per kernel, in Grader._autograde_one
-    return c
 
 
 class _ListHandler(logging.Handler):
@@ -95,7 +73,7 @@ class _ListHandler(logging.Handler):
 class Grader:
     """Grades students in one worker course. Build once per worker process."""
 
-    def __init__(self, root: Path, course_config: Path, db_url: str, settings: dict,
+    def __init__(self, root: Path, course_config: Path, db_url: str, settings: GradingSettings,
                  worker: int = 0):
         from nbgrader.coursedir import CourseDirectory
 
@@ -107,18 +85,14 @@ class Grader:
         self.coursedir = CourseDirectory(config=self.config)
         self.uid = None
         self._kernels = 0  # kernels started: each gets runtime/k<n>
-        if settings.get("sandbox"):
-            from . import sandbox
-
+        self.kernel_log = settings.log_dir / f"kernels-w{worker}.log" if settings.out else None
+        if settings.sandbox:
             self.uid = sandbox.sandbox_uid(worker)
             (self.root / "runtime").mkdir(mode=0o700, exist_ok=True)  # the kernels' own folders go inside
-            data_dir = settings["kernel_data_dir"]
+            data_dir = str(settings.kernel_data_dir)
             os.environ["JUPYTER_PATH"] = data_dir + os.pathsep + os.environ.get("JUPYTER_PATH", "")
             os.environ["JUPYTER_RUNTIME_DIR"] = str(self.root / "runtime")
-            if self.uid is not None:
-                os.environ["L5_SANDBOX_UID"] = str(self.uid)
-            os.environ["L5_SANDBOX_STDERR"] = str(Path(settings["out"]) / "logs" / f"kernels-w{worker}.log")
-            (Path(settings["out"]) / "logs").mkdir(parents=True, exist_ok=True)
+            settings.log_dir.mkdir(parents=True, exist_ok=True)
         self.source = self.root / "source" / ASSIGNMENT
         self.release = self.root / "release" / ASSIGNMENT
         self.released = {p.stem: load(p) for p in sorted(self.release.glob("*.ipynb"))}
@@ -168,34 +142,34 @@ class Grader:
         chapters = self._submit(student, plan, problems)
         logs = self._autograde_all(student, plan, chapters, problems)
         self._read_scores(student, chapters)
-        if any(c["state"] == "graded" for c in chapters.values()):
+        if any(c.graded for c in chapters.values()):
             ok, log = self._run(GenerateFeedback, student)
             logs.append(f"==== generate_feedback\n{log}")
             problems += self._publish_feedback(student, plan, out_feedback)
-        problems += [c["why"] for c in chapters.values() if c["state"] != "graded"]
+        problems += [c.why for c in chapters.values() if not c.graded]
         log_dir.mkdir(parents=True, exist_ok=True)
         (log_dir / f"{student}.log").write_text("\n".join(logs), encoding="utf-8")
-        score = sum(c["score"] for c in chapters.values() if c["state"] == "graded")
+        score = sum(c.score for c in chapters.values() if c.graded)
         status = status_of(chapters, problems)
         record = StudentRecord(
             student, status,
             score=None if status == Status.NOT_GRADABLE else round(score, 4),
-            max_score=round(sum(c.get("max_score", 0.0) for c in chapters.values()), 4),
+            max_score=round(sum(c.max_score or 0.0 for c in chapters.values()), 4),
             problems=problems, chapters=chapters,
             seconds=round(time.monotonic() - started, 2), worker=self.worker)
         _write_student_feedback_summary(out_feedback / student, record)
         return record
 
-    def _submit(self, student: str, plan: NotebookPlan, problems: list[str]) -> dict[str, dict]:
+    def _submit(self, student: str, plan: NotebookPlan, problems: list[str]) -> dict[str, ChapterResult]:
         """Put the student's notebooks into ``submitted/``, scan them; the chapters not to grade."""
         submitted = self.root / "submitted" / student / ASSIGNMENT
         submitted.mkdir(parents=True)
-        chapters: dict[str, dict] = {}
+        chapters: dict[str, ChapterResult] = {}
         for stem in self.released:
             if stem in plan.unreadable:
-                chapters[stem] = {"state": "failed", "why": plan.unreadable[stem]}
+                chapters[stem] = ChapterResult(ChapterState.FAILED, why=plan.unreadable[stem])
             elif stem not in plan.use:
-                chapters[stem] = {"state": "missing", "why": f"{stem}.ipynb is missing"}
+                chapters[stem] = ChapterResult(ChapterState.MISSING, why=f"{stem}.ipynb is missing")
         for stem, (name, data) in plan.use.items():
             (submitted / f"{stem}.ipynb").write_bytes(data)
             nb, _ = read_notebook(data)
@@ -227,9 +201,9 @@ class Grader:
             events = list(ex.EVENTS)
             graded = (self.root / "autograded" / student / ASSIGNMENT / f"{stem}.ipynb").exists()
             if not graded:
-                chapters[stem] = {"state": "failed", "why": _failure_reason(stem, events, log)}
+                chapters[stem] = ChapterResult(ChapterState.FAILED, why=_failure_reason(stem, events, log))
                 continue
-            chapters[stem] = {"state": "graded"}
+            chapters[stem] = ChapterResult(ChapterState.GRADED)
             problems += _event_problems(stem, events)
             problems += self._output_problems(student, stem)
         return logs
@@ -240,12 +214,10 @@ class Grader:
         scratch = self.root / "scratch" / student
         self._kernels += 1
         runtime = self.root / "runtime" / f"k{self._kernels}"
-        if self.settings.get("sandbox"):
-            from .sandbox import prepare_runtime, prepare_scratch
-
-            prepare_scratch(scratch, self.uid)
-            prepare_runtime(runtime, self.uid)
-            os.environ["L5_SANDBOX_SCRATCH"] = str(scratch)
+        if self.settings.sandbox:
+            sandbox.prepare_scratch(scratch, self.uid)
+            sandbox.prepare_runtime(runtime, self.uid)
+            sandbox.set_kernel_env(os.environ, scratch, self.uid, self.kernel_log)  # the launcher reads them
             os.environ["JUPYTER_RUNTIME_DIR"] = str(runtime)
             # nbclient builds the kernel manager from the converter's config, built anew in _run
             self.config.KernelManager.ip = str(runtime / "kernel")
@@ -272,15 +244,15 @@ class Grader:
                                f"({str(o.get('evalue', ''))[:120]})")
         return out
 
-    def _read_scores(self, student: str, chapters: dict) -> None:
+    def _read_scores(self, student: str, chapters: dict[str, ChapterResult]) -> None:
         from nbgrader.api import Gradebook, MissingEntry
 
         with Gradebook(self.db_url, self.coursedir.course_id) as gb:
             assignment = gb.find_assignment(ASSIGNMENT)
             maxima = {nb.name: nb.max_score for nb in assignment.notebooks}
             for stem, c in chapters.items():
-                c["max_score"] = float(maxima.get(stem, 0.0))
-                if c["state"] != "graded":
+                c.max_score = float(maxima.get(stem, 0.0))
+                if not c.graded:
                     # Never leave a stale or fake 0 in the gradebook for a notebook we could not grade.
                     try:
                         sub = gb.find_submission_notebook(stem, ASSIGNMENT, student)
@@ -291,8 +263,8 @@ class Grader:
                         pass
                     continue
                 sub = gb.find_submission_notebook(stem, ASSIGNMENT, student)
-                c["score"] = float(sub.score)
-                c["cells"] = {g.name: (None if g.score is None else float(g.score)) for g in sub.grades}
+                c.score = float(sub.score)
+                c.cells = {g.name: (None if g.score is None else float(g.score)) for g in sub.grades}
 
     def _publish_feedback(self, student: str, plan: NotebookPlan, out_feedback: Path) -> list[str]:
         problems = []
@@ -362,20 +334,21 @@ def _write_student_feedback_summary(folder: Path, record: StudentRecord) -> None
              f"status: {record.status.value}",
              f"score: {'-' if record.score is None else record.score} / {record.max_score}", ""]
     for stem, c in record.chapters.items():
-        pts = f"{c['score']:g} / {c['max_score']:g}" if c["state"] == "graded" else c["state"]
+        pts = f"{c.score:g} / {c.max_score:g}" if c.graded else c.state.value
         lines.append(f"  {stem}: {pts}")
     if record.problems:
         lines += ["", "notes from the grader:"] + [f"  - {p}" for p in record.problems]
     (folder / "summary.txt").write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def worker_main(worker: int, root: str, course_config: str, db_url: str, settings: dict,
+def worker_main(worker: int, root: str, course_config: str, db_url: str, settings: GradingSettings,
                 tasks, results) -> None:
     """Process entry: take ``(student, plan)`` tasks until ``None``; put records back."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the main process decides; it terminates us
-    os.environ["PATH"] = settings["bin_dir"] + os.pathsep + os.environ.get("PATH", "")
+    if settings.bin_dir:
+        os.environ["PATH"] = settings.bin_dir + os.pathsep + os.environ.get("PATH", "")
     logging.getLogger("traitlets").setLevel(logging.ERROR)
     import warnings
 
@@ -395,8 +368,7 @@ def worker_main(worker: int, root: str, course_config: str, db_url: str, setting
         student, plan, fingerprint = task
         results.put(("start", worker, student))
         try:
-            record = grader.grade(student, plan, Path(settings["out"]) / "feedback",
-                                  Path(settings["out"]) / "logs")
+            record = grader.grade(student, plan, settings.feedback_dir, settings.log_dir)
         except Exception:  # noqa: BLE001 — a grader bug must never look like a score
             record = StudentRecord(
                 student, Status.NOT_GRADABLE, worker=worker, traceback=traceback.format_exc(),

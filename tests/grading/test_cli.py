@@ -509,7 +509,7 @@ def test_two_shards_at_once_into_one_postgresql_gradebook(postgres, tmp_path):
     (subs / "corrupt").mkdir()
     (subs / "corrupt" / "03_return.ipynb").write_text("not json")
     (subs / "corrupt" / "05_bellman.ipynb").write_bytes(F.dump(F.answered(released, "05_bellman")))
-    from lecture5.grading.cli import shard_of
+    from lecture5.grading.shard import shard_of
 
     shards = {s: shard_of(s, 2) for s in list(plan) + ["corrupt"]}
     assert set(shards.values()) == {1, 2}, "the test batch must exercise both shards"
@@ -534,7 +534,7 @@ def test_two_shards_at_once_into_one_postgresql_gradebook(postgres, tmp_path):
     # nbgrader's own gradebook in PostgreSQL holds every graded student of both shards
     from nbgrader.api import Gradebook
 
-    from lecture5.grading.cli import normalize_db_url
+    from lecture5.grading.settings import normalize_db_url
 
     with Gradebook(normalize_db_url(postgres), "lecture5") as gb:
         students = {s.id for s in gb.students}

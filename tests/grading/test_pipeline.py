@@ -16,7 +16,8 @@ from traitlets.config import PyFileConfigLoader
 from lecture5.course import COURSE
 from lecture5.grading import pipeline
 from lecture5.grading.results import DbStore, StateStore, Status, StudentRecord, summary, write_csv
-from lecture5.grading.worker import nbgrader_config
+from lecture5.grading.pipeline import nbgrader_config
+from lecture5.grading.settings import GradingSettings
 
 CONFIG = COURSE / "nbgrader_config.py"
 
@@ -28,7 +29,8 @@ def _course_config():
 
 def _grader_config(root: Path, **settings):
     return nbgrader_config(CONFIG, root, "sqlite:///" + str(root / "gradebook.db"),
-                           {"sandbox": True, "notebook_budget": 120, "max_output_bytes": 1000, **settings})
+                           GradingSettings(**{"sandbox": True, "notebook_budget": 120, "max_output_bytes": 1000,
+                                              **settings}))
 
 
 def _preprocessors(c, step: str) -> list[type]:
@@ -83,9 +85,9 @@ def test_a_course_config_with_another_pipeline_is_refused(tmp_path):
     config.write_text("c = get_config()\n"
                       "c.Autograde.autograde_preprocessors = ['nbgrader.preprocessors.Execute']\n")
     with pytest.raises(pipeline.PipelineError, match="pipeline.configure"):
-        nbgrader_config(config, tmp_path, "sqlite://", {})
+        nbgrader_config(config, tmp_path, "sqlite://", GradingSettings())
     # no course config at all: the grader sets the pipeline up itself
-    bare = nbgrader_config(tmp_path / "absent.py", tmp_path, "sqlite://", {})
+    bare = nbgrader_config(tmp_path / "absent.py", tmp_path, "sqlite://", GradingSettings())
     assert bare.Autograde.autograde_preprocessors == pipeline.AUTOGRADE
 
 

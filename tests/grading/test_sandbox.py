@@ -28,8 +28,8 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import grading_fixtures as F  # noqa: E402
-from lecture5.grading import sandbox  # noqa: E402
-from lecture5.grading.cli import _protected_paths  # noqa: E402
+from lecture5.grading import probe, sandbox  # noqa: E402
+from lecture5.grading.probe import protected_paths  # noqa: E402
 from lecture5.grading.sandbox import bwrap_args, mount_plan  # noqa: E402
 
 GRADE = str(Path(sys.executable).parent / "lecture5-grade")
@@ -227,7 +227,7 @@ def host():
     out = outbase / "out"
     out.mkdir()
     _world_readable(outbase)
-    protected = _protected_paths(course, out, subs)
+    protected = protected_paths(course, out, subs)
     data = out / "kernels"
     sandbox.install_kernel_spec(data, sandbox.SandboxSettings(readonly=sandbox.interpreter_paths(),
                                                               protected=protected))
@@ -242,7 +242,7 @@ def host():
 
 
 def _kernel(host, name):
-    return sandbox.SandboxKernel(host["data"], host["out"] / "work" / name, host["uid"])
+    return probe.SandboxKernel(host["data"], host["out"] / "work" / name, host["uid"])
 
 
 @needs_sandbox
@@ -318,7 +318,7 @@ def test_the_kernel_imports_numpy_matplotlib_lecture5_and_writes_its_scratch(hos
 
 @needs_sandbox
 def test_probe_passes_here_and_fails_on_a_leaky_allowlist(host):
-    result = sandbox.probe(host["data"], host["out"] / "work" / "probe", host["uid"],
+    result = probe.probe(host["data"], host["out"] / "work" / "probe", host["uid"],
                            sensitive=host["protected"] + [str(host["base"] / "old-out")],
                            write_tests=[str(Path(sys.prefix) / "l5-probe"), str(host["out"] / "l5-probe")])
     assert result["visible"] == {} and result["writable"] == [] and not result["network"]
@@ -327,11 +327,11 @@ def test_probe_passes_here_and_fails_on_a_leaky_allowlist(host):
     sandbox.install_kernel_spec(leaky, sandbox.SandboxSettings(
         readonly=sandbox.interpreter_paths() + [str(host["base"])], protected=[str(host["out"])]))
     with pytest.raises(sandbox.SandboxError, match=r"can see into .*old-out"):
-        sandbox.probe(leaky, host["out"] / "work" / "probe", host["uid"],
+        probe.probe(leaky, host["out"] / "work" / "probe", host["uid"],
                       sensitive=[str(host["base"] / "old-out")], write_tests=[])
     # and one whose kernel can write what it must not
     with pytest.raises(sandbox.SandboxError, match=r"can write .*l5-probe"):
-        sandbox.probe(host["data"], host["out"] / "work" / "probe", host["uid"], sensitive=[],
+        probe.probe(host["data"], host["out"] / "work" / "probe", host["uid"], sensitive=[],
                       write_tests=[str(host["out"] / "work" / "probe" / "scratch" / "l5-probe")])
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from lecture5.grading.cli import parse_args, shard_of
+from lecture5.grading.cli import parse_args
+from lecture5.grading.shard import shard_of
 
 SCHEDULER_VARS = ("SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN",
                   "SLURM_ARRAY_TASK_STEP", "JOB_COMPLETION_INDEX")
