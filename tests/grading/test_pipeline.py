@@ -1,13 +1,10 @@
 """One grading pipeline: nbgrader on autograder/ and lecture5-grade build the same preprocessors.
 
-Also the student record (lecture5.grading.results): state files and the results table
-written before the record became a dataclass still load, and read back the same.
+The student record (lecture5.grading.results) is tested in test_results.py.
 """
 
 from __future__ import annotations
 
-import csv
-import json
 from pathlib import Path
 
 import pytest
@@ -15,7 +12,6 @@ from traitlets.config import PyFileConfigLoader
 
 from lecture5.course import COURSE
 from lecture5.grading import pipeline
-from lecture5.grading.results import DbStore, StateStore, Status, StudentRecord, summary, write_csv
 from lecture5.grading.pipeline import nbgrader_config
 from lecture5.grading.settings import GradingSettings
 
@@ -89,55 +85,3 @@ def test_a_course_config_with_another_pipeline_is_refused(tmp_path):
     # no course config at all: the grader sets the pipeline up itself
     bare = nbgrader_config(tmp_path / "absent.py", tmp_path, "sqlite://", GradingSettings())
     assert bare.Autograde.autograde_preprocessors == pipeline.AUTOGRADE
-
-
-# -- the student record ---------------------------------------------------------------
-
-#: A state file as the grader wrote it before StudentRecord (OUT/state/<student>.json).
-OLD_STATE = {
-    "student": "alice", "status": "graded-with-problems", "score": 4.0, "max_score": 6.0,
-    "problems": ["timeout in 03_return cell ex-return"],
-    "chapters": {"03_return": {"state": "graded", "score": 1.0, "max_score": 3.0,
-                               "cells": {"test-return": 0.0, "test-short": 1.0}},
-                 "05_bellman": {"state": "graded", "score": 3.0, "max_score": 3.0,
-                                "cells": {"test-backup": 3.0}}},
-    "seconds": 12.5, "worker": 1, "fingerprint": "ab" * 32, "graded_at": "2024-05-01T10:00:00+0000"}
-OLD_PENDING = {"student": "bob", "status": "pending", "score": None, "max_score": None,
-               "problems": ["not graded yet"], "chapters": {}}
-
-
-def test_old_state_files_load_and_write_back_the_same(tmp_path):
-    (tmp_path / "state").mkdir()
-    for old in (OLD_STATE, OLD_PENDING):
-        (tmp_path / "state" / f"{old['student']}.json").write_text(json.dumps(old, indent=1))
-    store = StateStore(tmp_path)
-    records = store.all()
-    assert records["alice"].status is Status.PROBLEMS and records["bob"].status is Status.PENDING
-    assert records["alice"].to_dict() == OLD_STATE and records["bob"].to_dict() == OLD_PENDING
-    assert not records["bob"].fresh and records["alice"].fresh
-    text = (tmp_path / "state" / "alice.json").read_text()
-    store.put(records["alice"])
-    assert (tmp_path / "state" / "alice.json").read_text() == text
-    write_csv(tmp_path / "grades.csv", list(records.values()), ["03_return", "05_bellman"])
-    with open(tmp_path / "grades.csv", newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    assert list(rows[0]) == ["student", "status", "score", "max_score", "problems", "03_return", "05_bellman"]
-    assert rows == [
-        {"student": "alice", "status": "graded-with-problems", "score": "4", "max_score": "6",
-         "problems": "timeout in 03_return cell ex-return", "03_return": "1", "05_bellman": "3"},
-        {"student": "bob", "status": "pending", "score": "", "max_score": "", "problems": "not graded yet",
-         "03_return": "", "05_bellman": ""}]
-    assert summary(list(records.values())).splitlines()[0] == \
-        "2 students: 1 graded, with problems, 1 not graded yet"
-
-
-def test_results_table_round_trip(tmp_path):
-    db = DbStore("sqlite:///" + str(tmp_path / "gb.db"))
-    try:
-        db.put(StudentRecord.from_dict(OLD_STATE))
-        db.put(StudentRecord("carol", Status.NOT_GRADABLE, problems=["kernel died"]))
-        back = db.all()
-    finally:
-        db.close()
-    assert back["alice"].to_dict() == OLD_STATE
-    assert back["carol"].status is Status.NOT_GRADABLE and back["carol"].score is None
