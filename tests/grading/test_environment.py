@@ -107,3 +107,29 @@ def test_a_postgresql_gradebook_needs_its_driver(tmp_path):
     assert proc.returncode == 4, proc.stdout + proc.stderr
     assert proc.stderr.strip() == ("lecture5-grade: missing Python modules: psycopg2; install them with: "
                                    f"{sys.executable} -m pip install psycopg2-binary")
+
+
+# -- the check itself, in this process ------------------------------------------------------
+
+def test_missing_modules_names_what_cannot_be_imported(monkeypatch):
+    from lecture5.grading.environment import NEEDED_MODULES, missing_modules
+
+    assert missing_modules() == [] and missing_modules("sqlite:///gb.db") == []
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    monkeypatch.setitem(sys.modules, "nbclient", None)
+    assert missing_modules() == [m for m in NEEDED_MODULES if m in ("tqdm", "nbclient")]
+    monkeypatch.setitem(sys.modules, "psycopg", None)
+    monkeypatch.setitem(sys.modules, "psycopg2", None)
+    assert missing_modules("postgresql://db/x")[-1] == "psycopg2"
+    assert "psycopg2" not in missing_modules("sqlite:///gb.db")
+
+
+def test_install_command_from_a_checkout_and_from_an_installed_package(tmp_path):
+    from lecture5.grading.environment import install_command
+
+    assert install_command(["tqdm"]) == \
+        f"{sys.executable} -m pip install -c {ROOT / 'constraints.txt'} -e '{ROOT}[course]'"
+    assert install_command(["tqdm", "psycopg2"], repo=tmp_path) == \
+        f"{sys.executable} -m pip install 'lecture5[course]' psycopg2-binary"
+    (tmp_path / "pyproject.toml").write_text("")
+    assert install_command(["nbgrader"], repo=tmp_path) == f"{sys.executable} -m pip install -e '{tmp_path}[course]'"

@@ -135,6 +135,30 @@ def test_bwrap_args_make_created_folders_traversable():
         bwrap_args([("overlay", "/x")])
 
 
+def test_set_kernel_env_sets_the_protocol_and_drops_what_an_earlier_kernel_left():
+    env = {"PATH": "/usr/bin", sandbox.UID_VAR: "61001", sandbox.STDERR_VAR: "/old.log"}
+    assert sandbox.set_kernel_env(env, Path("/srv/out/work/w0/scratch/bob"), None) is env
+    assert env == {"PATH": "/usr/bin", "L5_SANDBOX_SCRATCH": "/srv/out/work/w0/scratch/bob"}
+    sandbox.set_kernel_env(env, "/s", 61002, Path("/srv/out/logs/kernels-w0.log"))
+    assert env == {"PATH": "/usr/bin", "L5_SANDBOX_SCRATCH": "/s", "L5_SANDBOX_UID": "61002",
+                   "L5_SANDBOX_STDERR": "/srv/out/logs/kernels-w0.log"}
+
+
+def test_the_launcher_reads_the_protocol_by_its_constants():
+    script = sandbox._launcher_script({"memory": 1, "nproc": 2, "fsize": 3, "readonly": [], "symlinks": {},
+                                       "protected": ["/srv/out"], "python": sys.executable, "path": "/usr/bin"})
+    compile(script, "launch.py", "exec")
+    names = {"SCRATCH_VAR": "L5_SANDBOX_SCRATCH", "UID_VAR": "L5_SANDBOX_UID", "STDERR_VAR": "L5_SANDBOX_STDERR"}
+    for const, value in names.items():
+        assert getattr(sandbox, const) == value
+        assert f"{const} = {value!r}" in script.splitlines()
+        assert script.count(value) == 1  # only in its definition: the code uses the constant
+    namespace = {}
+    exec(script.split("conn = ", 1)[0].replace("from __future__ import annotations", ""), namespace)
+    assert namespace["mount_plan"](["/usr"], ["/srv/out/w/s"], None, ["/srv/out"]) == \
+        mount_plan(["/usr"], ["/srv/out/w/s"], None, ["/srv/out"])  # the copies are the module's functions
+
+
 def test_system_paths_of_this_host_exist():
     readonly, links = sandbox.system_paths()
     assert "/usr" in readonly
