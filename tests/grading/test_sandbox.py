@@ -28,8 +28,8 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import grading_fixtures as F  # noqa: E402
-from lecture5.grading import sandbox  # noqa: E402
-from lecture5.grading.cli import _protected_paths  # noqa: E402
+from lecture5.grading import probe, sandbox  # noqa: E402
+from lecture5.grading.probe import protected_paths  # noqa: E402
 from lecture5.grading.sandbox import bwrap_args, mount_plan  # noqa: E402
 
 GRADE = str(Path(sys.executable).parent / "lecture5-grade")
@@ -135,6 +135,30 @@ def test_bwrap_args_make_created_folders_traversable():
         bwrap_args([("overlay", "/x")])
 
 
+def test_set_kernel_env_sets_the_protocol_and_drops_what_an_earlier_kernel_left():
+    env = {"PATH": "/usr/bin", sandbox.UID_VAR: "61001", sandbox.STDERR_VAR: "/old.log"}
+    assert sandbox.set_kernel_env(env, Path("/srv/out/work/w0/scratch/bob"), None) is env
+    assert env == {"PATH": "/usr/bin", "L5_SANDBOX_SCRATCH": "/srv/out/work/w0/scratch/bob"}
+    sandbox.set_kernel_env(env, "/s", 61002, Path("/srv/out/logs/kernels-w0.log"))
+    assert env == {"PATH": "/usr/bin", "L5_SANDBOX_SCRATCH": "/s", "L5_SANDBOX_UID": "61002",
+                   "L5_SANDBOX_STDERR": "/srv/out/logs/kernels-w0.log"}
+
+
+def test_the_launcher_reads_the_protocol_by_its_constants():
+    script = sandbox._launcher_script({"memory": 1, "nproc": 2, "fsize": 3, "readonly": [], "symlinks": {},
+                                       "protected": ["/srv/out"], "python": sys.executable, "path": "/usr/bin"})
+    compile(script, "launch.py", "exec")
+    names = {"SCRATCH_VAR": "L5_SANDBOX_SCRATCH", "UID_VAR": "L5_SANDBOX_UID", "STDERR_VAR": "L5_SANDBOX_STDERR"}
+    for const, value in names.items():
+        assert getattr(sandbox, const) == value
+        assert f"{const} = {value!r}" in script.splitlines()
+        assert script.count(value) == 1  # only in its definition: the code uses the constant
+    namespace = {}
+    exec(script.split("conn = ", 1)[0].replace("from __future__ import annotations", ""), namespace)
+    assert namespace["mount_plan"](["/usr"], ["/srv/out/w/s"], None, ["/srv/out"]) == \
+        mount_plan(["/usr"], ["/srv/out/w/s"], None, ["/srv/out"])  # the copies are the module's functions
+
+
 def test_system_paths_of_this_host_exist():
     readonly, links = sandbox.system_paths()
     assert "/usr" in readonly
@@ -227,7 +251,7 @@ def host():
     out = outbase / "out"
     out.mkdir()
     _world_readable(outbase)
-    protected = _protected_paths(course, out, subs)
+    protected = protected_paths(course, out, subs)
     data = out / "kernels"
     sandbox.install_kernel_spec(data, sandbox.SandboxSettings(readonly=sandbox.interpreter_paths(),
                                                               protected=protected))
@@ -242,7 +266,7 @@ def host():
 
 
 def _kernel(host, name):
-    return sandbox.SandboxKernel(host["data"], host["out"] / "work" / name, host["uid"])
+    return probe.SandboxKernel(host["data"], host["out"] / "work" / name, host["uid"])
 
 
 @needs_sandbox
@@ -318,7 +342,7 @@ def test_the_kernel_imports_numpy_matplotlib_lecture5_and_writes_its_scratch(hos
 
 @needs_sandbox
 def test_probe_passes_here_and_fails_on_a_leaky_allowlist(host):
-    result = sandbox.probe(host["data"], host["out"] / "work" / "probe", host["uid"],
+    result = probe.probe(host["data"], host["out"] / "work" / "probe", host["uid"],
                            sensitive=host["protected"] + [str(host["base"] / "old-out")],
                            write_tests=[str(Path(sys.prefix) / "l5-probe"), str(host["out"] / "l5-probe")])
     assert result["visible"] == {} and result["writable"] == [] and not result["network"]
@@ -327,11 +351,11 @@ def test_probe_passes_here_and_fails_on_a_leaky_allowlist(host):
     sandbox.install_kernel_spec(leaky, sandbox.SandboxSettings(
         readonly=sandbox.interpreter_paths() + [str(host["base"])], protected=[str(host["out"])]))
     with pytest.raises(sandbox.SandboxError, match=r"can see into .*old-out"):
-        sandbox.probe(leaky, host["out"] / "work" / "probe", host["uid"],
+        probe.probe(leaky, host["out"] / "work" / "probe", host["uid"],
                       sensitive=[str(host["base"] / "old-out")], write_tests=[])
     # and one whose kernel can write what it must not
     with pytest.raises(sandbox.SandboxError, match=r"can write .*l5-probe"):
-        sandbox.probe(host["data"], host["out"] / "work" / "probe", host["uid"], sensitive=[],
+        probe.probe(host["data"], host["out"] / "work" / "probe", host["uid"], sensitive=[],
                       write_tests=[str(host["out"] / "work" / "probe" / "scratch" / "l5-probe")])
 
 
