@@ -47,7 +47,7 @@ EXIT_MISSING_MODULES = 4  # a Python module the grader needs is not installed
 
 #: What the grader and its workers import, all brought by the ``course`` extra.
 NEEDED_MODULES = ("nbgrader", "nbconvert", "nbclient", "nbformat", "traitlets", "jupyter_client",
-                  "ipykernel", "sqlalchemy", "tqdm")
+                  "ipykernel", "sqlalchemy", "tqdm", "copydetect")
 
 
 def _default_course() -> Path:
@@ -188,6 +188,9 @@ def parse_args(argv=None) -> argparse.Namespace:
                    "column starting with 'Lecture 5', else a new column 'Lecture 5')")
     p.add_argument("--roster-key", metavar="COLUMN", help="match student ids with this roster column only "
                    "(default: Canvas SIS Login ID, SIS User ID; Moodle Username, Email address, ID number)")
+    from .similarity import DEFAULT_THRESHOLD, parse_threshold
+    p.add_argument("--similarity-threshold", type=parse_threshold, metavar="SCORE", help="name pairs of answers "
+                   f"this similar in both students' problems (default {DEFAULT_THRESHOLD}; off: nobody; OUT/similarity.html)")
     args = p.parse_args(argv)
     if not args.export_only and args.submissions is None:
         p.error("SUBMISSIONS is required (unless --export-only)")
@@ -604,6 +607,8 @@ def _report(run: _Run, batch: dict, records: dict[str, StudentRecord], interrupt
         records.setdefault(student, pending_record(
             student, "not graded yet (the run was interrupted; rerun to resume)"))
     rows = [records[s] for s in sorted(batch)]
+    from . import similarity  # OUT/similarity.csv and .html; similar answers named in problems, scores untouched
+    similarity.flag(rows, similarity.for_batch(out, batch, run.tmpl, run.args.similarity_threshold))
     write_csv(out / "grades.csv", rows, run.chapters)
     text = summary(rows)
     (out / "summary.txt").write_text(text + "\n", encoding="utf-8")

@@ -250,8 +250,10 @@ def _html(pairs: list[Pair], threshold: float) -> str:
              f"<p>{len(pairs)} pairs of answers to one code cell score at least {min(FLOOR, threshold):g} "
              f"(all in similarity.csv); the top {len(shown)} are below, with what the two share "
              f"highlighted. The release's template lines are taken out, and answers under {MIN_TOKENS} "
-             f"tokens are not compared. Pairs at or above {threshold:g} are named in both students' "
-             "problems. A high score is a reason to read both answers, never a verdict: shared "
+             f"tokens are not compared. "
+             + (f"Pairs at or above {threshold:g} are named in both students' problems. " if threshold <= 1
+                else "No pair is named in problems (--similarity-threshold off). ")
+             + "A high score is a reason to read both answers, never a verdict: shared "
              "textbook idioms, the course's own helpers and short exercises with one natural "
              "answer score high too.</p>"]
     for n, p in enumerate(shown, 1):
@@ -328,15 +330,19 @@ def for_batch(out: Path, batch: dict, course: Path, threshold: float | None = No
 
 
 def parse_threshold(text: str) -> float:
-    """``--similarity-threshold``: a score in (0, 1]."""
+    """``--similarity-threshold``: a score in (0, 1], or ``off`` (the report is written, nobody is
+    named in problems: for test batches that hand in one answer many times on purpose)."""
     import argparse
+    import math
 
+    if text.strip().lower() == "off":
+        return math.inf
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
     if not 0 < value <= 1:
-        raise argparse.ArgumentTypeError(f"a similarity threshold is a score in (0, 1], got {text!r}")
+        raise argparse.ArgumentTypeError(f"a similarity threshold is a score in (0, 1] or off, got {text!r}")
     return value
 
 
