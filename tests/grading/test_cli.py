@@ -217,7 +217,7 @@ def graded(tmp_path_factory):
     subs = build_batch(tmp, released, out, course)
     digests = {p: p.read_bytes() for p in subs.rglob("*") if p.is_file()}
     args = [subs, "--out", out, "--course", course, "--workers", "2", "--timeout", TIMEOUT,
-            "--no-progress"]
+            "--no-progress", "--similarity-threshold", "off"]  # one answer handed in many times, on purpose
     # First run: interrupted once a few students are finished.
     proc = subprocess.Popen([GRADE, *map(str, args)], stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True, env=_env())
@@ -514,7 +514,7 @@ def test_two_shards_at_once_into_one_postgresql_gradebook(postgres, tmp_path):
     shards = {s: shard_of(s, 2) for s in list(plan) + ["corrupt"]}
     assert set(shards.values()) == {1, 2}, "the test batch must exercise both shards"
     common = [subs, "--course", course, "--db", postgres, "--workers", "1", "--timeout", TIMEOUT,
-              "--no-progress"]
+              "--no-progress", "--similarity-threshold", "off"]
     procs = [subprocess.Popen([GRADE, *map(str, common), "--out", str(tmp_path / f"m{k}"),
                                "--shard", f"{k}/2"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                               text=True, env=_env()) for k in (1, 2)]

@@ -340,7 +340,8 @@ def graded(tmp_path_factory):
             (subs_dir / student / f"{stem}.ipynb").write_bytes(F.dump(nb))
     out = tmp / "out"
     proc = subprocess.run([str(Path(sys.executable).parent / "lecture5-grade"), str(subs_dir), "--out", str(out),
-                           "--course", str(course_dir), "--workers", "2", "--timeout", "20", "--no-progress"],
+                           "--course", str(course_dir), "--workers", "2", "--timeout", "20", "--no-progress",
+                           "--similarity-threshold", "off"],  # the master's answers, many times on purpose
                           capture_output=True, text=True, timeout=1500)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     records = {p.stem: json.loads(p.read_text(encoding="utf-8")) for p in (out / "state").glob("*.json")}
