@@ -205,8 +205,7 @@ def test_grade_the_zips_then_canvas_and_moodle(path, tmp_path):
         ["Chloé", "D'Arcy, Jr.", "20240018", "Uni", "Robotics", "chloe@uni.example", "-", "1718000000"],
     ])
     out = tmp_path / "out"
-    base = [GRADE, str(subs), "--out", str(out), "--no-progress", "--workers", "1",
-            "--similarity-threshold", "off"]  # the students hand in the same answers, on purpose
+    base = [GRADE, str(subs), "--out", str(out), "--no-progress", "--workers", "1"]
     proc = subprocess.run(base + ["--lms", "canvas", "--roster", str(canvas)],
                           capture_output=True, text=True, timeout=1200)
     assert proc.returncode == 0, proc.stdout + proc.stderr
