@@ -36,6 +36,7 @@ from .locks import RunLock
 from .results import DbStore, StateStore
 from .settings import GradingSettings, format_size, normalize_db_url, parse_size
 from .shard import parse_shard, shard_from_env
+from .similarity import DEFAULT_THRESHOLD, parse_threshold
 
 __all__ = ["main", "parse_args", "EXIT_REFUSED", "EXIT_MISSING_MODULES"]
 
@@ -90,6 +91,9 @@ def parse_args(argv=None) -> argparse.Namespace:
         "column starting with 'Lecture 5', else a new column 'Lecture 5')")
     add("--roster-key", metavar="COLUMN", help="match student ids with this roster column only "
         "(default: Canvas SIS Login ID, SIS User ID; Moodle Username, Email address, ID number)")
+    p.add_argument("--similarity-threshold", type=parse_threshold, metavar="SCORE", help="name pairs of answers "
+                   f"this similar in both students' problems (default {DEFAULT_THRESHOLD}; off: nobody; "
+                   "OUT/similarity.html)")
     args = p.parse_args(argv)
     _check_args(p, args)
     return args

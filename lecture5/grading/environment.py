@@ -14,7 +14,7 @@ __all__ = ["NEEDED_MODULES", "missing_modules", "install_command"]
 
 #: What the grader and its workers import, all brought by the ``course`` extra.
 NEEDED_MODULES = ("nbgrader", "nbconvert", "nbclient", "nbformat", "traitlets", "jupyter_client",
-                  "ipykernel", "sqlalchemy", "tqdm")
+                  "ipykernel", "sqlalchemy", "tqdm", "copydetect")
 
 _REPO = Path(__file__).resolve().parents[2]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 
-from . import intake, lms
+from . import intake, lms, similarity
 from .plan import Run
 from .results import DbStore, StateStore, StudentRecord, pending_record, summary, write_csv
 
@@ -22,6 +22,8 @@ def report(run: Run, batch: dict, records: dict[str, StudentRecord], interrupted
         records.setdefault(student, pending_record(
             student, "not graded yet (the run was interrupted; rerun to resume)"))
     rows = [records[s] for s in sorted(batch)]
+    # OUT/similarity.csv and .html; similar answers named in problems, scores untouched
+    similarity.flag(rows, similarity.for_batch(out, batch, run.tmpl, run.args.similarity_threshold))
     write_csv(out / "grades.csv", rows, run.chapters)
     text = summary(rows)
     (out / "summary.txt").write_text(text + "\n", encoding="utf-8")
