@@ -17,10 +17,10 @@ as data (cases, known mistakes, hints) handed to the shared helpers of
 
 from __future__ import annotations
 
-from .core import (Case, CheckFailed, Library, Mistake, answer_hash, as_array, as_number, as_vector,
-                   call_student, check_choice, check_prediction, check_function, check_number, check_value, close, fail,
-                   first_hint, normalize_choice, passed, require, with_course_function,
-                   call_student_many)
+from .core import (CheckFailed, answer_hash, as_array, as_number, as_vector, call_student, call_student_many,
+                   close, fail, normalize_choice, passed, require, with_course_function)
+from .declare import (Case, Library, Mistake, check_choice, check_function, check_number, check_prediction,
+                      check_value, first_hint)
 
 __all__ = ["CheckFailed", "answer_hash", "normalize_choice", "require", "passed", "fail",
            "call_student", "as_number", "as_array", "as_vector", "close",

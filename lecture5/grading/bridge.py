@@ -116,7 +116,6 @@ def _call(request, ns):
         calls.append((tuple(args), kwargs))
     substitute = {k: _resolve_library(v) for k, v in (request.get("substitute") or {}).items()}
     spy = request.get("spy") if isinstance(request.get("spy"), dict) else None
-    results, seen = [], set()
     saved = {}
     scope = getattr(func, "__globals__", None)
     if scope is None:
@@ -129,23 +128,7 @@ def _call(request, ns):
             scope[key] = value
             stack.enter_context(_spy.exempt(value))
         try:
-            for args, kwargs in calls:
-                try:
-                    if spy is not None:
-                        result, names = _spy.library_calls(func, *args, modules=tuple(spy.get("modules", ())),
-                                                           allowed=tuple(spy.get("allowed", ())), **kwargs)
-                        seen.update(names)
-                    else:
-                        result = func(*args, **kwargs)
-                except BaseException as exc:  # noqa: BLE001 - the student's exception is the answer
-                    results.append({"error": _error(exc)})
-                    if isinstance(exc, KeyboardInterrupt):
-                        break
-                    continue
-                try:
-                    results.append({"value": _describe(result, "the result")})
-                except Exception as exc:  # noqa: BLE001
-                    results.append({"value": {"$opaque": f"{type(result).__name__} ({type(exc).__name__})"}})
+            results, seen = _run_calls(func, calls, spy)
         finally:
             for key, value in saved.items():
                 if value is _MISSING:
@@ -166,6 +149,29 @@ def _call(request, ns):
 
 
 _MISSING = object()
+
+
+def _run_calls(func, calls, spy):
+    """Each call in turn: its result or its exception as plain data; with ``spy``, the course functions seen."""
+    results, seen = [], set()
+    for args, kwargs in calls:
+        try:
+            if spy is not None:
+                result, names = _spy.library_calls(func, *args, modules=tuple(spy.get("modules", ())),
+                                                   allowed=tuple(spy.get("allowed", ())), **kwargs)
+                seen.update(names)
+            else:
+                result = func(*args, **kwargs)
+        except BaseException as exc:  # noqa: BLE001 - the student's exception is the answer
+            results.append({"error": _error(exc)})
+            if isinstance(exc, KeyboardInterrupt):
+                break
+            continue
+        try:
+            results.append({"value": _describe(result, "the result")})
+        except Exception as exc:  # noqa: BLE001
+            results.append({"value": {"$opaque": f"{type(result).__name__} ({type(exc).__name__})"}})
+    return results, seen
 
 
 class Reply:

@@ -261,24 +261,34 @@ def decode(data, *, trusted: bool, table: dict | None = None, resolve=None, name
             raise WireError("a reference to an object not defined before it")
         return table[data["$ref"]]
     if "$def" in data:
-        index = data["$def"]
-        if not isinstance(index, int) or isinstance(index, bool) or index in table:
-            raise WireError("a bad object definition")
-        inner = data.get("v")
-        if isinstance(inner, dict) and "$l" in inner:
-            table[index] = out = []           # defined before its items: a list may hold itself
-            out.extend(decode(x, **kw) for x in _list(inner["$l"]))
-            return out
-        if isinstance(inner, dict) and "$d" in inner:
-            table[index] = out = {}
-            for pair in _list(inner["$d"]):
-                if not (isinstance(pair, list) and len(pair) == 2):
-                    raise WireError("a dict entry must be a [key, value] pair")
-                out[_key(decode(pair[0], **kw))] = decode(pair[1], **kw)
-            return out
-        table[index] = decode(inner, **kw)
-        return table[index]
+        return _define(data, kw)
     (tag, value), = data.items()
+    return _tagged_value(tag, value, kw)
+
+
+def _define(data: dict, kw: dict):
+    """A ``$def``: the object, entered in the table before its items (a list may hold itself)."""
+    table = kw["table"]
+    index = data["$def"]
+    if not isinstance(index, int) or isinstance(index, bool) or index in table:
+        raise WireError("a bad object definition")
+    inner = data.get("v")
+    if isinstance(inner, dict) and "$l" in inner:
+        table[index] = out = []
+        out.extend(decode(x, **kw) for x in _list(inner["$l"]))
+        return out
+    if isinstance(inner, dict) and "$d" in inner:
+        table[index] = out = {}
+        for pair in _list(inner["$d"]):
+            k, v = _pair(pair)
+            out[_key(decode(k, **kw))] = decode(v, **kw)
+        return out
+    table[index] = decode(inner, **kw)
+    return table[index]
+
+
+def _tagged_value(tag: str, value, kw: dict):
+    """One tagged shape; the tags that build or look up anything only for a trusting reader."""
     if tag == "$f":
         if value not in ("nan", "inf", "-inf"):
             raise WireError("a float tag holds nan, inf or -inf")
@@ -286,10 +296,9 @@ def decode(data, *, trusted: bool, table: dict | None = None, resolve=None, name
     if tag == "$c":
         real, imag = _list(value)
         return complex(decode(real, **kw), decode(imag, **kw))
-    if tag == "$t":
-        return tuple(decode(x, **kw) for x in _list(value))
-    if tag == "$l":
-        return [decode(x, **kw) for x in _list(value)]
+    if tag in ("$t", "$l"):
+        items = [decode(x, **kw) for x in _list(value)]
+        return tuple(items) if tag == "$t" else items
     if tag == "$d":
         return {_key(decode(k, **kw)): decode(v, **kw) for k, v in (_pair(p) for p in _list(value))}
     if tag == "$nd":
@@ -297,10 +306,11 @@ def decode(data, *, trusted: bool, table: dict | None = None, resolve=None, name
     if tag == "$rng":
         return make_generator(value)
     if tag == "$opaque":
-        return Opaque(str(value), name)
+        return Opaque(str(value), kw["name"])
     if tag == "$fn":
-        return resolve("$fn", str(value)) if resolve is not None else Opaque("function", name)
-    if not trusted:
+        resolve = kw["resolve"]
+        return resolve("$fn", str(value)) if resolve is not None else Opaque("function", kw["name"])
+    if not kw["trusted"]:
         raise WireError(f"the grader does not accept {tag!r} from a kernel")
     if tag == "$mdp":
         from ..mdp import TabularMDP
@@ -310,7 +320,7 @@ def decode(data, *, trusted: bool, table: dict | None = None, resolve=None, name
                           terminal=decode(v.get("terminal"), **kw),
                           state_names=v.get("state_names"), action_names=v.get("action_names"))
     if tag in ("$lib", "$kfn"):
-        return resolve(tag, str(value))
+        return kw["resolve"](tag, str(value))
     raise WireError(f"unknown tag {tag!r}")
 
 
