@@ -96,8 +96,6 @@ class Grader:
         self.source = self.root / "source" / ASSIGNMENT
         self.release = self.root / "release" / ASSIGNMENT
         self.released = {p.stem: load(p) for p in sorted(self.release.glob("*.ipynb"))}
-        self.master_grade_ids = {p.stem: {c.grade_id for c in cells(load(p)) if c.is_grade}
-                                 for p in sorted(self.source.glob("*.ipynb"))}
         self.log = logging.getLogger(f"lecture5.grading.w{worker}")
         self.log.propagate = False
         self.log.setLevel(logging.INFO)
