@@ -29,10 +29,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+sys.path.insert(0, str(ROOT))  # a script's sys.path holds benchmarks/, not the root
 
-import build_binder_env  # noqa: E402
-import lab_harness  # noqa: E402
+from scripts import build_binder_env, lab_harness  # noqa: E402
 
 LANDING = "notebooks/00_hallway.ipynb"
 

@@ -27,8 +27,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests" / "grading"))
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT))  # a script's sys.path holds benchmarks/, not the root: `tests.…` lives there
 BIN = Path(sys.executable).parent
 
 from lecture5 import course as _course_pipeline  # noqa: E402
@@ -40,7 +39,7 @@ def _course(tmp: Path) -> tuple[Path, list[Path], str]:
     if real:
         course = _course_pipeline.scratch_course(tmp, real)
         return course, sorted((course / "source" / ASSIGNMENT).glob("*.ipynb")), f"{len(real)} real masters"
-    import grading_fixtures as F
+    from tests.grading import grading_fixtures as F
 
     course = F.make_course(tmp)
     return course, sorted((course / "source" / ASSIGNMENT).glob("*.ipynb")), "2 small test masters"

@@ -2,11 +2,9 @@
 
 The shipped package never reads ``tests/``; the tests that prove the grading properties
 (``test_grading_properties.py``) and the in-process hidden-test checks of the chapters
-load their wrong answers and run nbgrader through this module. Import it with the tests
-folder on ``sys.path``::
+load their wrong answers and run nbgrader through this module::
 
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    import course_grading as CG
+    from tests import course_grading as CG
 """
 
 from __future__ import annotations

@@ -14,16 +14,13 @@ from __future__ import annotations
 
 import os
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
+from scripts import build_binder_env, lab_harness
 
-import build_binder_env  # noqa: E402
-import lab_harness  # noqa: E402
+ROOT = Path(__file__).resolve().parents[2]
 
 MASTERS = ROOT / "autograder" / "source" / "lecture5"
 STUDENT = ROOT / "notebooks"

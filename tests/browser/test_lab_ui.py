@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-import lab_harness
+from scripts import lab_harness
 
 pytestmark = pytest.mark.browser
 

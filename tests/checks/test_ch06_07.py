@@ -2,18 +2,14 @@
 and no message ever contains the expected answer."""
 
 import re
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import course_grading as CG  # noqa: E402
-from lecture5 import course, notebook  # noqa: E402
-
 import lecture5 as l5
+from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, ch06, ch07
+from tests import course_grading as CG
 
 
 def _phi(S):

@@ -9,17 +9,14 @@ self-check in front of them.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import course_grading as CG  # noqa: E402
-import lecture5 as l5  # noqa: E402
-from lecture5 import course, notebook  # noqa: E402
-from lecture5.checks import CheckFailed, answer_hash, ch08, ch09  # noqa: E402
+from tests import course_grading as CG
+import lecture5 as l5
+from lecture5 import course, notebook
+from lecture5.checks import CheckFailed, answer_hash, ch08, ch09
 
 # --------------------------------------------------------------------------- Monte Carlo variants
 

@@ -3,17 +3,14 @@
 from __future__ import annotations
 
 import re
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import course_grading as CG  # noqa: E402
-import lecture5 as l5  # noqa: E402
-from lecture5 import course, notebook  # noqa: E402
-from lecture5.checks import CheckFailed, ch10  # noqa: E402
+from tests import course_grading as CG
+import lecture5 as l5
+from lecture5 import course, notebook
+from lecture5.checks import CheckFailed, ch10
 
 STEM = "10_dagger_preview"
 WRONG = CG.wrong_answers(STEM)

@@ -11,15 +11,12 @@ of that answer's grade cell must fail, and no other grade cell may.
 from __future__ import annotations
 
 import os
-import sys
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import course_grading as CG  # noqa: E402
-from lecture5 import course, notebook  # noqa: E402
-from lecture5.grading import hidden  # noqa: E402
+from tests import course_grading as CG
+from lecture5 import course, notebook
+from lecture5.grading import hidden
 
 CHAPTERS = [p.stem for p in course.masters()]
 

@@ -24,10 +24,9 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import grading_fixtures as F  # noqa: E402
-from lecture5.grading import intake, scan  # noqa: E402
-from lecture5.grading.execute import leaked_lines, scrub_text  # noqa: E402
+from tests.grading import grading_fixtures as F
+from lecture5.grading import intake, scan
+from lecture5.grading.execute import leaked_lines, scrub_text
 
 BIN = Path(sys.executable).parent
 GRADE = str(BIN / "lecture5-grade")

@@ -19,8 +19,7 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import grading_fixtures as F  # noqa: E402
+from tests.grading import grading_fixtures as F
 
 ROOT = Path(__file__).resolve().parents[2]
 

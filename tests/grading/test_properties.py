@@ -15,15 +15,12 @@ from __future__ import annotations
 
 import copy
 import os
-import sys
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import course_grading as CG  # noqa: E402
-from lecture5 import course, notebook  # noqa: E402
+from tests import course_grading as CG
+from lecture5 import course, notebook
 
 MASTERS = course.masters()
 

@@ -26,11 +26,10 @@ from pathlib import Path
 import nbformat
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import grading_fixtures as F  # noqa: E402
-from lecture5.grading import sandbox  # noqa: E402
-from lecture5.grading.cli import _protected_paths  # noqa: E402
-from lecture5.grading.sandbox import bwrap_args, mount_plan  # noqa: E402
+from tests.grading import grading_fixtures as F
+from lecture5.grading import sandbox
+from lecture5.grading.cli import _protected_paths
+from lecture5.grading.sandbox import bwrap_args, mount_plan
 
 GRADE = str(Path(sys.executable).parent / "lecture5-grade")
 

@@ -27,9 +27,8 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import grading_fixtures as F  # noqa: E402
-from lecture5 import course, notebook  # noqa: E402
+from tests.grading import grading_fixtures as F
+from lecture5 import course, notebook
 
 STEMS = ("05_bellman", "06_behavior_cloning")
 FULL = {"05_bellman": {"test-vb": 1.0, "test-va": 1.0, "test-backup": 2.0, "test-policy-eval": 2.0,

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import pytest
 
+from scripts import build_binder_env as bb
+
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
-import build_binder_env as bb  # noqa: E402
 
 BINDER = ROOT / "binder"
 INSTRUCTOR_ONLY = ("nbgrader", "nbval", "pytest", "playwright", "hypothesis", "psycopg2", "alembic", "sqlalchemy")

@@ -17,8 +17,6 @@ import copy
 import functools
 import json
 import re
-import sys
-from pathlib import Path
 
 import nbformat
 import pytest
@@ -26,8 +24,7 @@ from nbclient import NotebookClient
 
 from lecture5 import course, notebook
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from released import DRAWN as _DRAWN, executed_student  # noqa: E402
+from tests.notebooks.released import DRAWN as _DRAWN, executed_student
 
 MASTERS = course.masters()
 pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")

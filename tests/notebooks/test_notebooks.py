@@ -6,15 +6,12 @@ the checks nbval cannot make.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import pytest
 
 from lecture5 import course, notebook
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from released import executed_student  # noqa: E402
+from tests.notebooks.released import executed_student
 
 MASTERS = course.masters()
 pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")

@@ -1,0 +1,1 @@
+"""Tests of the course (a package, so test modules import shared helpers as ``tests.…``)."""
