@@ -8,6 +8,7 @@ import pytest
 
 import lecture5 as l5
 from lecture5.checks import CheckFailed, ch00, ch01, ch02
+from tests.checks.hints import assert_hint_hides
 
 BREAK_EVEN = 0.7129474400419801
 
@@ -50,8 +51,7 @@ def test_trip_score_passes_the_right_function(capsys):
 def test_trip_score_names_the_mistake(wrong, hint):
     message = _fails(ch00.check_trip_score, wrong)
     assert hint in message
-    for gamma, start in ch00._CASES:
-        assert f"{l5.returns.go_return(gamma, start):.3f}" not in message.replace("0.1", "")
+    assert_hint_hides(message, *(l5.returns.go_return(gamma, start) for gamma, start in ch00._CASES), allowed=[0.1])
 
 
 def test_trip_score_blank_is_not_implemented():
@@ -73,7 +73,7 @@ def test_break_even_passes_at_3_decimals(capsys):
 def test_break_even_hints_never_reveal_it(value, hint):
     message = _fails(ch00.check_break_even, value)
     assert hint in message
-    assert "0.713" not in message and "0.7129" not in message and "0.712" not in message.replace(str(value), "")
+    assert_hint_hides(message, BREAK_EVEN, tol=1e-3, allowed=[value])   # not even the bracket 0.712–0.713
 
 
 def test_the_prediction_explains_without_giving_away_exercise_0_2(capsys):
@@ -81,7 +81,7 @@ def test_the_prediction_explains_without_giving_away_exercise_0_2(capsys):
     ch00.check_prediction("a")
     texts = [capsys.readouterr().out] + [_fails(ch00.check_prediction, letter) for letter in "bcd"]
     for text in texts:
-        assert "0.71" not in text and "0.7129" not in text
+        assert_hint_hides(text, BREAK_EVEN)
     assert "0.1" in texts[0], "the explanation derives the break-even from tile 3"
 
 

@@ -4,7 +4,6 @@ and no failure message ever contains the expected value.
 
 from __future__ import annotations
 
-import re
 
 import numpy as np
 import pytest
@@ -13,29 +12,12 @@ import lecture5 as l5
 from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, answer_hash, ch03, ch04, ch05
 from lecture5._spy import library_calls
-
-_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
-
-
-def _numbers(text):
-    return [float(x) for x in _NUMBER.findall(text)]
-
+from tests.checks.hints import assert_hint_hides
 
 def _fails(check, *args):
     with pytest.raises(CheckFailed) as info:
         check(*args)
     return str(info.value)
-
-
-def _assert_no_value(message, values, allowed=()):
-    """No number in ``message`` equals (to 3 decimals) one of the expected ``values``,
-    except numbers that are also part of the inputs (``allowed``)."""
-    allowed = [float(a) for a in allowed]
-    for x in _numbers(message):
-        if any(abs(x - a) < 1e-9 for a in allowed):
-            continue
-        for v in values:
-            assert abs(x - v) > 5e-4, f"the message reveals {v}: {message!r}"
 
 
 # --------------------------------------------------------------------------- numbers typed by hand
@@ -59,7 +41,7 @@ def test_hand_answers_pass_and_typical_mistakes_get_their_hint(check, right, hin
     for wrong, words in hints.items():
         message = _fails(check, wrong)
         assert words in message, (wrong, message)
-        _assert_no_value(message, [right], allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4])
+        assert_hint_hides(message, right, allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4])
 
 
 @pytest.mark.parametrize("check, right", [(c, r) for c, r, _ in HAND], ids=["G", "V_B", "V_A"])
@@ -68,7 +50,7 @@ def test_no_hand_check_message_reveals_the_answer(check, right):
         if abs(wrong - right) < 5e-4:
             continue
         message = _fails(check, float(wrong))
-        _assert_no_value(message, [right], allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4, 0, 1, 2])
+        assert_hint_hides(message, right, allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4, 0, 1, 2, wrong])
 
 
 @pytest.mark.parametrize("check", [ch03.check_hand_return, ch05.check_hand_VB, ch05.check_hand_VA])
@@ -172,7 +154,7 @@ def test_return_check_names_the_mistake_and_hides_the_values(words):
     assert words in message, message
     expected = [_G(r, g) for r, g in ch03._CASES]
     inputs = [x for r, g in ch03._CASES for x in r + [g]] + [0.9, 1.0, 2.0, 3.0, 0.5]
-    _assert_no_value(message, expected, allowed=inputs + [0, 1])
+    assert_hint_hides(message, *expected, allowed=inputs + [0, 1])
 
 
 def test_return_check_raises_not_implemented_for_the_stub():
@@ -255,7 +237,7 @@ def test_mc_check_names_the_mistake_and_hides_the_exact_value(words):
     mdp = l5.hallway()
     exact = l5.evaluate_exact(mdp, l5.mdp.lean_toward_dock(mdp, 0.8), 0.9).tolist() + \
         l5.evaluate_exact(mdp, l5.mdp.lean_toward_dock(mdp, 0.8), 0.8).tolist()
-    _assert_no_value(message, [v for v in exact if v != 0.0], allowed=[0.9, 0.8, 1, 4, 5, 0])
+    assert_hint_hides(message, *[v for v in exact if v != 0.0], allowed=[0.9, 0.8, 1, 4, 5, 0])
 
 
 # --------------------------------------------------------------------------- exercises 5.2 and 5.3
@@ -321,7 +303,7 @@ def test_backup_check_names_the_mistake_and_hides_the_values(words):
     expected = [v for _, m, p, V, g in ch05._backup_cases() for v in l5.bellman_backup(m, p, V, g)
                 if abs(v) > 1e-9]
     inputs = [x for _, m, p, V, g in ch05._backup_cases() for x in list(V) + [g]] + [70, 30, 6, 3, 4, 1.5, 2, 1]
-    _assert_no_value(message, expected, allowed=inputs)
+    assert_hint_hides(message, *expected, allowed=inputs)
 
 
 def good_evaluation(mdp, policy, gamma, tol=1e-10):
@@ -364,7 +346,7 @@ def test_policy_evaluation_check_names_the_mistake_and_hides_the_values(words):
     m10 = l5.hallway(10)
     expected = [v for v in l5.evaluate_exact(m10, l5.toward_dock(m10), 0.9).tolist() +
                 l5.evaluate_exact(m10, l5.mdp.lean_toward_dock(m10, 0.8), 0.95).tolist() if abs(v) > 1e-9]
-    _assert_no_value(message, expected, allowed=[10, 0.9, 0.95, 80, 20, 4, 1e-10, 0.05, 5, 1, 0.5])
+    assert_hint_hides(message, *expected, allowed=[10, 0.9, 0.95, 80, 20, 4, 1e-10, 0.05, 5, 1, 0.5])
 
 
 def test_the_practice_mdp_needs_terminal_values_held_at_zero():

@@ -10,6 +10,7 @@ import lecture5 as l5
 from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, ch06, ch07
 from tests import course_grading as CG
+from tests.checks.hints import assert_hint_hides
 
 
 def _phi(S):
@@ -37,20 +38,12 @@ def reference(demos):
             "mean_fraction": float(np.mean(fracs))}
 
 
-def _renderings(x):
-    x = float(x)
-    out = {repr(x), f"{x:.2f}", f"{x:.3f}", f"{x:.4f}", f"{x:.6f}", f"{x:g}"}
-    return {s for s in out if s not in ("0.00", "-0.00", "1.00")}
-
-
-def _fails_with(fn, *args, hint, secrets=()):
+def _fails_with(fn, *args, hint, secrets=(), allowed=()):
     with pytest.raises(CheckFailed) as info:
         fn(*args)
     msg = str(info.value)
     assert re.search(hint, msg), msg
-    for secret in secrets:
-        for text in _renderings(secret):
-            assert text not in msg, f"message reveals {text}: {msg}"
+    assert_hint_hides(msg, *secrets, allowed=allowed)
     return msg
 
 

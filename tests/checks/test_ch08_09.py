@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from tests import course_grading as CG
+from tests.checks.hints import assert_hint_hides
 import lecture5 as l5
 from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, answer_hash, ch08, ch09
@@ -65,13 +66,6 @@ def _message(excinfo):
     return str(excinfo.value)
 
 
-def _assert_reveals_nothing(msg, *values):
-    for v in values:
-        for text in (f"{v:.1f}", f"{v:.2f}", f"{v:.3f}", repr(round(v, 4))):
-            if text not in ("0.0", "0.00", "0.000", "1.0", "1.00", "1.000"):
-                assert text not in msg, f"the hint reveals {text}: {msg}"
-
-
 @pytest.mark.parametrize("kind", sorted(_GOOD))
 def test_correct_monte_carlo_passes(kind, capsys):
     ch08.check_mc_cliff_cost(_define(_GOOD[kind], "mc_cliff_cost"))
@@ -100,7 +94,7 @@ def test_each_monte_carlo_mistake_gets_its_own_hint(label):
         ch08.check_mc_cliff_cost(func)
     msg = _message(excinfo)
     assert _EXPECTED_HINT[label] in msg, msg
-    _assert_reveals_nothing(msg, *(l5.expected_cliff_cost(e, h) for e, h, _, _ in ch08._CASES))
+    assert_hint_hides(msg, *(l5.expected_cliff_cost(e, h) for e, h, _, _ in ch08._CASES))
 
 
 def test_monte_carlo_check_reports_shape_and_crash_problems():
@@ -198,7 +192,7 @@ def test_summed_bound_check_accepts_any_correct_form_and_names_the_slips(capsys)
         with pytest.raises(CheckFailed) as excinfo:
             ch08.check_summed_bound(wrong)
         assert word in _message(excinfo), _message(excinfo)
-        _assert_reveals_nothing(_message(excinfo), *(ch08._summed(e, h) for e, h in ch08._SUM_CASES))
+        assert_hint_hides(_message(excinfo), *(ch08._summed(e, h) for e, h in ch08._SUM_CASES))
     with pytest.raises(CheckFailed) as excinfo:
         ch08.check_summed_bound(lambda e, h: l5.compounding.union_bound(e, h))
     assert "lecture5" in _message(excinfo)
@@ -237,7 +231,7 @@ def test_self_test_items(grade_id, capsys):
         if isinstance(right, str):
             assert f"{right})" not in msg and f"'{right}'" not in msg
         else:
-            assert f"{right:.2f}" not in msg and f" {right} " not in msg, msg
+            assert_hint_hides(msg, right, allowed=[wrong])
     with pytest.raises(NotImplementedError):
         check(None)
 

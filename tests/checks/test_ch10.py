@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import re
 
 import numpy as np
 import pytest
 
 from tests import course_grading as CG
+from tests.checks.hints import assert_hint_hides
 import lecture5 as l5
 from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, ch10
@@ -89,10 +89,6 @@ LAB_HINTS = {
 }
 
 
-def _numbers_in(text):
-    return {float(x) for x in re.findall(r"-?\d+\.\d+|\d{3,}", text.replace(",", ""))}
-
-
 def test_blank_answers_are_not_implemented():
     with pytest.raises(NotImplementedError):
         ch10.check_dagger_round(None)
@@ -130,9 +126,8 @@ def test_each_wrong_round_gets_its_own_hint_and_no_value(label):
     world = l5.lane.make_world(0)
     for _, args in ch10._cases():
         w, S, A = l5.lane.dagger_round(*args)
-        assert not {float(len(A)), float(len(A) - len(args[2]))} & _numbers_in(message)
-        assert not {round(float(v), 3) for v in w} & {round(x, 3) for x in _numbers_in(message)}
-    assert str(len(world.demos)) not in message
+        assert_hint_hides(message, len(A), len(A) - len(args[2]), w)
+    assert_hint_hides(message, len(world.demos))
 
 
 @pytest.mark.parametrize("label", sorted(LAB_HINTS))
@@ -144,7 +139,7 @@ def test_each_wrong_lab_gets_its_own_hint(label):
     message = str(err.value)
     assert LAB_HINTS[label] in message, message
     run = l5.dagger(0.05, 4, 20, rng=np.random.default_rng(10))
-    assert not {float(n) for n in run.n_samples[1:]} & _numbers_in(message)
+    assert_hint_hides(message, *run.n_samples[1:])
 
 
 def test_a_wrong_round_fails_the_lab_too():
