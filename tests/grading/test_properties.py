@@ -76,17 +76,39 @@ def _submissions(path):
     return submissions
 
 
+class _Batches(dict):
+    """``{stem: future of that chapter's nbgrader batch}``; a chapter not started yet starts when asked for."""
+
+    def __init__(self, pool):
+        super().__init__()
+        self.pool = pool
+
+    def start(self, stem):
+        if stem not in self:
+            path = course.SOURCE / f"{stem}.ipynb"
+            self[stem] = self.pool.submit(CG.autograde, [path], _submissions(path))
+        return self[stem]
+
+    def __missing__(self, stem):
+        return self.start(stem)
+
+
 @pytest.fixture(scope="module")
 def graded(request):
-    """One nbgrader batch per selected chapter, run side by side on all cores."""
-    selected = {item.callspec.params["path"].stem: item.callspec.params["path"]
-                for item in request.session.items
-                if getattr(item, "module", None) is request.module and hasattr(item, "callspec")
-                and "path" in item.callspec.params}
+    """One nbgrader batch per chapter, each graded once.
+
+    In one process every selected chapter's batch starts at once, side by side on all cores.
+    Under pytest-xdist each chapter is an ``xdist_group`` of its own (tests/conftest.py): the
+    workers share the chapters out, and a worker grades a chapter when it reaches it.
+    """
     pool = ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1))
-    futures = {stem: pool.submit(CG.autograde, [path], _submissions(path))
-               for stem, path in sorted(selected.items())}
-    yield futures
+    batches = _Batches(pool)
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        for item in request.session.items:
+            if getattr(item, "module", None) is request.module and "path" in getattr(
+                    getattr(item, "callspec", None), "params", {}):
+                batches.start(item.callspec.params["path"].stem)
+    yield batches
     pool.shutdown(wait=True, cancel_futures=True)
 
 
