@@ -2,7 +2,8 @@
 """One entry point for the course's chores; needs nothing but python3.
 
     python3 run.py lab        set everything up, open the course in JupyterLab at notebooks/
-    python3 run.py test       set everything up, run the whole test suite
+    python3 run.py test       set everything up, run the whole test suite (on every core)
+    python3 run.py test --quick   the same without the browser, Binder and batch-grading tiers
     python3 run.py bench      print the benchmark figures
     python3 run.py student    regenerate notebooks/ from the masters
     python3 run.py check      fail if notebooks/ is stale or leaks solutions
@@ -50,6 +51,15 @@ def install_args(root: Path = ROOT) -> list[str]:
     if student_copy(root):
         return ["-r", "binder/requirements.txt"]
     return ["-c", "constraints.txt", "-e", ".[course,test]"]
+
+
+def parallel(args: list[str]) -> list[str]:
+    """pytest-xdist on every core, heavy modules kept whole on one worker (tests/conftest.py),
+    unless the arguments choose (``-n 0`` runs in one process)."""
+    if any(a in ("-n", "--numprocesses", "--dist", "no:xdist", "-pno:xdist")
+           or a.startswith(("-n", "--numprocesses=", "--dist=")) for a in args):
+        return []
+    return ["-n", "auto", "--dist", "loadgroup", "--no-loadscope-reorder"]
 
 
 def _fingerprint() -> str:
@@ -109,7 +119,7 @@ def main(argv: list[str]) -> int:
         code = _run(["bash", "scripts/install-sysdeps.sh"])
         if code != 0:
             return code
-        return _run([BIN / "python", "-m", "pytest", *rest])
+        return _run([BIN / "python", "-m", "pytest", *parallel(rest), *rest])
     if command == "bench":
         return _run([BIN / "python", "benchmarks/run.py", *rest])
     if command == "student":

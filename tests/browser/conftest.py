@@ -1,5 +1,8 @@
 """Session fixtures of the real-browser tests: the Binder env, one JupyterLab server, one chromium.
 
+Every test here is marked ``browser`` and runs on one xdist worker (tests/conftest.py), so the
+session has one server and one browser.
+
 The server runs from the Binder environment built from ``binder/`` alone (see
 ``scripts/build_binder_env.py``), through ``binder/start`` as on Binder. It
 serves a throwaway copy of the masters (``masters/``) and of the student
@@ -25,17 +28,6 @@ ROOT = Path(__file__).resolve().parents[2]
 MASTERS = ROOT / "autograder" / "source" / "lecture5"
 STUDENT = ROOT / "notebooks"
 ARTIFACTS = ROOT / "artifacts" / "browser"
-
-
-def pytest_configure(config):
-    config.addinivalue_line("markers", "browser: real JupyterLab in headless chromium (select with -m browser)")
-
-
-def pytest_collection_modifyitems(config, items):
-    here = Path(__file__).parent
-    for item in items:
-        if here in Path(str(item.fspath)).parents:
-            item.add_marker(pytest.mark.browser)
 
 
 def _unavailable(reason: str):
