@@ -30,8 +30,7 @@ from lecture5.checks import CheckFailed
 from lecture5.grading import similarity as sim
 from lecture5.notebook import ASSIGNMENT, cells, load
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import grading_fixtures as F  # noqa: E402
+from tests.grading import grading_fixtures as F
 
 ROOT = Path(__file__).resolve().parents[2]
 SOLUTIONS = Path(__file__).resolve().parent / "solutions"
@@ -218,8 +217,7 @@ def test_csv_rows_sorted_by_score_and_problems_name_both(tmp_path):
 def test_the_report_is_the_same_on_every_run(tmp_path):
     """Window 1 keeps every k-gram: the result does not depend on the process's string hashes."""
     gid = "ex-mc-value"
-    code = ("import sys, pathlib\nsys.path.insert(0, {tests!r})\n"
-            "import test_similarity as T\nfrom lecture5.grading import similarity as sim\n"
+    code = ("from tests.grading import test_similarity as T\nfrom lecture5.grading import similarity as sim\n"
             "from pathlib import Path\n"
             "sim.write_report(Path({out!r}), T._batch({gid!r}, sorted((T.SOLUTIONS / {gid!r}).glob('*.py'))), "
             "T.RELEASED)\nprint(Path({out!r}, 'similarity.csv').read_text())")
