@@ -25,7 +25,7 @@ PACKAGE = ROOT / "lecture5"
 LAYERS: dict[str, tuple[str, ...]] = {
     # the maths: numpy arrays in, arrays and dataclasses out
     "domain": ("lecture5.mdp", "lecture5.returns", "lecture5.evaluation", "lecture5.lane", "lecture5.cliffwalk",
-               "lecture5.dagger", "lecture5.cloning", "lecture5.compounding", "lecture5.text", "lecture5._validate"),
+               "lecture5.dagger", "lecture5.shift", "lecture5.cloning", "lecture5.compounding", "lecture5.text", "lecture5._validate"),
     "plotting": ("lecture5.plotting", "lecture5.plotting.*"),
     "widgets": ("lecture5.widgets", "lecture5.widgets.*"),
     "checks": ("lecture5.checks", "lecture5.checks.*"),
@@ -33,7 +33,9 @@ LAYERS: dict[str, tuple[str, ...]] = {
     # what runs in a grading kernel, or is imported by the masters: no nbgrader there
     "kernel-side grading": ("lecture5.grading.bridge", "lecture5.grading.wire", "lecture5.grading.hidden"),
     "spy": ("lecture5._spy",),
-    "handin": ("lecture5.handin", "lecture5.handin.*"),
+    "student": ("lecture5.student", "lecture5.student.*"),
+    "student side, for students only": ("lecture5.student.run", "lecture5.student.table", "lecture5.student.form",
+                                        "lecture5.student.pack", "lecture5.student.cli"),
     "package": ("lecture5",),
     "stdlib": tuple(sorted(sys.stdlib_module_names)) + tuple(f"{m}.*" for m in sorted(sys.stdlib_module_names)),
     "numpy": ("numpy", "numpy.*"),
@@ -72,7 +74,9 @@ RULES = [
     Rule("grading never imports the widgets", modules=("grading",), never=("widgets",)),
     Rule("bridge, wire and hidden run in grading kernels and the masters: no nbgrader",
          modules=("kernel-side grading",), never=("nbgrader",)),
-    Rule("handin never imports grading", modules=("handin",), never=("grading",)),
+    Rule("the student side never imports grading", modules=("student",), never=("grading",)),
+    Rule("grading takes only the naming rule, the manifest and the chapter matcher from the student side",
+         modules=("grading",), never=("student side, for students only",)),
     Rule("lecture5/__init__ never imports grading", modules=("package",), never=("grading",)),
     Rule("nothing in lecture5/ imports tests/", modules=("*",), never=("tests",)),
 ]
