@@ -23,7 +23,7 @@ def report(run: Run, batch: dict, records: dict[str, StudentRecord], interrupted
             student, "not graded yet (the run was interrupted; rerun to resume)"))
     rows = [records[s] for s in sorted(batch)]
     # OUT/similarity.csv and .html; similar answers named in problems, scores untouched
-    similarity.flag(rows, similarity.for_batch(out, batch, run.tmpl, run.args.similarity_threshold))
+    similarity.flag(rows, similarity.for_batch(out, batch, run.tmpl, getattr(run.args, "similarity_threshold", None)))
     write_csv(out / "grades.csv", rows, run.chapters)
     text = summary(rows)
     (out / "summary.txt").write_text(text + "\n", encoding="utf-8")

@@ -4,7 +4,7 @@ def dagger_round(w, states, actions, kicks, expert):
         s = np.atleast_2d(s)
         return s[:, 0] * w[0] + s[:, 1] * w[1] + w[2]
 
-    offs, heads = l5.lane.rollout_offsets(clone, kicks)
+    offs, heads = l5.cliffwalk.rollout_offsets(l5.LanePolicy.from_rule(clone), kicks)
     steered_from = np.dstack([offs[:, :-1], heads[:, :-1]]).reshape(-1, 2)
     steered_from = steered_from[np.abs(steered_from[:, 0]) <= l5.lane.CLIFF_OFFSET]
     labels = expert(steered_from)

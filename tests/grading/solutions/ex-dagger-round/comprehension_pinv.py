@@ -1,6 +1,6 @@
 def dagger_round(w, states, actions, kicks, expert):
     """One DAgger round: roll out w, label its on-road states s_0..s_(H-1) with expert, aggregate, refit."""
-    ys, ths = l5.lane.rollout_offsets(w, kicks)
+    ys, ths = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
     H = kicks.shape[1]
     pairs = [(ys[i, t], ths[i, t]) for i in range(ys.shape[0]) for t in range(H)
              if abs(ys[i, t]) <= l5.lane.CLIFF_OFFSET]

@@ -13,7 +13,7 @@ def dagger_round(w, states, actions, kicks, expert):
 
 def road_visits(weights, k):
     # where the clone steered from, while still on the road
-    ys, hs = l5.lane.rollout_offsets(weights, k)
+    ys, hs = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(weights), k)
     ys, hs = ys[:, :-1].ravel(), hs[:, :-1].ravel()
     good = np.abs(ys) <= l5.lane.CLIFF_OFFSET
     return np.column_stack([ys[good], hs[good]])

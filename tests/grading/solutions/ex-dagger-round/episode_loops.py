@@ -1,6 +1,6 @@
 def dagger_round(w, states, actions, kicks, expert):
     """One DAgger round: roll out w, label its on-road states s_0..s_(H-1) with expert, aggregate, refit."""
-    offsets, headings = l5.lane.rollout_offsets(w, kicks)
+    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
     n_episodes, n_steps = kicks.shape
     visited = []
     for e in range(n_episodes):

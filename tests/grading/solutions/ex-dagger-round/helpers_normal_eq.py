@@ -1,6 +1,6 @@
 def on_road_states(w, kicks):
     """Rows (offset, heading) of the states s_0..s_(H-1) the clone w steers from, still on the road."""
-    off, head = l5.lane.rollout_offsets(w, kicks)
+    off, head = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
     off, head = off[:, :-1].ravel(), head[:, :-1].ravel()
     ok = np.abs(off) <= l5.lane.CLIFF_OFFSET
     return np.column_stack([off[ok], head[ok]])
