@@ -24,7 +24,7 @@ from __future__ import annotations
 from .._spy import library_calls
 
 __all__ = ["begin_notebook", "remember", "recall", "own_work", "calls", "no_library", "no_library_calls",
-           "library_calls", "number", "floats", "close", "choice"]
+           "library_calls", "split_call", "number", "floats", "close", "choice"]
 
 _STATE: dict = {"own_answers": {}, "memory": {}}
 
@@ -66,12 +66,13 @@ def calls(func, arglist) -> list:
         return batch(list(arglist))
     out = []
     for item in arglist:
-        args, kwargs = _split(item)
+        args, kwargs = split_call(item)
         out.append(func(*args, **kwargs))
     return out
 
 
-def _split(item):
+def split_call(item) -> tuple:
+    """One item of a batch as ``(args, kwargs)``: an ``(args, kwargs)`` pair, a tuple of arguments, or one argument."""
     if isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], (tuple, list)) \
             and isinstance(item[1], dict):
         return tuple(item[0]), item[1]
@@ -117,7 +118,7 @@ def no_library_calls(func, arglist, *, what: str, modules=("lecture5",), allowed
     else:
         results, names = [], []
         for item in arglist:
-            args, kwargs = _split(item)
+            args, kwargs = split_call(item)
             result, found = library_calls(func, *args, modules=modules, allowed=allowed, **kwargs)
             results.append(result)
             names += found

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..notebook import GRADE, cells, python_source
 from . import wire
+from .hidden import split_call
 
 __all__ = ["KernelFunction", "KernelError", "StudentError", "fetch", "run_grade_cell",
            "grade_cell_specs", "cell_bindings", "library_name"]
@@ -124,7 +125,7 @@ class KernelFunction:
         memo, objects, calls = {}, [], []
         enc = dict(memo=memo, objects=objects, library=library_name, kernel_functions=_proxy_name)
         for item in arglist:
-            args, kwargs = _split(item)
+            args, kwargs = split_call(item)
             calls.append({"args": wire.encode(tuple(args), **enc),
                           "kwargs": [[str(k), wire.encode(v, **enc)] for k, v in kwargs.items()]})
         request = {"op": "call", "target": self.name, "calls": calls, "substitute": self._substitute}
@@ -165,13 +166,6 @@ class KernelFunction:
 
 def _proxy_name(obj):
     return obj.name if isinstance(obj, KernelFunction) else None
-
-
-def _split(item):
-    if isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], (tuple, list)) \
-            and isinstance(item[1], dict):
-        return tuple(item[0]), item[1]
-    return (tuple(item) if isinstance(item, (tuple, list)) else (item,)), {}
 
 
 def _write_back(objects, memo, after) -> None:
