@@ -154,7 +154,7 @@ def call_student_many(label, func, arglist, *, what="your function"):
     A proxy of the kernel (under the grader) gets all the calls in one round trip; a
     generator shared by the calls is shared in the kernel too.
     """
-    batch = getattr(func, "calls", None) if type(func).__name__ == "KernelFunction" else None
+    batch = func.calls if getattr(type(func), "l5_batches_calls", False) else None
     if batch is None:
         return [_call(label, func, tuple(args), {}, what) for args in arglist]
     results = _call(label, lambda: batch([tuple(a) for a in arglist], errors="keep"), (), {}, what)

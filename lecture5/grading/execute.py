@@ -134,16 +134,10 @@ class GradingExecute(Execute):
         result = judge.run_grade_cell(source, spec["imports"], student, label, fatal=(DeadKernelError,))
         outputs = []
         for out in result.outputs():
-            size = _content_size(out)
-            if self._cell_bytes + size > self.max_output_bytes:
-                EVENTS.append({"kind": "output", "cell": label})
-                outputs.append(from_dict({"output_type": "stream", "name": "stderr", "text": (
-                    f"\n[output truncated by the grader: this cell printed more than "
-                    f"{self.max_output_bytes:,} bytes]\n")}))
+            if not self._within_cap(_content_size(out), outputs):
                 if out["output_type"] == "error":
                     outputs.append(from_dict(out))
                 break
-            self._cell_bytes += size
             outputs.append(from_dict(out))
         cell.outputs = outputs
         cell.execution_count = None
@@ -210,18 +204,23 @@ class GradingExecute(Execute):
         EVENTS.append({"kind": "timeout", "cell": _CURRENT.get("label")})
         return await super()._async_handle_timeout(timeout, cell)
 
+    def _within_cap(self, size: int, outs: list) -> bool:
+        """Count ``size`` bytes of one output against the cell's cap; past the cap, append the
+        truncation note once (and log it) and return False."""
+        if self._cell_bytes + size <= self.max_output_bytes:
+            self._cell_bytes += size
+            return True
+        if not self._cell_truncated:
+            self._cell_truncated = True
+            EVENTS.append({"kind": "output", "cell": _CURRENT.get("label")})
+            outs.append(NotebookNode(output_type="stream", name="stderr", text=(
+                f"\n[output truncated by the grader: this cell printed more than "
+                f"{self.max_output_bytes:,} bytes]\n")))
+        return False
+
     def output(self, outs, msg, display_id, cell_index):
-        size = _content_size(msg.get("content", {}))
-        if self._cell_bytes + size > self.max_output_bytes:
-            if not self._cell_truncated:
-                self._cell_truncated = True
-                EVENTS.append({"kind": "output", "cell": _CURRENT.get("label")})
-                note = NotebookNode(output_type="stream", name="stderr", text=(
-                    f"\n[output truncated by the grader: this cell printed more than "
-                    f"{self.max_output_bytes:,} bytes]\n"))
-                outs.append(note)
+        if not self._within_cap(_content_size(msg.get("content", {})), outs):
             return None
-        self._cell_bytes += size
         return super().output(outs, msg, display_id, cell_index)
 
 

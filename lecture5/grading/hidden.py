@@ -61,9 +61,8 @@ def recall(key: str, default=_NOTHING):
 def calls(func, arglist) -> list:
     """``[func(*args) for args in arglist]`` (items may also be ``(args, kwargs)``), in one round trip
     when ``func`` is a student function under the grader. The first exception propagates."""
-    batch = getattr(func, "calls", None)
-    if batch is not None and callable(batch) and type(func).__name__ == "KernelFunction":
-        return batch(list(arglist))
+    if getattr(type(func), "l5_batches_calls", False):
+        return func.calls(list(arglist))
     out = []
     for item in arglist:
         args, kwargs = split_call(item)
