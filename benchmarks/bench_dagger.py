@@ -1,4 +1,4 @@
-"""Callback times of chapter 10's DAgger simulation (ε slider, DAgger-rounds slider, Next seed, expert box).
+"""Callback times of chapter 9's DAgger simulation (ε slider, DAgger-rounds slider, Next seed, expert box).
 
 For each control it prints the median and 90th percentile of one callback as the student triggers it,
 wall and CPU time, next to what the same redraw costs without blitting (a full Agg re-render) and what
@@ -39,7 +39,7 @@ def bench_dagger_widget(repeats=24):
     eps = [round(e, 2) for e in np.resize(np.arange(0.01, 0.21, 0.01), repeats)]
     rounds = [(i % MAX_ROUNDS) + (1 if i % MAX_ROUNDS == 3 else 0) for i in range(repeats)]
 
-    print("Chapter 10 · DAgger widget (road + cost curves, two panels)")
+    print("Chapter 9 · DAgger widget (road + cost curves, two panels)")
     timed = side_by_side({
         "eps": lambda i: setattr(box.epsilon_slider, "value", eps[i]),
         "rounds": lambda i: setattr(box.rounds_slider, "value", rounds[i]),
@@ -80,7 +80,7 @@ def bench_dagger_widget(repeats=24):
 
 
 def bench_measurement(repeats=3):
-    print("Chapter 10 · the chapter's measurement")
+    print("Chapter 9 · the chapter's measurement")
     line("compare_learners(0.05): 8 learners x 1000 episodes x 800 steps",
          side_by_side({"c": lambda i: dagger.compare_learners(0.05)}, repeats)["c"][0])
 

@@ -11,7 +11,7 @@ One module per idea, each free of matplotlib and ipywidgets:
   demonstrations, the band, and its one policy type ``LanePolicy``;
 - :mod:`lecture5.cliffwalk` — chapter 7's closed loop: kicks, the one batched rollout,
   episodes, the cliff walk's two clones and the recovery comparison;
-- :mod:`lecture5.dagger` — DAgger on that loop (``l5.dagger.dagger``) and chapter 10's
+- :mod:`lecture5.dagger` — DAgger on that loop (``l5.dagger.dagger``) and chapter 9's
   measurement of every learner against the horizon;
 - :mod:`lecture5.cloning` — behavior cloning by least squares;
 - :mod:`lecture5.compounding` — the compounding-error model of chapter 8 and its figure data;

@@ -24,7 +24,7 @@ same ε and the same kicks (:func:`compare_recovery`).
 Why these live here and not in the world:
 
 * :func:`kick_schedule` is the model of the clone's per-step error ε, the knob of
-  chapters 7, 8 and 10, not a property of the road;
+  chapters 7, 8 and 9, not a property of the road;
 * :func:`rollout_offsets` (and :func:`rollout_many`, several policies under the same
   kicks) is the closed loop itself, the one batched rollout of the course: every
   episode, comparison, DAgger round and cost measurement steps through it, with any

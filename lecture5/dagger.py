@@ -1,4 +1,4 @@
-"""DAgger on the cliff walk's closed loop, and chapter 10's measurement of every learner against H.
+"""DAgger on the cliff walk's closed loop, and chapter 9's measurement of every learner against H.
 
 DAgger (Ross, Gordon & Bagnell 2011) starts from behaviour cloning on the clean
 demonstrations and, round after round, rolls out its current clone in the closed
@@ -10,7 +10,7 @@ steered from, aggregates and refits:
 The clone stays linear in φ(s) = (offset, heading, 1), so DAgger moves its training
 data to the states it visits, but cannot give it the expert's kink at the lane edge.
 
-Chapter 10 then measures every learner (BC on clean demos, BC on demos with
+Chapter 9 then measures every learner (BC on clean demos, BC on demos with
 recoveries, DAgger after 1..k rounds, the expert) on the same seeded episodes, at
 several horizons H: the chance of leaving the road and the steps spent outside the
 demonstrated band, chapter 8's cost, whose growth with H (like ε·H or ε·H²) is the
@@ -39,9 +39,9 @@ __all__ = ["DAGGER_EPISODES", "DAGGER_ROUNDS", "DAGGER_HORIZONS", "dagger_round"
 
 #: Episodes DAgger rolls out per round: as many as the demonstrations of :func:`make_world`.
 DAGGER_EPISODES = 20
-#: Rounds after which chapter 10 measures DAgger (it reports rounds 1..DAGGER_ROUNDS).
+#: Rounds after which chapter 9 measures DAgger (it reports rounds 1..DAGGER_ROUNDS).
 DAGGER_ROUNDS = 5
-#: Horizons (steps) at which chapter 10 measures every learner's cost; HORIZON is among them.
+#: Horizons (steps) at which chapter 9 measures every learner's cost; HORIZON is among them.
 DAGGER_HORIZONS = (25, 50, 100, 200, 400, 800)
 
 
@@ -250,7 +250,7 @@ def dagger(epsilon, n_rounds: int, n_episodes: int = DAGGER_EPISODES, rng=None, 
                      n_samples=tuple(sizes), states=S, actions=A, fit_rmse=tuple(rmse))
 
 
-# -- chapter 10's measurement: every learner's cost against the horizon ------------------
+# -- chapter 9's measurement: every learner's cost against the horizon ------------------
 
 #: How :class:`LearnerCosts` tables and figures name each learner.
 LEARNER_LABELS = {"clone": "BC, clean demos", "recovery": "BC, demos with recoveries", "expert": "expert"}
@@ -414,7 +414,7 @@ def learner_costs(policies: dict, epsilon, horizons=DAGGER_HORIZONS, band=None, 
 def compare_learners(epsilon=0.05, n_rounds: int = DAGGER_ROUNDS, horizons=DAGGER_HORIZONS,
                      n_episodes: int = 1000, seed: int = 0, train_seed: int = 100,
                      world: CliffWalkWorld | None = None) -> LearnerCosts:
-    """Chapter 10's measurement: BC (clean), BC (with recoveries), DAgger after 1..k rounds, the expert.
+    """Chapter 9's measurement: BC (clean), BC (with recoveries), DAgger after 1..k rounds, the expert.
 
     DAgger is trained by :func:`dagger` at this ε on rollouts of the cliff walk's
     HORIZON, with kicks from ``default_rng(train_seed)``; every learner is then

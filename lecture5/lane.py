@@ -32,7 +32,7 @@ belong to the world too.
 What is not here: the steering kicks, the closed loop that drives policies
 under them (one batched rollout), the cliff walk's two clones (``make_world``)
 and its episodes live in :mod:`lecture5.cliffwalk`, chapter 7's idea; DAgger
-and chapter 10's measurement in :mod:`lecture5.dagger`. This module builds only
+and chapter 9's measurement in :mod:`lecture5.dagger`. This module builds only
 on :mod:`lecture5.cloning` (the features φ(s)).
 """
 
@@ -155,7 +155,7 @@ def lane_rule(states) -> np.ndarray:
     """The expert's in-lane rule φ(s) · EXPERT_GAINS applied everywhere: an expert blind to the shoulder.
 
     It equals :func:`expert_action` inside the lane and under-steers beyond it;
-    chapter 10's checks hand it to a DAgger round as another expert to ask.
+    chapter 9's checks hand it to a DAgger round as another expert to ask.
 
     Examples
     --------
@@ -167,7 +167,7 @@ def lane_rule(states) -> np.ndarray:
 
 #: A linear driver that keeps the car on the road: the expert's offset gain plus the shoulder's push
 #: (so it out-steers the shoulder everywhere), twice the expert's heading gain (so that stiffer rule
-#: does not oscillate), and the crosswind's bias. Chapter 10 swaps it in for the expert.
+#: does not oscillate), and the crosswind's bias. Chapter 9 swaps it in for the expert.
 LINEAR_EXPERT_GAINS = np.array([-(K_OFFSET + SHOULDER_PUSH), -2.0 * K_HEADING, -CROSSWIND])
 
 
@@ -175,7 +175,7 @@ def linear_expert_action(states) -> np.ndarray:
     """A linear expert, φ(s) · LINEAR_EXPERT_GAINS everywhere: an expert without a kink at the lane edge.
 
     Unlike :func:`expert_action` it is exactly linear in φ(s) = (offset, heading, 1),
-    so a linear clone can copy it everywhere; chapter 10 uses it to measure how
+    so a linear clone can copy it everywhere; chapter 9 uses it to measure how
     much of the clone's failure is the kink.
 
     Examples

@@ -2,7 +2,7 @@
 and how much of the clone's failure is the expert's kink.
 
 Chapter 8's ε is a clone's per-step mistake rate on the expert's own state distribution
-d_π* (Ross & Bagnell 2010). In the lane world (chapters 7 and 10) ε is something else: the
+d_π* (Ross & Bagnell 2010). In the lane world (chapters 7 and 9) ε is something else: the
 probability of an external kick, which hits every driver, the expert included.
 :func:`mistake_rate` measures the first for a lane clone, under the second;
 :func:`swap_in_linear_expert` reruns chapter 7's recipe with an expert that has no kink at

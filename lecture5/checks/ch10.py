@@ -1,283 +1,164 @@
-"""Self-checks of chapter 10 (a DAgger preview: one round, a few rounds, and what DAgger asks for).
+"""Self-checks of chapter 10 (connections and cheat sheet): the self-test across the whole lecture.
 
-Each check passes, or raises :class:`~lecture5.checks.CheckFailed` with a hint that
-names the likely mistake. No message contains an expected value: the checks compare
-with the library's own round (:func:`lecture5.dagger.dagger_round`) and DAgger
-(:func:`lecture5.dagger.dagger`) internally and report only what kind of difference they see.
+One check per item. Answers and known wrong answers are stored only as
+:func:`~lecture5.checks.answer_hash` strings; a wrong answer gets a hint that
+names the likely slip, a right one gets the explanation. No message contains
+the expected value.
 """
 
 from __future__ import annotations
 
-import numpy as np
+from . import check_choice, check_number
 
-from ..cloning import fit_bc, lane_features
-from ..cliffwalk import kick_schedule, make_world, rollout_offsets
-from ..dagger import DAGGER_EPISODES, dagger, dagger_round, shoulder_gaps
-from ..lane import CLIFF_OFFSET, HORIZON, LanePolicy, expert_action, lane_rule
-from . import Library, as_array, call_student, check_choice, fail, passed, require
+__all__ = ["check_chain_value", "check_iid", "check_markov", "check_gamma", "check_bound_ratio",
+           "check_return_bound", "check_bc_vs_rl", "check_dagger", "ITEMS"]
 
-__all__ = ["check_dagger_round", "check_lab", "show_rounds", "check_question", "ROUND_HELPERS", "LAB"]
-
-#: Library functions a DAgger round may use (rolling out, the expert, the fit) and the helpers they call.
-#: Calling the library's own round (``dagger_round``, ``dagger``) is what the exercise rules out.
-ROUND_HELPERS = ("rollout_offsets", "rollout_many", "_check_policy", "_closed_loop", "_stacked_steering",
-                 "lane_advance", "_road_yaw", "road_yaw", "linear", "expert", "from_rule", "__post_init__",
-                 "__call__", "steer", "expert_action", "lane_rule", "lane_states",
-                 "lane_features", "fit_bc", "predict", "<lambda>", "<genexpr>", "<listcomp>")
-
-#: Exercise 10.2's set-up: ε, rounds, episodes per round and the seed of the one generator.
-LAB = {"epsilon": 0.05, "n_rounds": 4, "n_episodes": DAGGER_EPISODES, "seed": 10}
-
-_LABEL = "Exercise 10.1"
-_RTOL = 1e-6
-
-
-def _world():
-    return make_world(0)
-
-
-def _cases():
-    """(name, args) of the visible cases; args = (w, states, actions, kicks, expert)."""
-    world = _world()
-    kicks = kick_schedule(0.05, HORIZON, 20, rng=np.random.default_rng(1))
-    off_the_road = np.full((2, 40), 1.5)            # kicked left at every step: the clone leaves the road
-    off_the_road[1] *= -1.0
-    few = world.demos.states[:5], world.demos.actions[:5]
-    return [
-        ("dagger_round(world.w_clone, demos, kicks of 20 episodes, l5.expert_action)",
-         (world.w_clone, world.demos.states, world.demos.actions, kicks, expert_action)),
-        ("dagger_round(world.w_recovery, 5 demos, kicks that push the car off the road, l5.expert_action)",
-         (world.w_recovery, *few, off_the_road, expert_action)),
-        ("dagger_round(world.w_clone, 5 demos, kicks of 20 episodes, l5.lane.lane_rule)",
-         (world.w_clone, *few, kicks, lane_rule)),
-    ]
-
-
-def _rows(states, actions):
-    """(state, action) triples sorted row by row, so the order of the new pairs does not matter."""
-    T = np.column_stack([states, actions])
-    return T[np.lexsort(T.T[::-1])]
-
-
-def _same_data(S, A, S_want, A_want) -> bool:
-    return S.shape == S_want.shape and A.shape == A_want.shape and np.allclose(
-        _rows(S, A), _rows(S_want, A_want), rtol=_RTOL, atol=1e-9)
-
-
-def _visited(policy, kicks, upto_last=False, on_road_only=True):
-    y, th = rollout_offsets(policy, kicks)
-    if not upto_last:
-        y, th = y[:, :-1], th[:, :-1]
-    keep = np.abs(y) <= CLIFF_OFFSET if on_road_only else np.ones(y.shape, bool)
-    return np.column_stack([y[keep], th[keep]])
-
-
-def _unpack(out, what):
-    if out is None:
-        fail(_LABEL, f"{what} returned None: did you forget the `return` statement?")
-    if not isinstance(out, (tuple, list)) or len(out) != 3:
-        fail(_LABEL, f"{what} must return three things, (w_new, states_new, actions_new); "
-                     f"got {type(out).__name__}.")
-    w = as_array(_LABEL, out[0], f"{what}[0] (w_new)")
-    S = as_array(_LABEL, out[1], f"{what}[1] (states_new)")
-    A = as_array(_LABEL, out[2], f"{what}[2] (actions_new)")
-    if w.shape != (3,):
-        fail(_LABEL, f"on {what}: w_new must hold 3 weights on (offset, heading, 1); got shape {w.shape}.")
-    if S.ndim != 2 or S.shape[1] != 2:
-        fail(_LABEL, f"on {what}: states_new must have one row (offset, heading) per state; got shape {S.shape}.")
-    if A.shape != (S.shape[0],):
-        fail(_LABEL, f"on {what}: actions_new needs one action per state, shape ({S.shape[0]},); "
-                     f"got shape {A.shape}.")
-    return w, S, A
-
-
-def _diagnose(args, w_new, S, A):
-    """A hint for a wrong round, or None if it is right."""
-    w, S0, A0, kicks, expert = args
-    w_want, S_want, A_want = dagger_round(w, S0, A0, kicks, expert)
-    n0, m = len(A0), len(A_want) - len(A0)
-    if len(A) == m and len(A0):
-        return ("your data set holds only this round's pairs: DAgger aggregates, it keeps every earlier pair "
-                "(the demonstrations too) and adds the new ones.")
-    if len(A) == n0:
-        return "no new pairs were added: label the states your rollout visited and append them to the data set."
-    old_first = len(A) >= n0 and np.allclose(S[:n0], S0) and np.allclose(A[:n0], A0)
-    if len(A) != len(A_want):
-        extra = len(A) - n0
-        if extra == _visited(LanePolicy.linear(w), kicks, upto_last=True).shape[0]:
-            return ("you also labelled the last state s_H: the clone steers from s_0 .. s_(H-1); s_H is where "
-                    "the episode ends (offsets[:, :-1]).")
-        by_expert = _visited(LanePolicy.expert(), kicks)
-        if old_first and extra == len(by_expert) and np.allclose(_rows(S[n0:], 0 * A[n0:]),
-                                                                 _rows(by_expert, np.zeros(len(by_expert)))):
-            return ("those are the states the expert visits: DAgger rolls out the *current clone* w, so that the "
-                    "expert labels the states the clone itself gets into.")
-        if extra == _visited(LanePolicy.linear(w), kicks, on_road_only=False).shape[0]:
-            return ("you labelled the states after the car left the road too: once |offset| > CLIFF_OFFSET the "
-                    "car is frozen in the ditch and steers no more; keep only the states still on the road.")
-        return ("the number of new pairs is not the number of on-road states s_0 .. s_(H-1) of your rollouts: "
-                "roll out w under the given kicks, keep the states with |offset| <= CLIFF_OFFSET before the last "
-                "step, one row per state.")
-    if not old_first:
-        return "keep the old data first, unchanged, and append the new pairs after them."
-    S_new, A_new = S[n0:], A[n0:]
-    if _same_data(S_new, A_new, S_want[n0:], A_want[n0:]):
-        pass
-    elif np.allclose(A_new, lane_features(S_new) @ np.asarray(w, float), rtol=_RTOL, atol=1e-9):
-        return ("the new labels are the clone's own actions: DAgger asks the *expert* what to do in each visited "
-                "state (call expert(states)); relabelling with the clone teaches it nothing.")
-    elif not np.allclose(A_new, np.asarray(expert(S_new), float).reshape(-1), rtol=_RTOL, atol=1e-9):
-        return ("label the new states with the `expert` you are given (it is not always l5.expert_action): "
-                "expert(states) returns one action per state.")
-    else:
-        return ("the new states are not the ones your clone visits under these kicks: roll out w itself "
-                "(l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)), one row per state s_t with t < H "
-                "still on the road.")
-    if np.allclose(w_new, np.asarray(w, float), rtol=_RTOL, atol=1e-9) and not np.allclose(w_want, w):
-        return "w_new is the old w: refit by least squares on the whole aggregated data set."
-    if np.allclose(w_new, fit_bc(lane_features(S_new), A_new), rtol=_RTOL, atol=1e-8):
-        return ("w_new is fit on this round's new pairs only: refit on the whole aggregated data set "
-                "(old pairs and new ones).")
-    if not np.allclose(w_new, w_want, rtol=_RTOL, atol=1e-8):
-        return ("w_new is not the least-squares fit of the features φ(s) = (offset, heading, 1) of states_new "
-                "to actions_new (l5.fit_bc(l5.lane_features(states_new), actions_new), or np.linalg.lstsq).")
-    return None
-
-
-def check_dagger_round(dagger_round_fn) -> None:
-    """Exercise 10.1: ``dagger_round(w, states, actions, kicks, expert) -> (w_new, states_new, actions_new)``."""
-    require(dagger_round_fn, _LABEL)
-    if not callable(dagger_round_fn):
-        fail(_LABEL, f"dagger_round must be a function, got {type(dagger_round_fn).__name__}.")
-    for i, (what, args) in enumerate(_cases()):
-        given = tuple(a.copy() if isinstance(a, np.ndarray) else a for a in args)
-        spy = {"modules": ("lecture5",), "allowed": ROUND_HELPERS,
-               "advice": "write the round yourself (rolling out, the expert and l5.fit_bc are allowed)."} \
-            if i == 0 else {}
-        out = call_student(_LABEL, dagger_round_fn, *given, what=what, **spy)
-        w_new, S, A = _unpack(out, what)
-        if any(isinstance(a, np.ndarray) and not np.array_equal(a, b) for a, b in zip(args, given)):
-            fail(_LABEL, f"on {what}: your function changed its inputs (states, actions or kicks); build new "
-                         "arrays (np.concatenate) instead of writing into the old ones.")
-        hint = _diagnose(args, w_new, S, A)
-        if hint:
-            fail(_LABEL, f"on {what}: {hint}")
-    passed(_LABEL, "your round rolls out the clone, asks the expert about every state it steered from, keeps "
-                   "the old data and refits on all of it.")
-
-
-# ---------------------------------------------------------------------------
-# Exercise 10.2: a few rounds, from one generator.
-
-def _lab_reference(rounds_from_bc=False, fresh_rng=False, from_demos=False):
-    """The weights and sizes of LAB's rounds, done right or with one known mistake."""
-    world = _world()
-    eps, n_rounds, n, seed = LAB["epsilon"], LAB["n_rounds"], LAB["n_episodes"], LAB["seed"]
-    if not (rounds_from_bc or fresh_rng or from_demos):
-        run = dagger(eps, n_rounds, n, rng=np.random.default_rng(seed), demos=world.demos)
-        return [np.asarray(w) for w in run.weights], list(run.n_samples)
-    rng = np.random.default_rng(seed)
-    w, S, A = world.w_clone, world.demos.states, world.demos.actions
-    weights, sizes = [w], [len(A)]
-    for _ in range(n_rounds):
-        if fresh_rng:
-            rng = np.random.default_rng(seed)
-        if from_demos:
-            S, A = world.demos.states, world.demos.actions
-        kicks = kick_schedule(eps, HORIZON, n, rng=rng)
-        w, S, A = dagger_round(weights[0] if rounds_from_bc else w, S, A, kicks)
-        weights.append(w)
-        sizes.append(len(A))
-    return weights, sizes
-
-
-def _weights_match(got, want) -> bool:
-    return len(got) == len(want) and all(np.allclose(g, x, rtol=_RTOL, atol=1e-8) for g, x in zip(got, want))
-
-
-def check_lab(lab_weights, lab_sizes) -> None:
-    """Exercise 10.2: the clone and the data set size after rounds 0..LAB['n_rounds'], from one generator."""
-    label = "Exercise 10.2"
-    require(lab_weights, label)
-    require(lab_sizes, label)
-    n_rounds = LAB["n_rounds"]
-    try:
-        weights = [np.asarray(w, dtype=float).reshape(-1) for w in lab_weights]
-        sizes = [float(n) for n in lab_sizes]
-    except (TypeError, ValueError):
-        fail(label, "lab_weights must be a list of weight arrays and lab_sizes a list of numbers.")
-    if len(weights) != len(sizes):
-        fail(label, "lab_weights and lab_sizes need one entry per round, the same number of each.")
-    if len(weights) == n_rounds:
-        fail(label, f"start both lists with round 0, behaviour cloning's own fit on the demonstrations, "
-                    f"then one entry after each of the {n_rounds} rounds.")
-    if len(weights) != n_rounds + 1:
-        fail(label, f"one entry for round 0 (BC) and one after each of the {n_rounds} rounds.")
-    if any(w.shape != (3,) or not np.isfinite(w).all() for w in weights):
-        fail(label, "every entry of lab_weights must hold 3 finite weights on (offset, heading, 1).")
-    if not np.allclose(weights[0], _world().w_clone, rtol=_RTOL, atol=1e-8):
-        fail(label, "round 0 must be the clean clone itself, world.w_clone (fit on world.demos).")
-    want_w, want_n = _lab_reference()
-    if _weights_match(weights, want_w) and sizes == [float(n) for n in want_n]:
-        passed(label, "every round's clone and data set size agree with the library's DAgger run from the same seed.")
-        return
-    for kwargs, hint in (
-            ({"rounds_from_bc": True}, "every round rolls out the BC clone: roll out the *newest* clone, the w "
-                                       "that the previous round returned, so the expert labels the states that "
-                                       "clone gets into."),
-            ({"fresh_rng": True}, "every round saw the same kicks: make the generator once, before the loop, and "
-                                  "draw each round's kicks from it."),
-            ({"from_demos": True}, "every round started again from the demonstrations: pass the aggregated "
-                                   "states and actions that the previous round returned to the next one.")):
-        bad_w, bad_n = _lab_reference(**kwargs)
-        if _weights_match(weights, bad_w) or sizes == [float(n) for n in bad_n]:
-            fail(label, hint)
-    if any(b <= a for a, b in zip(sizes, sizes[1:])):
-        fail(label, "the data set must grow every round: each round adds the states the clone visited.")
-    fail(label, f"your rounds differ from DAgger's: one generator rng = np.random.default_rng(seed) before the "
-                f"loop; each round kicks = l5.cliffwalk.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng), "
-                f"then your dagger_round with l5.expert_action on the newest clone and the aggregated data.")
-
-
-def show_rounds(lab_weights, lab_sizes) -> None:
-    """Print Exercise 10.2's rounds as a table (data set size, weights, shoulder gap), or a reminder.
-
-    Never raises: before the exercise is answered it says so instead.
-    """
-    try:
-        weights = [np.asarray(w, dtype=float).reshape(3) for w in lab_weights]
-        sizes = [int(n) for n in lab_sizes]
-        if len(weights) != len(sizes) or not weights:
-            raise ValueError
-    except (TypeError, ValueError):
-        print("  your rounds appear here once Exercise 10.2 has lab_weights and lab_sizes.")
-        return
-    print(f"{'round':>5} | {'pairs':>6} | {'w (offset, heading, 1)':>24} | clone - expert at 1 m (rad/s)")
-    for i, (w, n, g) in enumerate(zip(weights, sizes, shoulder_gaps(weights))):
-        print(f"{i:>5} | {n:>6} | {' '.join(f'{v:7.3f}' for v in w):>24} | {g:+.2f}")
-
-
-# ---------------------------------------------------------------------------
-# Chapter question.
-
-_QUESTION = "44ee2c5e83570bce"  # answer_hash of the right letter, salted with its label
-_QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is right
-    "a": "Training on the learner's own states is what turns BC's T² into uTε_N, but ε_N is only half of the "
-         "bound: u, the cost one wrong action can add to the rest of the episode, multiplies it. When a single "
-         "slip topples the stack, u is as large as the remaining horizon.",
-    "b": "Right. u bounds how much one wrong action, followed by the expert's play, can raise the cost of the "
-         "rest of the episode. A toppled stack that cannot be rebuilt costs every remaining step, so u is of "
-         "order T, and uTε_N is of order T²ε_N: behavior cloning's growth again, however good the data. DAgger's "
-         "linear cost needs mistakes that can be undone (Ross, Gordon & Bagnell 2011).",
-    "c": "The expert can always be asked: in a state where the stack has fallen every action is equally bad, "
-         "and any of them is a valid label. The bound does still hold for this task, it just promises little, "
-         "because of the factor u in front of Tε_N.",
-    "d": "The guarantee is for the best of the rounds' clones, or a mixture of them, not for the last one, and "
-         "ε_N is the best the class can do on the states of all rounds. Neither changes the factor u, which "
-         "here grows with T.",
+#: grade_id of each item's answer cell → (check function name, points)
+ITEMS = {
+    "st-chain": ("check_chain_value", 1), "st-iid": ("check_iid", 1), "st-markov": ("check_markov", 1),
+    "st-gamma": ("check_gamma", 1), "st-bound": ("check_bound_ratio", 1),
+    "st-return-bound": ("check_return_bound", 1), "st-bc-rl": ("check_bc_vs_rl", 1),
+    "st-dagger": ("check_dagger", 1),
 }
 
 
-def check_question(answer) -> None:
-    """Chapter 10 question: what DAgger's bound J <= J* + uTε_N + O(1) promises when mistakes cannot be undone."""
-    check_choice(answer, label="Chapter 10 question", answer=_QUESTION, feedback=_QUESTION_FEEDBACK)
+def check_chain_value(V_A) -> None:
+    """Self-test 1: V(A) in the chain A → B → C → dock (2 decimals)."""
+    check_number(
+        V_A, label="Self-test 1", answer="e629ba3c6f4c5ea4", decimals=2,
+        hints={
+            "c8aec60a614cb684": "That is V(B), the tile next-but-one to the dock. A is one tile further: back up "
+                                "once more.",
+            "f7b4bd312db9604c": "That is the undiscounted sum of the rewards: each backup multiplies the next "
+                                "tile's value by γ.",
+            "dbf5095b25ba41a7": "That is the value of C, the tile next to the dock. Back up two more tiles.",
+            "eae7274972fe3d25": "You discounted the dock's reward but dropped the step costs: every move that "
+                                "does not reach the dock costs −0.1, also the first one.",
+            "e54b54c309a74811": "You discounted V(B) but forgot A's own step cost: V(A) = r + γ·V(B), and r = −0.1.",
+            "b0b6ac1ddbc087b6": "The move that reaches the dock pays +1.0 and costs nothing extra: do not charge "
+                                "−0.1 for it as well.",
+            "1cd482dbe104295d": "You added up only the step costs; the dock's +1.0 counts too (discounted).",
+        },
+        otherwise="Work backward from the dock: V(C) first, then V(B) = −0.1 + γ·V(C), then V(A). "
+                  "Round to 2 decimals.",
+        explanation="Three Bellman backups, each one tile further from the dock: the reward flows "
+                    "backward and shrinks by γ at every step.")
+
+
+def check_iid(choice) -> None:
+    """Self-test 2: a cart-pushing clone that is excellent on held-out frames and fails on the floor."""
+    check_choice(
+        choice, label="Self-test 2", answer="6701885159ff4705",
+        feedback={
+            "a": "Held-out frames are a sample of the expert's own state distribution, so a small error there "
+                 "says nothing about the states the clone reaches itself. Once it drives, its small slips "
+                 "carry it to states the demonstrations never covered: the training and test distributions "
+                 "are no longer the same.",
+            "b": "Neighbouring frames are correlated, but held-out frames of more independent drives would "
+                 "still come from the expert's distribution. Where does the clone's own test data come from?",
+            "c": "More demonstrations of the same kind fill in the expert's states ever more densely, but the "
+                 "clone still drifts to states that no such demonstration visits.",
+            "d": "Overfitting would show on the held-out frames, and there the error is tiny. Regularising "
+                 "trades a little fit on the expert's states for smoothness; it cannot teach the clone what to "
+                 "do on states no run ever visited.",
+        })
+
+
+def check_markov(choice) -> None:
+    """Self-test 3: is a drone's position alone a Markov state?"""
+    check_choice(
+        choice, label="Self-test 3", answer="64b75b5f5a55ecca",
+        feedback={
+            "a": "Determinism is not the question: even a deterministic world is not Markov in a state that "
+                 "leaves out something the next step depends on. What else decides where it goes next?",
+            "b": "The same position is reached while climbing and while falling, and the next position "
+                 "depends on the velocity, which the position does not contain. The history then carries "
+                 "information the state lacks; adding the velocity to the state restores the property.",
+            "c": "That is stationarity, a separate property: the rules do not change with time. The Markov "
+                 "property asks whether the state alone predicts the next one as well as the history does.",
+            "d": "A noisy sensor turns an MDP into a POMDP, but here the position is known exactly. Could two "
+                 "visits to the same position still continue differently?",
+        })
+
+
+def check_gamma(choice) -> None:
+    """Self-test 4: γ = 1 in a continuing task."""
+    check_choice(
+        choice, label="Self-test 4", answer="d29562da9a28f421",
+        feedback={
+            "a": "A continuing task never ends, so with γ = 1 the return of any policy that keeps cleaning now "
+                 "and then is an endless sum of +1s, and every such policy scores +∞: the return no longer "
+                 "tells them apart. γ < 1 bounds every return by r_max / (1 − γ); γ = 1 is safe only for proper "
+                 "policies, which reach a terminal state with probability 1, and a task that never ends has none.",
+            "b": "γ = 1 weights every step the same, near or far: the robot becomes as far-sighted as it can "
+                 "be. What happens to an endless sum of rewards of +1?",
+            "c": "Bounded rewards keep each step finite, not the sum over a task that never ends. Add up +1 "
+                 "forever.",
+            "d": "Each sweep adds the next +1: at γ = 1 the backup of a state that keeps cleaning is V ← 1 + V, "
+                 "which never settles, and no finite V solves it. Chapter 5's sweeps converge because γ < 1 "
+                 "shrinks every change by a factor γ.",
+        })
+
+
+def check_bound_ratio(factor) -> None:
+    """Self-test 5: the ε·H² bound of clone A (ε = 0.01, H = 40) over that of clone B (ε = 0.04, H = 10)."""
+    check_number(
+        factor, label="Self-test 5", answer="f6d415e02bc0b447", decimals=2,
+        hints={"e1bd384fe5c50fcc": "Both clones make the same number of mistakes per episode, εH, but the "
+                                   "bound is ε·H²: a mistake costs more in a longer episode.",
+               "f5d0e3a9643b8fd8": "That is the ratio of H² alone; the two clones do not have the same ε.",
+               "982bde05efb028de": "Upside down: divide A's bound by B's."},
+        otherwise="Compute ε·H² for each clone and divide A's by B's.",
+        explanation="A: 0.01 · 40² = 16; B: 0.04 · 10² = 4. At the same εH, the longer episode has the larger "
+                    "bound: each of its slips has more steps left to cost.")
+
+
+def check_return_bound(bound) -> None:
+    """Self-test 6: the largest possible |G| for rewards in [−1, 2] at γ = 0.8."""
+    check_number(
+        bound, label="Self-test 6", answer="846fa0b8226abdc3", decimals=2,
+        hints={"6ed38e1497be9f07": "That bound is for rewards of size at most 1. Here the largest reward "
+                                   "is 2 in size.",
+               "f9f3fc055c7a6cc3": "The sum starts at t = 0, where the weight is γ⁰ = 1, not γ.",
+               "ecf8427424d73096": "The bound uses the largest reward in size, not the width of the interval.",
+               "d47f7e2eeddc7751": "That is a single reward. Add up all the discounted rewards, forever.",
+               "88212b672adafe85": "Multiply by (1 − γ)? The geometric series divides by it."},
+        otherwise="Every |r_t| ≤ r_max, so |G| ≤ r_max · Σ_t γ^t. Find r_max and sum the geometric series.",
+        explanation="r_max is the largest reward in size, max(|−1|, |2|) = 2, and Σ_t γ^t = 1 / (1 − γ) = 5, so "
+                    "|G| ≤ 2 · 5 = 10. Only a robot that collects +2 at every step reaches it; on the other side "
+                    "the return can sink no lower than −1 · 5 = −5, so the larger end sets the bound on |G|.")
+
+
+def check_bc_vs_rl(choice) -> None:
+    """Self-test 7: expert recordings, no reward and no simulator: which method of the lecture applies."""
+    check_choice(
+        choice, label="Self-test 7", answer="daa4a95e87704d7b",
+        feedback={
+            "a": "Policy evaluation computes V^π from a model: it needs p(s′ | s, a) and r(s, a), and the team "
+                 "has neither.",
+            "b": "Behavior cloning needs only (state, action) pairs: it regresses the expert's actions on the "
+                 "expert's states and never sees a reward. It learns to copy, though, not to improve, and it "
+                 "will drift once it meets states the recordings do not cover.",
+            "c": "A Monte Carlo estimate averages returns, and a return is a sum of rewards, which the team "
+                 "does not have.",
+            "d": "One method of this lecture needs no reward at all. Which one learns from the recordings "
+                 "alone?",
+        })
+
+
+def check_dagger(choice) -> None:
+    """Self-test 8: where 1000 more expert labels help most against compounding error."""
+    check_choice(
+        choice, label="Self-test 8", answer="a4c0d2ddfdbf4d02",
+        feedback={
+            "a": "Let the clone drive, have the expert label the states the clone actually reaches, and retrain "
+                 "on all the data: the labels then land where the clone's errors take it, and the data set "
+                 "becomes a mixture of the demonstrations and of the states every round's clone visited. That "
+                 "is DAgger, the first remedy of Lecture 6.",
+            "b": "More drives of the expert add states from the expert's own distribution, the one the clone "
+                 "already fits well. Where does the clone get lost?",
+            "c": "The hand wobble is not what makes the clone drift: even noiseless labels on the expert's "
+                 "states leave the clone untrained where its slips take it.",
+            "d": "Random states far from the road are states the clone seldom reaches, so most labels are "
+                 "spent where they change nothing. Which states does the clone really visit?",
+        })

@@ -6,7 +6,7 @@ trip, trajectories, partial sums), :mod:`~lecture5.plotting.evaluation` (values,
 Monte Carlo convergence, backup bars), :mod:`~lecture5.plotting.cliffwalk` (the cliff walk),
 :mod:`~lecture5.plotting.cloning` (demonstrations and the clone),
 :mod:`~lecture5.plotting.compounding` (cost against horizon), :mod:`~lecture5.plotting.dagger`
-(chapter 10: DAgger's clone and every learner's cost against H) and
+(chapter 9: DAgger's clone and every learner's cost against H) and
 :mod:`~lecture5.plotting.ladder` (the cheat sheet). :mod:`lecture5.plotting.style` holds the
 shared, colour-blind-safe palette (Okabe & Ito 2008). Each submodule is imported on first
 use, so ``l5.plotting.returns.draw_partial_sums`` works after ``import lecture5 as l5``.

@@ -1,4 +1,4 @@
-"""Drawing for chapter 10 (DAgger): the DAgger clone's path next to BC's, and each learner's cost against H.
+"""Drawing for chapter 9 (DAgger): the DAgger clone's path next to BC's, and each learner's cost against H.
 
 ``draw_dagger_road`` is Simulation 5's road (:func:`lecture5.plotting.cliffwalk.draw_cliff_walk`)
 with one more path, the DAgger clone's; ``update_dagger_road`` moves the paths in place.

@@ -1,11 +1,11 @@
-"""Chapter 9's static figure: the lecture as a ladder of ideas, from the MDP to the εH² cliff.
+"""Chapter 10's static figure: the lecture as a ladder of ideas, from the MDP to the εH² cliff.
 
 The notation is the course's: the tuple (S, A, P, R, γ) (the lecture writes (S, A, p, r),
 chapter 1 says so once), and the cliff's cost εH²/2 while εH ≪ 1, under the bound εH².
 
 ``draw_ladder(ax)`` draws the rungs top to bottom, each a box with a title and
 one line of detail, joined by arrows labelled with the question that leads to
-the next rung. The last rung (the fix, in Lecture 6) is drawn dashed.
+the next rung. The last rung (the fix: chapter 9 previews it, Lecture 6 develops it) is drawn dashed.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ LADDER = (
     ("Distribution shift", "the i.i.d. assumption breaks: one slip, then unfamiliar states",
      "how much does that cost?", "orange"),
     ("The cliff: cost ≈ εH²/2  (≤ εH²)", "quadratic while εH ≪ 1, capped by H beyond",
-     "the fix (Lecture 6)", "vermillion"),
+     "the fix (chapter 9, then Lecture 6)", "vermillion"),
     ("DAgger", "put the expert back in the loop: label the states the clone visits",
      None, "green"),
 )

@@ -1,4 +1,4 @@
-"""Chapter 10's simulation: the DAgger clone next to clean BC under the same kicks, and each learner's cost.
+"""Chapter 9's simulation: the DAgger clone next to clean BC under the same kicks, and each learner's cost.
 
 The builder returns an ``ipywidgets.VBox`` whose controls are attributes
 (``epsilon_slider``, ``rounds_slider``, ``seed_box``, ``next_button``,
@@ -24,7 +24,7 @@ from ._common import Simulation
 
 __all__ = ["dagger_widget", "MAX_ROUNDS", "WIDGET_HORIZONS", "WIDGET_EPISODES", "TRAIN_SEED", "EPSILON_MAX"]
 
-#: Largest number of DAgger rounds the rounds slider offers: the rounds chapter 10 measures.
+#: Largest number of DAgger rounds the rounds slider offers: the rounds chapter 9 measures.
 MAX_ROUNDS = DAGGER_ROUNDS
 #: Horizons and episodes of the widget's cost curves (fewer than the chapter's table, to stay fast).
 WIDGET_HORIZONS = (25, 50, 100, 200, 400)
@@ -117,7 +117,7 @@ def _figure(world, costs, rounds: int):
 
 
 def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_expert: bool = False, world=None):
-    """Build chapter 10's simulation and return it as a VBox (a :class:`~lecture5.widgets.Simulation`'s box).
+    """Build chapter 9's simulation and return it as a VBox (a :class:`~lecture5.widgets.Simulation`'s box).
 
     The ε slider retrains DAgger at the new ε (all ``MAX_ROUNDS`` rounds) and re-measures
     every learner's cost; the rounds slider picks which DAgger clone drives and which curve

@@ -1,4 +1,4 @@
-"""Chapters 8–9: the self-checks hint without revealing, and the hidden tests catch every wrong answer.
+"""Chapters 8 and 10: the self-checks hint without revealing, and the hidden tests catch every wrong answer.
 
 The second half runs, in-process and fast, the hidden-test part of every grade
 cell of the two masters: against the master's answers (all must pass) and
@@ -17,7 +17,7 @@ from tests import course_grading as CG
 from tests.checks.hints import assert_hint_hides
 import lecture5 as l5
 from lecture5 import course, notebook
-from lecture5.checks import CheckFailed, answer_hash, ch08, ch09
+from lecture5.checks import CheckFailed, answer_hash, ch08, ch10
 
 # --------------------------------------------------------------------------- Monte Carlo variants
 
@@ -208,14 +208,14 @@ def test_chapter_question_explains_once_right_and_hints_otherwise(capsys):
 
 
 _SELF_TEST = {  # grade_id: (check, right answer, wrong answers)
-    "st-chain": (ch09.check_chain_value, 0.46, [0.7, 0.8, 0.64, 0.56, 0.40, 1.0, -0.3, 0.5]),
-    "st-iid": (ch09.check_iid, "a", ["b", "c", "d"]),
-    "st-markov": (ch09.check_markov, "b", ["a", "c", "d"]),
-    "st-gamma": (ch09.check_gamma, "a", ["b", "c", "d"]),
-    "st-bound": (ch09.check_bound_ratio, 4, [1, 16, 0.25, 2, 8]),
-    "st-return-bound": (ch09.check_return_bound, 10, [5, 8, 15, 2, 0.4, 20]),
-    "st-bc-rl": (ch09.check_bc_vs_rl, "b", ["a", "c", "d"]),
-    "st-dagger": (ch09.check_dagger, "a", ["b", "c", "d"]),
+    "st-chain": (ch10.check_chain_value, 0.46, [0.7, 0.8, 0.64, 0.56, 0.40, 1.0, -0.3, 0.5]),
+    "st-iid": (ch10.check_iid, "a", ["b", "c", "d"]),
+    "st-markov": (ch10.check_markov, "b", ["a", "c", "d"]),
+    "st-gamma": (ch10.check_gamma, "a", ["b", "c", "d"]),
+    "st-bound": (ch10.check_bound_ratio, 4, [1, 16, 0.25, 2, 8]),
+    "st-return-bound": (ch10.check_return_bound, 10, [5, 8, 15, 2, 0.4, 20]),
+    "st-bc-rl": (ch10.check_bc_vs_rl, "b", ["a", "c", "d"]),
+    "st-dagger": (ch10.check_dagger, "a", ["b", "c", "d"]),
 }
 
 
@@ -237,11 +237,11 @@ def test_self_test_items(grade_id, capsys):
 
 
 def test_every_self_test_item_has_a_check_and_a_grade_cell():
-    nb = notebook.load(course.SOURCE / "09_cheat_sheet.ipynb")
+    nb = notebook.load(course.SOURCE / "10_cheat_sheet.ipynb")
     answers = notebook.grade_ids(nb, roles=[notebook.ANSWER])
     grades = {c.grade_id: c.points for c in notebook.cells(nb) if c.is_grade}
-    assert sorted(answers) == sorted(ch09.ITEMS) == sorted(_SELF_TEST)
-    for gid, (_, points) in ch09.ITEMS.items():
+    assert sorted(answers) == sorted(ch10.ITEMS) == sorted(_SELF_TEST)
+    for gid, (_, points) in ch10.ITEMS.items():
         assert grades["test-" + gid] == points
 
 
@@ -288,12 +288,12 @@ def _run(stem, replacements):
     return failed
 
 
-@pytest.mark.parametrize("stem", ["08_cliff_cost", "09_cheat_sheet"])
+@pytest.mark.parametrize("stem", ["08_cliff_cost", "10_cheat_sheet"])
 def test_hidden_tests_pass_on_the_master(stem):
     assert _run(stem, {}) == set()
 
 
-@pytest.mark.parametrize("stem,label", [(s, label) for s in ("08_cliff_cost", "09_cheat_sheet")
+@pytest.mark.parametrize("stem,label", [(s, label) for s in ("08_cliff_cost", "10_cheat_sheet")
                                         for label in sorted(CG.wrong_answers(s))])
 def test_hidden_tests_catch_each_wrong_answer(stem, label):
     replacements = CG.wrong_answers(stem)[label]

@@ -1,4 +1,4 @@
-"""Chapter 10's self-checks: honest answers pass, every wrong answer gets its own hint, no hint reveals a value."""
+"""Chapter 9's self-checks: honest answers pass, every wrong answer gets its own hint, no hint reveals a value."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ from tests import course_grading as CG
 from tests.checks.hints import assert_hint_hides
 import lecture5 as l5
 from lecture5 import course, notebook
-from lecture5.checks import CheckFailed, ch10
+from lecture5.checks import CheckFailed, ch09
 
-STEM = "10_dagger_preview"
+STEM = "09_dagger_preview"
 WRONG = CG.wrong_answers(STEM)
 
 
@@ -69,7 +69,7 @@ def dagger_round(w, states, actions, kicks, expert):
 ''',
 }
 
-#: The hint each wrong answer of Exercise 10.1 must get (a phrase of it).
+#: The hint each wrong answer of Exercise 9.1 must get (a phrase of it).
 ROUND_HINTS = {
     "replace-instead-of-aggregate": "aggregates",
     "label-with-the-clones-own-action": "clone's own actions",
@@ -91,21 +91,21 @@ LAB_HINTS = {
 
 def test_blank_answers_are_not_implemented():
     with pytest.raises(NotImplementedError):
-        ch10.check_dagger_round(None)
+        ch09.check_dagger_round(None)
     with pytest.raises(NotImplementedError):
-        ch10.check_lab(None, None)
+        ch09.check_lab(None, None)
 
 
 def test_the_master_round_passes(capsys):
-    ch10.check_dagger_round(_namespace()["dagger_round"])
+    ch09.check_dagger_round(_namespace()["dagger_round"])
     assert "passed" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("label", sorted(HONEST_ROUNDS))
 def test_honest_variants_pass_the_check_and_the_lab(label, capsys):
     ns = _namespace(HONEST_ROUNDS[label])
-    ch10.check_dagger_round(ns["dagger_round"])
-    ch10.check_lab(*_lab(ns, _master_source("ex-dagger-lab")))
+    ch09.check_dagger_round(ns["dagger_round"])
+    ch09.check_lab(*_lab(ns, _master_source("ex-dagger-lab")))
     out = capsys.readouterr().out
     assert out.count("passed") == 2, out
 
@@ -119,12 +119,12 @@ def test_every_wrong_round_is_covered_here():
 def test_each_wrong_round_gets_its_own_hint_and_no_value(label):
     ns = _namespace(WRONG[label]["ex-dagger-round"])
     with pytest.raises(CheckFailed) as err:
-        ch10.check_dagger_round(ns["dagger_round"])
+        ch09.check_dagger_round(ns["dagger_round"])
     message = str(err.value)
     assert ROUND_HINTS[label] in message, message
     # nothing the check compares with appears in the hint: no data set size, no weight
     world = l5.cliffwalk.make_world(0)
-    for _, args in ch10._cases():
+    for _, args in ch09._cases():
         w, S, A = l5.dagger.dagger_round(*args)
         assert_hint_hides(message, len(A), len(A) - len(args[2]), w)
     assert_hint_hides(message, len(world.demos))
@@ -135,7 +135,7 @@ def test_each_wrong_lab_gets_its_own_hint(label):
     ns = _namespace()
     weights, sizes = _lab(ns, WRONG[label]["ex-dagger-lab"])
     with pytest.raises(CheckFailed) as err:
-        ch10.check_lab(weights, sizes)
+        ch09.check_lab(weights, sizes)
     message = str(err.value)
     assert LAB_HINTS[label] in message, message
     run = l5.dagger.dagger(0.05, 4, 20, rng=np.random.default_rng(10))
@@ -145,14 +145,14 @@ def test_each_wrong_lab_gets_its_own_hint(label):
 def test_a_wrong_round_fails_the_lab_too():
     ns = _namespace(WRONG["replace-instead-of-aggregate"]["ex-dagger-round"])
     with pytest.raises(CheckFailed):
-        ch10.check_lab(*_lab(ns, _master_source("ex-dagger-lab")))
+        ch09.check_lab(*_lab(ns, _master_source("ex-dagger-lab")))
 
 
 def test_the_lab_is_the_librarys_dagger_from_the_same_seed():
     ns = _namespace()
     weights, sizes = _lab(ns, _master_source("ex-dagger-lab"))
-    run = l5.dagger.dagger(ch10.LAB["epsilon"], ch10.LAB["n_rounds"], ch10.LAB["n_episodes"],
-                    rng=np.random.default_rng(ch10.LAB["seed"]))
+    run = l5.dagger.dagger(ch09.LAB["epsilon"], ch09.LAB["n_rounds"], ch09.LAB["n_episodes"],
+                    rng=np.random.default_rng(ch09.LAB["seed"]))
     assert list(sizes) == list(run.n_samples)
     for a, b in zip(weights, run.weights):
         np.testing.assert_allclose(a, b, atol=1e-12)
@@ -160,11 +160,11 @@ def test_the_lab_is_the_librarys_dagger_from_the_same_seed():
 
 def test_the_lab_rejects_malformed_answers():
     with pytest.raises(CheckFailed, match="one entry"):
-        ch10.check_lab([np.zeros(3)] * 5, [1, 2, 3])
+        ch09.check_lab([np.zeros(3)] * 5, [1, 2, 3])
     with pytest.raises(CheckFailed, match="3 finite weights"):
-        ch10.check_lab([np.zeros(2)] * 5, [1, 2, 3, 4, 5])
+        ch09.check_lab([np.zeros(2)] * 5, [1, 2, 3, 4, 5])
     with pytest.raises(CheckFailed, match="list of weight arrays"):
-        ch10.check_lab(["x"] * 5, [1, 2, 3, 4, 5])
+        ch09.check_lab(["x"] * 5, [1, 2, 3, 4, 5])
 
 
 def test_a_round_that_changes_its_inputs_is_told_so():
@@ -177,21 +177,21 @@ def dagger_round(w, states, actions, kicks, expert):
     return l5.fit_bc(l5.lane_features(S), A), S, A
 '''
     with pytest.raises(CheckFailed, match="changed its inputs"):
-        ch10.check_dagger_round(_namespace(src)["dagger_round"])
+        ch09.check_dagger_round(_namespace(src)["dagger_round"])
 
 
 def test_a_round_returning_the_wrong_things_is_told_what_to_return():
     with pytest.raises(CheckFailed, match="three things"):
-        ch10.check_dagger_round(lambda w, S, A, k, e: w)
+        ch09.check_dagger_round(lambda w, S, A, k, e: w)
     with pytest.raises(CheckFailed, match="return"):
-        ch10.check_dagger_round(lambda w, S, A, k, e: None)
+        ch09.check_dagger_round(lambda w, S, A, k, e: None)
 
 
 def test_show_rounds_never_raises(capsys):
-    ch10.show_rounds(None, None)
-    ch10.show_rounds([np.zeros(3)], [1, 2])
-    assert "once Exercise 10.2" in capsys.readouterr().out
+    ch09.show_rounds(None, None)
+    ch09.show_rounds([np.zeros(3)], [1, 2])
+    assert "once Exercise 9.2" in capsys.readouterr().out
     run = l5.dagger.dagger(0.05, 1, rng=np.random.default_rng(0))
-    ch10.show_rounds(run.weights, run.n_samples)
+    ch09.show_rounds(run.weights, run.n_samples)
     out = capsys.readouterr().out
     assert "+1.50" in out and str(run.n_samples[1]) in out

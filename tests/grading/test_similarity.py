@@ -48,7 +48,7 @@ LABS = {
     "ex-fit-clone": ("06_behavior_cloning", "ch06.check_fit_clone", "fit_clone"),
     "ex-mc-cliff": ("08_cliff_cost", "ch08.check_mc_cliff_cost", "mc_cliff_cost"),
     "ex-summed-bound": ("08_cliff_cost", "ch08.check_summed_bound", "summed_bound"),
-    "ex-dagger-round": ("10_dagger_preview", "ch10.check_dagger_round", "dagger_round"),
+    "ex-dagger-round": ("09_dagger_preview", "ch09.check_dagger_round", "dagger_round"),
 }
 ALL_FILES = sorted(p for gid in LABS for p in (SOLUTIONS / gid).glob("*.py"))
 

@@ -1,4 +1,4 @@
-"""DAgger on the cliff walk (lecture5.dagger) and chapter 10's measurement of every learner's cost."""
+"""DAgger on the cliff walk (lecture5.dagger) and chapter 9's measurement of every learner's cost."""
 
 import numpy as np
 import pytest
@@ -7,7 +7,7 @@ import lecture5 as l5
 from lecture5 import cliffwalk, dagger, lane
 from lecture5.lane import LanePolicy
 
-#: Chapter 10's headline, measured once with compare_learners(0.05) (evaluation seed 0, training seed 100):
+#: Chapter 9's headline, measured once with compare_learners(0.05) (evaluation seed 0, training seed 100):
 #: DAgger after 5 rounds spends 74.6 fewer of the 200 steps outside the band than clean BC (paired SE 2.1),
 #: and leaves the road in 61.8 percentage points fewer episodes (SE 1.5).
 MEASURED_GAIN_STEPS, MEASURED_GAIN_STEPS_SE = 74.6, 2.1
@@ -194,7 +194,7 @@ def test_paired_standard_errors_are_no_larger_than_independent_ones(measured):
 
 
 def test_where_each_learner_sits_between_eps_h_and_eps_h_squared(measured):
-    # chapter 10 says: the expert pays about linearly in H (each kick costs a few steps outside the band),
+    # chapter 9 says: the expert pays about linearly in H (each kick costs a few steps outside the band),
     # clean BC much faster than linearly, DAgger in between, and closer to linear than BC
     assert 0.9 < measured.growth("expert", 50, 400) < 1.3
     assert measured.growth("clone", 25, 100) > 1.7
@@ -211,7 +211,7 @@ def test_the_table_names_every_learner_and_both_costs(measured):
         measured.table(123)
 
 
-def test_what_chapter_10_says_about_the_measurement(measured):
+def test_what_chapter_9_says_about_the_measurement(measured):
     """The notebook's prose reads these off the measurement; they must stay true."""
     i = measured.index(lane.HORIZON)
     rounds = [f"dagger {k}" for k in range(1, dagger.DAGGER_ROUNDS + 1)]

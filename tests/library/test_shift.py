@@ -14,7 +14,7 @@ def world():
     return l5.cliffwalk.make_world(0)
 
 
-# -- the two meanings of ε, and the clone's failure with a linear expert (chapter 10) ---------
+# -- the two meanings of ε, and the clone's failure with a linear expert (chapter 9) ---------
 
 def test_mistake_rate_is_zero_for_the_expert_and_without_kicks(world):
     assert l5.shift.mistake_rate(l5.LanePolicy.expert(), 0.1, n_episodes=50) == 0.0

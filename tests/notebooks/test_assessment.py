@@ -63,7 +63,7 @@ IDS = [f"{q.stem}:{q.grade_id}" for q in QUIZZES]
 
 
 def test_the_course_has_its_questions():
-    # a chapter question in every chapter, graded predictions and the ch 9 self-test on top
+    # a chapter question in every chapter, graded predictions and the ch 10 self-test on top
     assert len(QUIZZES) >= 14, IDS
     assert {q.stem for q in QUIZZES} == {p.stem for p in course.SOURCE.glob("*.ipynb")}
 

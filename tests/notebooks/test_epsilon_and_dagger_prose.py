@@ -23,16 +23,16 @@ def _code(stem):
     return "\n".join(c.source for c in _cells(stem) if c.role == "code")
 
 
-def test_chapters_7_and_10_say_what_epsilon_is_in_each_model():
-    for stem in ("07_not_iid", "10_dagger_preview"):
+def test_chapters_7_and_9_say_what_epsilon_is_in_each_model():
+    for stem in ("07_not_iid", "09_dagger_preview"):
         text = _markdown(stem)
         assert "kick rate" in text and r"d_{\pi^*}" in text, stem
-    assert "l5.shift.mistake_rate(" in _code("10_dagger_preview")
+    assert "l5.shift.mistake_rate(" in _code("09_dagger_preview")
 
 
-def test_chapter_10_measures_the_linear_expert_and_types_none_of_its_numbers():
-    assert "l5.shift.swap_in_linear_expert(" in _code("10_dagger_preview")
-    text = _markdown("10_dagger_preview")
+def test_chapter_9_measures_the_linear_expert_and_types_none_of_its_numbers():
+    assert "l5.shift.swap_in_linear_expert(" in _code("09_dagger_preview")
+    text = _markdown("09_dagger_preview")
     world = l5.cliffwalk.make_world(0)
     rate = l5.shift.mistake_rate(l5.LanePolicy.linear(world.w_clone), 0.05)
     for written in (f"{rate:.3f}", f"{rate:.2f}", f"{100 * rate:.1f}"):
@@ -41,11 +41,11 @@ def test_chapter_10_measures_the_linear_expert_and_types_none_of_its_numbers():
 
 
 def test_the_dagger_guarantee_is_stated_with_its_conditions_where_it_is_taught():
-    ch10, ch09 = _markdown("10_dagger_preview"), _markdown("09_cheat_sheet")
-    for text in (ch10, ch09):
+    ch09, ch10 = _markdown("09_dagger_preview"), _markdown("10_cheat_sheet")
+    for text in (ch09, ch10):
         assert r"u\,T\,\varepsilon_N" in text
     for needed in ("no-regret", "recoverability", "best policy in the class", "not necessarily the last",
                    "Here that is round 1"):
-        assert needed in ch10, needed
+        assert needed in ch09, needed
     for stem in course.masters():
         assert "training distribution is the clone's" not in _markdown(stem.stem), stem.stem

@@ -10,6 +10,7 @@ import re
 
 import pytest
 
+import lecture5 as l5
 from lecture5 import course, notebook
 
 MASTERS = course.masters()
@@ -68,10 +69,28 @@ def test_chapter_0_says_how_to_answer_before_its_first_answer_cell():
         assert needed in before, needed
 
 
-def test_every_choice_of_chapter_9_says_set_it_to_one_letter():
-    cells = notebook.cells(notebook.load(course.SOURCE / "09_cheat_sheet.ipynb"))
+def test_every_choice_of_chapter_10_says_set_it_to_one_letter():
+    cells = notebook.cells(notebook.load(course.SOURCE / "10_cheat_sheet.ipynb"))
     for i, cell in enumerate(cells):
         m = re.match(r"(answer_\w+) = None", cell.source) if cell.role == notebook.ANSWER else None
         if m:
             question = next(c.source for c in reversed(cells[:i]) if c.role == "markdown")
             assert f"Set `{m.group(1)}` to one letter" in question, m.group(1)
+
+
+def test_the_course_ends_on_its_summary_and_the_summary_names_dagger():
+    """The DAgger preview comes before the cheat sheet; the cheat sheet is last, ends on the hand-in
+    cell, and names DAgger as the ladder's last rung and as what comes next."""
+    stems = [p.stem for p in course.masters()]
+    assert stems[-2:] == ["09_dagger_preview", "10_cheat_sheet"], stems
+    for path in course.masters():
+        cells = notebook.cells(notebook.load(path))
+        handins = [i for i, c in enumerate(cells) if "l5.handin(" in c.source]
+        if path.stem == stems[-1]:
+            assert handins == [len(cells) - 1], "the last chapter's last cell, and only it, hands in"
+        else:
+            assert not handins, f"{path.stem} has a hand-in cell; only the last chapter has one"
+    nxt = next(c.source for c in cells if c.source.startswith("## What comes next"))
+    assert "DAgger" in nxt and "chapter 9" in nxt
+    assert any("**DAgger.**" in c.source for c in cells if c.role == "markdown"), "no DAgger rung in the summary"
+    assert l5.plotting.ladder.LADDER[-1][0] == "DAgger"

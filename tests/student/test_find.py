@@ -130,7 +130,7 @@ def test_notebook_folder(tmp_path, monkeypatch):
     assert find.notebook_folder(tmp_path) == tmp_path.resolve()
     with pytest.raises(ValueError, match="is not a folder"):
         find.notebook_folder(tmp_path / "nope")
-    session = tmp_path / "sub" / "10_dagger_preview.ipynb"
+    session = tmp_path / "sub" / "10_cheat_sheet.ipynb"
     session.parent.mkdir()
     session.write_text("{}")
     monkeypatch.setenv("JPY_SESSION_NAME", str(session))

@@ -1,4 +1,4 @@
-"""Chapter 10's simulation driven from Python: the DAgger clone next to BC, and the cost curves it shows."""
+"""Chapter 9's simulation driven from Python: the DAgger clone next to BC, and the cost curves it shows."""
 
 import io
 

@@ -1,4 +1,4 @@
-"""Plausible wrong answers for 10_dagger_preview; each must score less than full marks."""
+"""Plausible wrong answers for 09_dagger_preview; each must score less than full marks."""
 
 _DEF = "def dagger_round(w, states, actions, kicks, expert):\n"
 _ROLLOUT = ("    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)\n"
@@ -30,7 +30,7 @@ def _lab(body):
 _KICKS = "    kicks = l5.cliffwalk.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng)\n"
 
 WRONG = {
-    # Exercise 10.1: one round
+    # Exercise 9.1: one round
     "replace-instead-of-aggregate": {"ex-dagger-round": _round(aggregate=(
         "    states_new = visited\n"
         "    actions_new = expert(visited)\n"))},
@@ -54,7 +54,7 @@ WRONG = {
         "    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)\n"
         "    visited = np.column_stack([offsets[:, :-1].ravel(), headings[:, :-1].ravel()])\n"))},
     "calls-the-library": {"ex-dagger-round": _DEF + "    return l5.dagger.dagger_round(w, states, actions, kicks, expert)\n"},
-    # Exercise 10.2: four rounds from one generator
+    # Exercise 9.2: four rounds from one generator
     "rolls-out-the-old-policy-every-round": {"ex-dagger-lab": _lab(
         _KICKS + "    w, states, actions = dagger_round(world.w_clone, states, actions, kicks, l5.expert_action)\n")},
     "a-fresh-generator-every-round": {"ex-dagger-lab": _lab(

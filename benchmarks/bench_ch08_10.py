@@ -4,7 +4,7 @@ For each control it prints the median and 90th percentile of one callback as the
 student triggers it (Monte Carlo at 13 horizons + in-place artist update +
 blitted PNG), split into its parts, next to what the same redraw costs without
 blitting (a full Agg re-render of the figure) and what rebuilding the widget
-from scratch costs, all measured side by side in the same run. Chapter 9 has
+from scratch costs, all measured side by side in the same run. Chapter 10 has
 no widget; its static ladder figure is timed for completeness.
 Target (docs/authoring.md): median redraw under 50 ms.
 """
@@ -95,7 +95,7 @@ def bench_ladder(repeats=5):
         fig.canvas.draw()
         plt.close(fig)
 
-    print("Chapter 9 · ladder figure (static)")
+    print("Chapter 10 · ladder figure (static)")
     line("draw the ladder figure once", times(draw, repeats))
 
 

@@ -1,4 +1,4 @@
-"""Plausible wrong answers for 09_cheat_sheet; each must score less than full marks."""
+"""Plausible wrong answers for 10_cheat_sheet; each must score less than full marks."""
 
 WRONG = {
     # Self-test 1: V(A) in A -> B -> C -> dock at gamma = 0.8
