@@ -1,197 +1,111 @@
-"""Chapter 9's self-checks: honest answers pass, every wrong answer gets its own hint, no hint reveals a value."""
+"""Self-checks of chapter 10 (the cheat sheet's self-test), ``lecture5.checks.ch10``: the self-checks hint without revealing, and the hidden tests catch every wrong answer.
+
+The second half runs, in-process and fast, the hidden-test part of every grade
+cell of the master: against the master's answers (all must pass) and
+against each wrong answer in ``tests/wrong_answers/`` (the hidden tests of the
+replaced answer's grade cell must fail) — the tests TAs grade on, without the
+self-check in front of them."""
 
 from __future__ import annotations
 
-
-import numpy as np
 import pytest
 
 from tests import course_grading as CG
 from tests.checks.hints import assert_hint_hides
-import lecture5 as l5
 from lecture5 import course, notebook
-from lecture5.checks import CheckFailed, ch09
-
-STEM = "09_dagger_preview"
-WRONG = CG.wrong_answers(STEM)
+from lecture5.checks import CheckFailed, answer_hash, ch10
 
 
-def _master_source(grade_id):
-    cell = notebook.find(notebook.load(course.SOURCE / f"{STEM}.ipynb"), grade_id)
-    if grade_id == "ex-dagger-lab":
-        return "\n".join(notebook.region_lines(cell.source, notebook.SOLUTION))
-    return "\n".join(line for line in cell.source.splitlines() if not line.strip().startswith("### "))
+def _message(excinfo):
+    return str(excinfo.value)
 
 
-def _namespace(round_source=None):
-    ns = {"np": np, "l5": l5}
-    exec(round_source or _master_source("ex-dagger-round"), ns)  # noqa: S102
-    return ns
-
-
-def _lab(ns, lab_source):
-    exec("world = l5.cliffwalk.make_world(0)\nepsilon, n_rounds, n_episodes, seed = 0.05, 4, 20, 10\n" + lab_source,
-         ns)  # noqa: S102
-    return ns["lab_weights"], ns["lab_sizes"]
-
-
-#: Answers that differ from the master's in style only: loops, time-major order, own least squares, `sum`.
-HONEST_ROUNDS = {
-    "loops-and-normal-equations": '''
-def dagger_round(w, states, actions, kicks, expert):
-    y, th = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
-    rows = []
-    for t in range(kicks.shape[1]):           # step by step: the new pairs come in another order
-        for e in range(kicks.shape[0]):
-            if abs(y[e, t]) <= l5.lane.CLIFF_OFFSET:
-                rows.append([y[e, t], th[e, t]])
-    visited = np.array(rows).reshape(-1, 2)
-    S = np.vstack([states, visited])
-    A = np.concatenate([actions, expert(visited)])
-    X = np.column_stack([S, np.ones(len(S))])
-    sum = np.linalg.solve(X.T @ X, X.T @ A)
-    return sum, S, A
-''',
-    "lists-and-lstsq": '''
-def dagger_round(w, states, actions, kicks, expert):
-    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
-    new_states = []
-    for ep_y, ep_th in zip(offsets, headings):
-        for y, th in zip(ep_y[:-1], ep_th[:-1]):
-            if abs(y) > l5.lane.CLIFF_OFFSET:
-                break
-            new_states.append((y, th))
-    new_states = np.array(new_states)
-    all_states = np.concatenate([np.asarray(states).reshape(-1, 2), new_states])
-    all_actions = np.concatenate([actions, l5.predict(l5.lane_features(new_states), np.zeros(3)) + expert(new_states)])
-    w_new, *_ = np.linalg.lstsq(l5.lane_features(all_states), all_actions, rcond=None)
-    return (w_new, all_states, all_actions)
-''',
-}
-
-#: The hint each wrong answer of Exercise 9.1 must get (a phrase of it).
-ROUND_HINTS = {
-    "replace-instead-of-aggregate": "aggregates",
-    "label-with-the-clones-own-action": "clone's own actions",
-    "roll-out-the-expert-not-the-clone": "states the expert visits",
-    "always-label-with-l5-expert-action": "the `expert` you are given",
-    "forgets-to-refit": "is the old w",
-    "refits-on-the-new-pairs-only": "new pairs only",
-    "labels-the-final-state-too": "last state s_H",
-    "labels-the-car-in-the-ditch": "left the road",
-    "calls-the-library": "calls lecture5's own code",
-}
-LAB_HINTS = {
-    "rolls-out-the-old-policy-every-round": "newest",
-    "a-fresh-generator-every-round": "same kicks",
-    "every-round-restarts-from-the-demos": "started again from the demonstrations",
-    "lab-without-round-zero": "round 0",
+_SELF_TEST = {  # grade_id: (check, right answer, wrong answers)
+    "st-chain": (ch10.check_chain_value, 0.46, [0.7, 0.8, 0.64, 0.56, 0.40, 1.0, -0.3, 0.5]),
+    "st-iid": (ch10.check_iid, "a", ["b", "c", "d"]),
+    "st-markov": (ch10.check_markov, "b", ["a", "c", "d"]),
+    "st-gamma": (ch10.check_gamma, "a", ["b", "c", "d"]),
+    "st-bound": (ch10.check_bound_ratio, 4, [1, 16, 0.25, 2, 8]),
+    "st-return-bound": (ch10.check_return_bound, 10, [5, 8, 15, 2, 0.4, 20]),
+    "st-bc-rl": (ch10.check_bc_vs_rl, "b", ["a", "c", "d"]),
+    "st-dagger": (ch10.check_dagger, "a", ["b", "c", "d"]),
 }
 
 
-def test_blank_answers_are_not_implemented():
-    with pytest.raises(NotImplementedError):
-        ch09.check_dagger_round(None)
-    with pytest.raises(NotImplementedError):
-        ch09.check_lab(None, None)
-
-
-def test_the_master_round_passes(capsys):
-    ch09.check_dagger_round(_namespace()["dagger_round"])
+@pytest.mark.parametrize("grade_id", sorted(_SELF_TEST))
+def test_self_test_items(grade_id, capsys):
+    check, right, wrongs = _SELF_TEST[grade_id]
+    check(right)
     assert "passed" in capsys.readouterr().out
+    for wrong in wrongs:
+        with pytest.raises(CheckFailed) as excinfo:
+            check(wrong)
+        msg = _message(excinfo)
+        if isinstance(right, str):
+            assert f"{right})" not in msg and f"'{right}'" not in msg
+        else:
+            assert_hint_hides(msg, right, allowed=[wrong])
+    with pytest.raises(NotImplementedError):
+        check(None)
 
 
-@pytest.mark.parametrize("label", sorted(HONEST_ROUNDS))
-def test_honest_variants_pass_the_check_and_the_lab(label, capsys):
-    ns = _namespace(HONEST_ROUNDS[label])
-    ch09.check_dagger_round(ns["dagger_round"])
-    ch09.check_lab(*_lab(ns, _master_source("ex-dagger-lab")))
-    out = capsys.readouterr().out
-    assert out.count("passed") == 2, out
+def test_every_self_test_item_has_a_check_and_a_grade_cell():
+    nb = notebook.load(course.SOURCE / "10_cheat_sheet.ipynb")
+    answers = notebook.grade_ids(nb, roles=[notebook.ANSWER])
+    grades = {c.grade_id: c.points for c in notebook.cells(nb) if c.is_grade}
+    assert sorted(answers) == sorted(ch10.ITEMS) == sorted(_SELF_TEST)
+    for gid, (_, points) in ch10.ITEMS.items():
+        assert grades["test-" + gid] == points
 
 
-def test_every_wrong_round_is_covered_here():
-    assert sorted(ROUND_HINTS) == sorted(k for k, v in WRONG.items() if "ex-dagger-round" in v)
-    assert sorted(LAB_HINTS) == sorted(k for k, v in WRONG.items() if "ex-dagger-lab" in v)
+def test_hashes_in_the_checks_are_of_the_right_answers():
+    assert answer_hash(0.46, 2, salt="Self-test 1") == "e629ba3c6f4c5ea4"
+    assert answer_hash(4, 2, salt="Self-test 5") == "f6d415e02bc0b447"
+    assert answer_hash(10, 2, salt="Self-test 6") == "846fa0b8226abdc3"
 
 
-@pytest.mark.parametrize("label", sorted(ROUND_HINTS))
-def test_each_wrong_round_gets_its_own_hint_and_no_value(label):
-    ns = _namespace(WRONG[label]["ex-dagger-round"])
-    with pytest.raises(CheckFailed) as err:
-        ch09.check_dagger_round(ns["dagger_round"])
-    message = str(err.value)
-    assert ROUND_HINTS[label] in message, message
-    # nothing the check compares with appears in the hint: no data set size, no weight
-    world = l5.cliffwalk.make_world(0)
-    for _, args in ch09._cases():
-        w, S, A = l5.dagger.dagger_round(*args)
-        assert_hint_hides(message, len(A), len(A) - len(args[2]), w)
-    assert_hint_hides(message, len(world.demos))
+# --------------------------------------------------------------------------- hidden tests, in process
+
+def _cells(stem):
+    return notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
 
 
-@pytest.mark.parametrize("label", sorted(LAB_HINTS))
-def test_each_wrong_lab_gets_its_own_hint(label):
-    ns = _namespace()
-    weights, sizes = _lab(ns, WRONG[label]["ex-dagger-lab"])
-    with pytest.raises(CheckFailed) as err:
-        ch09.check_lab(weights, sizes)
-    message = str(err.value)
-    assert LAB_HINTS[label] in message, message
-    run = l5.dagger.dagger(0.05, 4, 20, rng=np.random.default_rng(10))
-    assert_hint_hides(message, *run.n_samples[1:])
+def _pairs(cells):
+    out, answer = [], None
+    for cell in cells:
+        if cell.is_solution:
+            answer = cell
+        elif cell.is_grade and answer is not None:
+            out.append((answer.grade_id, answer.source, "\n".join(cell.lines(notebook.HIDDEN))))
+            answer = None
+    return out
 
 
-def test_a_wrong_round_fails_the_lab_too():
-    ns = _namespace(WRONG["replace-instead-of-aggregate"]["ex-dagger-round"])
-    with pytest.raises(CheckFailed):
-        ch09.check_lab(*_lab(ns, _master_source("ex-dagger-lab")))
+def _run(stem, replacements):
+    """Exec the setup and every answer (replaced where asked), then each hidden test; return failures."""
+    cells = _cells(stem)
+    ns = {"__name__": "__main__"}
+    setup = next(c for c in cells if c.cell_type == "code").source
+    exec("\n".join(ln for ln in setup.splitlines() if not ln.startswith("%")), ns)
+    failed = set()
+    for grade_id, src, hidden in _pairs(cells):
+        src = replacements.get(grade_id, src)
+        try:
+            exec(src, ns)
+            exec(hidden, ns)
+        except Exception:  # noqa: BLE001 - any failure counts
+            failed.add(grade_id)
+    return failed
 
 
-def test_the_lab_is_the_librarys_dagger_from_the_same_seed():
-    ns = _namespace()
-    weights, sizes = _lab(ns, _master_source("ex-dagger-lab"))
-    run = l5.dagger.dagger(ch09.LAB["epsilon"], ch09.LAB["n_rounds"], ch09.LAB["n_episodes"],
-                    rng=np.random.default_rng(ch09.LAB["seed"]))
-    assert list(sizes) == list(run.n_samples)
-    for a, b in zip(weights, run.weights):
-        np.testing.assert_allclose(a, b, atol=1e-12)
+@pytest.mark.parametrize("stem", ["10_cheat_sheet"])
+def test_hidden_tests_pass_on_the_master(stem):
+    assert _run(stem, {}) == set()
 
 
-def test_the_lab_rejects_malformed_answers():
-    with pytest.raises(CheckFailed, match="one entry"):
-        ch09.check_lab([np.zeros(3)] * 5, [1, 2, 3])
-    with pytest.raises(CheckFailed, match="3 finite weights"):
-        ch09.check_lab([np.zeros(2)] * 5, [1, 2, 3, 4, 5])
-    with pytest.raises(CheckFailed, match="list of weight arrays"):
-        ch09.check_lab(["x"] * 5, [1, 2, 3, 4, 5])
-
-
-def test_a_round_that_changes_its_inputs_is_told_so():
-    src = '''
-def dagger_round(w, states, actions, kicks, expert):
-    kicks[:] = 0.0
-    offsets, headings = l5.cliffwalk.rollout_offsets(l5.LanePolicy.linear(w), kicks)
-    visited = np.column_stack([offsets[:, :-1].ravel(), headings[:, :-1].ravel()])
-    S = np.concatenate([states, visited]); A = np.concatenate([actions, expert(visited)])
-    return l5.fit_bc(l5.lane_features(S), A), S, A
-'''
-    with pytest.raises(CheckFailed, match="changed its inputs"):
-        ch09.check_dagger_round(_namespace(src)["dagger_round"])
-
-
-def test_a_round_returning_the_wrong_things_is_told_what_to_return():
-    with pytest.raises(CheckFailed, match="three things"):
-        ch09.check_dagger_round(lambda w, S, A, k, e: w)
-    with pytest.raises(CheckFailed, match="return"):
-        ch09.check_dagger_round(lambda w, S, A, k, e: None)
-
-
-def test_show_rounds_never_raises(capsys):
-    ch09.show_rounds(None, None)
-    ch09.show_rounds([np.zeros(3)], [1, 2])
-    assert "once Exercise 9.2" in capsys.readouterr().out
-    run = l5.dagger.dagger(0.05, 1, rng=np.random.default_rng(0))
-    ch09.show_rounds(run.weights, run.n_samples)
-    out = capsys.readouterr().out
-    assert "+1.50" in out and str(run.n_samples[1]) in out
+@pytest.mark.parametrize("stem,label", [(s, label) for s in ("10_cheat_sheet",)
+                                        for label in sorted(CG.wrong_answers(s))])
+def test_hidden_tests_catch_each_wrong_answer(stem, label):
+    replacements = CG.wrong_answers(stem)[label]
+    failed = _run(stem, replacements)
+    assert set(replacements) <= failed, f"hidden tests pass the wrong answer {label}"

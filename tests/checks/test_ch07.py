@@ -1,0 +1,156 @@
+"""Self-checks of chapter 7 (not i.i.d.), ``lecture5.checks.ch07``: right answers pass, each typical mistake gets its hint,
+and no message ever contains the expected answer."""
+
+
+import re
+import numpy as np
+import pytest
+
+import lecture5 as l5
+from lecture5 import course, notebook
+from lecture5.checks import CheckFailed, ch07
+from tests import course_grading as CG
+from tests.checks.hints import assert_hint_hides
+
+
+def _phi(S):
+    S = np.asarray(S, dtype=float)
+    return np.column_stack([S[:, 0], S[:, 1], np.ones(len(S))])
+
+
+@pytest.fixture(scope="module")
+def demos():
+    return l5.lane.demo_data()
+
+
+@pytest.fixture(scope="module")
+def reference(demos):
+    w = l5.fit_bc(l5.lane_features(demos.states), demos.actions)
+    T = l5.lane.off_lane_states()
+    err = l5.lane_features(T) @ w - l5.expert_action(T)
+    world = l5.cliffwalk.make_world(0)
+    fracs = [l5.cliffwalk.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
+    return {"w": w, "clone_actions": _phi(demos.states) @ w, "rmse": float(np.sqrt(np.mean(err ** 2))),
+            "mean_fraction": float(np.mean(fracs))}
+
+
+def _fails_with(fn, *args, hint, secrets=(), allowed=()):
+    with pytest.raises(CheckFailed) as info:
+        fn(*args)
+    msg = str(info.value)
+    assert re.search(hint, msg), msg
+    assert_hint_hides(msg, *secrets, allowed=allowed)
+    return msg
+
+
+def test_unanswered_raise_not_implemented():
+    def stub(*args):
+        raise NotImplementedError()
+    for check, value in ((ch07.check_prediction, None), (ch07.check_mean_fraction, None),
+                         (ch07.check_quiz, None)):
+        with pytest.raises(NotImplementedError):
+            check(value)
+
+
+# --- chapter 7 --------------------------------------------------------------------------------
+
+def test_chapter7_right_answers_pass(reference, capsys):
+    ch07.check_prediction("c")
+    ch07.check_mean_fraction(reference["mean_fraction"])
+    ch07.check_quiz("d")
+    assert capsys.readouterr().out.count("passed") == 3
+
+
+@pytest.mark.parametrize("letter", ["a", "b", "d"])
+def test_prediction_wrong_letters_explain_without_naming_the_answer(letter, capsys):
+    ch07.check_prediction(letter)   # graded for commitment: it passes
+    msg = capsys.readouterr().out
+    assert ch07._PREDICTION_FEEDBACK[letter] in msg and "disagree" in msg
+    assert "0.7" not in msg and "(c)" not in msg.lower()
+
+
+def _teammate(world, epsilon, seed):
+    kicks = l5.cliffwalk.kick_schedule(epsilon, rng=np.random.default_rng(seed))
+    ey, eth = l5.cliffwalk.rollout_offsets(l5.LanePolicy.expert(), kicks)
+    out = []
+    for t in range(len(kicks)):
+        (y, th), = l5.lane.lane_step([[ey[t], eth[t]]], world.w_clone @ [ey[t], eth[t], 1.0] + kicks[t])
+        out.append(y)
+    return l5.cliffwalk.fraction_outside(out, world.band)
+
+
+def test_mean_fraction_mistakes_get_their_hint(reference):
+    world = l5.cliffwalk.make_world(0)
+    rec = np.mean([l5.cliffwalk.fraction_outside(
+        l5.cliffwalk.run_episode(world, 0.1, seed=s, policy="recovery").offsets[1:], world.band) for s in range(50)])
+    with_s0 = np.mean([l5.cliffwalk.fraction_outside(l5.cliffwalk.run_episode(world, 0.1, seed=s).offsets, world.band)
+                       for s in range(50)])
+    one = l5.cliffwalk.run_episode(world, 0.1, seed=0).fraction_outside
+    secret = [reference["mean_fraction"]]
+    teammate = np.mean([_teammate(world, 0.1, s) for s in range(50)])
+    _fails_with(ch07.check_mean_fraction, teammate, hint="teammate's number", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, rec, hint="recoveries", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, with_s0, hint="s_0", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, one, hint="single episode", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, 100 * reference["mean_fraction"], hint="percentage", secrets=secret)
+    _fails_with(ch07.check_mean_fraction, 0.5, hint="Fix teammate_fraction", secrets=secret)
+
+
+@pytest.mark.parametrize("letter", ["a", "b", "c"])
+def test_quiz7_wrong_letters_hint_without_naming_the_answer(letter):
+    msg = _fails_with(ch07.check_quiz, letter, hint=re.escape(ch07._QUIZ_FEEDBACK[letter]))
+    assert "(d)" not in msg.lower()
+
+
+def test_quiz_hashes_are_the_right_letters():
+    from lecture5.checks import answer_hash
+    assert ch07._QUIZ == answer_hash("d", salt="Chapter 7 question")
+    assert ch07._PREDICTION == answer_hash("c", salt="Prediction 7")
+
+
+# --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
+
+
+def _hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
+    """Run the master's code in one namespace; score each grade cell on its hidden tests only
+    (``whole_cell``: on the visible self-check and the hidden tests, as nbgrader runs it)."""
+    ns, scores, checked_by, pending = {"__name__": "__main__"}, {}, {}, None
+    for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):
+        if cell.cell_type != "code":
+            continue
+        src = cell.source
+        if replacements and cell.grade_id in replacements:
+            src = replacements[cell.grade_id]
+        src = "\n".join(line for line in src.splitlines() if not line.startswith("%"))
+        if not cell.nbgrader and ("new_figure" in src or "widgets.show" in src):
+            continue   # drawing only
+        if cell.is_solution:
+            pending = cell.grade_id
+        if cell.is_grade:
+            checked_by[pending] = cell.grade_id
+            hidden = src if whole_cell else "\n".join(notebook.region_lines(src, notebook.HIDDEN))
+            try:
+                exec(hidden, ns)
+                scores[cell.grade_id] = cell.points
+            except Exception:  # noqa: BLE001 - a failing hidden test scores 0
+                scores[cell.grade_id] = 0
+            continue
+        try:
+            exec(src, ns)
+        except Exception:  # noqa: BLE001 - a broken answer cell is the student's loss
+            if not cell.is_solution:
+                raise
+    return scores, checked_by
+
+
+@pytest.mark.parametrize("stem", ["07_not_iid"])
+def test_hidden_tests_pass_the_master_and_fail_every_wrong_answer(stem, monkeypatch):
+    monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+    full, checked_by = _hidden_scores(stem)
+    assert all(full.values()), full
+    for label, replacements in CG.wrong_answers(stem).items():
+        scores, _ = _hidden_scores(stem, replacements)
+        assert sum(scores.values()) < sum(full.values()), f"{label} earns full marks"
+        for grade_id in replacements:
+            test_id = checked_by[grade_id]
+            assert scores[test_id] == 0, f"{label}: the hidden tests of {test_id} pass a wrong answer"
