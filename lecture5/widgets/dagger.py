@@ -7,9 +7,18 @@ without a browser. Everything shown is computed by the library: DAgger by
 :func:`lecture5.dagger.dagger` (trained once per ε, all rounds at once), the
 episodes by :func:`lecture5.cliffwalk.run_episodes` (the kicks of Simulation 5), the
 curves by :func:`lecture5.dagger.learner_costs`.
+
+Training DAgger and measuring the learners at one ε takes about 0.1 s, more than the
+kernel round trip of a key press. So each ε of the slider's grid is computed once and
+kept (:class:`ByEpsilon`), and the values next to the current one (``WARM_STEPS`` grid
+steps either side) are computed in a background thread while the student looks at the
+figure: an arrow-key move of the ε slider then only redraws. A cached ε shows exactly
+what a fresh computation at that ε shows.
 """
 
 from __future__ import annotations
+
+import threading
 
 import ipywidgets as widgets
 import numpy as np
@@ -22,7 +31,8 @@ from ..plotting.dagger import cost_artists, draw_cost_curves, draw_dagger_road, 
     update_dagger_road
 from ._common import Simulation
 
-__all__ = ["dagger_widget", "MAX_ROUNDS", "WIDGET_HORIZONS", "WIDGET_EPISODES", "TRAIN_SEED", "EPSILON_MAX"]
+__all__ = ["dagger_widget", "ByEpsilon", "MAX_ROUNDS", "WIDGET_HORIZONS", "WIDGET_EPISODES", "TRAIN_SEED",
+           "EPSILON_MAX", "EPSILON_STEP", "WARM_STEPS"]
 
 #: Largest number of DAgger rounds the rounds slider offers: the rounds chapter 9 measures.
 MAX_ROUNDS = DAGGER_ROUNDS
@@ -32,8 +42,11 @@ WIDGET_EPISODES = 100
 #: Seed of DAgger's own rollouts, as in :func:`lecture5.dagger.compare_learners`.
 TRAIN_SEED = 100
 DPI = 80
-#: Right end of the ε slider.
+#: Right end of the ε slider, and its step.
 EPSILON_MAX = 0.2
+EPSILON_STEP = 0.01
+#: Grid values either side of the current ε that are computed ahead, in the background.
+WARM_STEPS = 2
 
 
 def _describe(name: str, ep) -> str:
@@ -64,7 +77,8 @@ def _status(state, epsilon, seed, k) -> str:
 
 def _controls(epsilon, rounds, seed, show_expert) -> dict:
     return {
-        "epsilon_slider": widgets.FloatSlider(value=epsilon, min=0.0, max=EPSILON_MAX, step=0.01, readout_format=".2f",
+        "epsilon_slider": widgets.FloatSlider(value=epsilon, min=0.0, max=EPSILON_MAX, step=EPSILON_STEP,
+                                              readout_format=".2f",
                                               description="per-step error ε", continuous_update=False,
                                               style={"description_width": "initial"}),
         "rounds_slider": widgets.IntSlider(value=rounds, min=0, max=MAX_ROUNDS, description="DAgger rounds",
@@ -81,20 +95,75 @@ def _fixed_learners(world) -> dict:
     return {"clone": world.policy("clone"), "recovery": world.policy("recovery"), "expert": LanePolicy.expert()}
 
 
-def _measure(state: dict, world, eps: float, k: int) -> None:
-    """Train DAgger at ε (every round) and measure the fixed learners and DAgger round k in one batch.
+def _key(epsilon: float) -> float:
+    """An ε as the slider's grid holds it (0.07, not 0.07000000000000001)."""
+    return round(float(epsilon), 6)
 
-    Other rounds' curves are measured when the rounds slider first reaches them, on the same kicks.
+
+def _measure(world, eps: float) -> dict:
+    """DAgger trained at ε (every round) and the fixed learners measured: one entry of :class:`ByEpsilon`.
+
+    DAgger's rounds are measured when the rounds slider first reaches them, on the same kicks
+    (``learner_costs`` with the same seed), into the entry's ``by_round``.
     """
     run = dagger(eps, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
-    fixed = _fixed_learners(world)
-    both = learner_costs({**fixed, f"dagger {k}": LanePolicy.linear(run.weights[k])}, eps, WIDGET_HORIZONS,
-                         world.band, WIDGET_EPISODES, seed=0)
-    state.update(run=run, epsilon=eps, base=both.only(fixed), by_round={k: both})
+    base = learner_costs(_fixed_learners(world), eps, WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
+    return {"run": run, "epsilon": eps, "base": base, "by_round": {}}
+
+
+class ByEpsilon:
+    """DAgger's run and the fixed learners' costs at each ε, computed once per ε and kept.
+
+    ``get(ε)`` returns the entry, computing it on first use; ``warm(ε)`` computes the grid
+    values up to ``WARM_STEPS`` steps either side of ε in a background (daemon) thread, so
+    that the next arrow-key move finds its entry ready. One lock: an ε is never computed
+    twice, and a ``get`` of an ε the thread is computing waits for it.
+    """
+
+    def __init__(self, world):
+        self.world = world
+        self._entries: dict[float, dict] = {}
+        self._lock = threading.Lock()
+        self.thread: threading.Thread | None = None
+
+    def __contains__(self, epsilon) -> bool:
+        return _key(epsilon) in self._entries
+
+    def get(self, epsilon) -> dict:
+        key = _key(epsilon)
+        with self._lock:
+            if key not in self._entries:
+                self._entries[key] = _measure(self.world, key)
+            return self._entries[key]
+
+    def costs(self, epsilon, k: int):
+        """The fixed learners and DAgger round k at ε, on the same episodes (kept once measured)."""
+        entry = self.get(epsilon)
+        with self._lock:
+            return _costs_with(entry, self.world, k)
+
+    def neighbours(self, epsilon) -> list[float]:
+        """The grid values within ``WARM_STEPS`` steps of ε, nearest first, inside the slider's range."""
+        steps = [d for k in range(1, WARM_STEPS + 1) for d in (k, -k)]
+        return [_key(epsilon + d * EPSILON_STEP) for d in steps
+                if -1e-9 <= epsilon + d * EPSILON_STEP <= EPSILON_MAX + 1e-9]
+
+    def warm(self, epsilon, k: int) -> threading.Thread | None:
+        """Compute the neighbours of ε not kept yet, with DAgger round k's curve, in a background thread."""
+        todo = [e for e in self.neighbours(epsilon) if e not in self]
+        if not todo:
+            return None
+        self.thread = threading.Thread(target=lambda: [self.costs(e, k) for e in todo], daemon=True,
+                                       name="lecture5-dagger-warm")
+        self.thread.start()
+        return self.thread
 
 
 def _costs_with(state: dict, world, k: int):
-    """The fixed learners and DAgger round k, on the same episodes (round 0 is the clean clone)."""
+    """The fixed learners and DAgger round k, on the same episodes (round 0 is the clean clone).
+
+    ``state`` is an entry of :class:`ByEpsilon`; round k's curve is kept in its ``by_round``.
+    """
     if k not in state["by_round"]:
         extra = learner_costs({f"dagger {k}": LanePolicy.linear(state["run"].weights[k])}, state["epsilon"],
                               WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
@@ -116,12 +185,14 @@ def _figure(world, costs, rounds: int):
     return fig, road, curves, moving
 
 
-def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_expert: bool = False, world=None):
+def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_expert: bool = False, world=None,
+                  warm: bool = True):
     """Build chapter 9's simulation and return it as a VBox (a :class:`~lecture5.widgets.Simulation`'s box).
 
-    The ε slider retrains DAgger at the new ε (all ``MAX_ROUNDS`` rounds) and re-measures
-    every learner's cost; the rounds slider picks which DAgger clone drives and which curve
-    is shown; the seed draws new kicks for the paths. Every redraw is blitted.
+    The ε slider shows DAgger trained at the new ε (all ``MAX_ROUNDS`` rounds) and every
+    learner's cost re-measured, each computed once per ε (:class:`ByEpsilon`); the rounds
+    slider picks which DAgger clone drives and which curve is shown; the seed draws new
+    kicks for the paths. Every redraw is blitted.
 
     Parameters
     ----------
@@ -135,14 +206,17 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
         Also drive the expert under the same kicks (a grey dashed path).
     world : lecture5.cliffwalk.CliffWalkWorld, optional
         Defaults to ``make_world(0)``.
+    warm : bool
+        Compute the ε values next to the current one ahead, in a background thread
+        (``box.by_epsilon.thread``); without it each ε is computed on its first visit.
     """
     if not 0.0 <= epsilon <= EPSILON_MAX:
         raise ValueError(f"epsilon must be in [0, {EPSILON_MAX}] (the slider's range); got {epsilon!r}")
     if not 0 <= rounds <= MAX_ROUNDS:
         raise ValueError(f"rounds must be between 0 and {MAX_ROUNDS}; got {rounds!r}")
     world = make_world(0) if world is None else world
-    state = {}
-    _measure(state, world, float(epsilon), int(rounds))
+    by_epsilon = ByEpsilon(world)
+    state = dict(by_epsilon.get(epsilon))
     fig, road, curves, moving = _figure(world, _costs_with(state, world, int(rounds)), int(rounds))
     sim = Simulation(fig, {"road": road, "curves": curves}, moving=moving, dpi=DPI)
     c = _controls(float(epsilon), int(rounds), int(seed), show_expert)
@@ -157,14 +231,17 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
         driven = run_episodes(drivers, eps, s, world.band)
         state["episodes"] = {**driven, "expert": driven.get("expert")}
         update_dagger_road(road, state["episodes"], title=f"seed {s} · ε = {eps:.2f} · DAgger rounds: {k}")
-        state["costs"] = _costs_with(state, world, k)
+        state["costs"] = by_epsilon.costs(eps, k)
         update_cost_curves(curves, state["costs"], slots={"dagger": f"dagger {k}"})
         status.value = _status(state, eps, s, k)
         sim.refresh()
 
     def new_epsilon():
-        _measure(state, world, float(c["epsilon_slider"].value), int(c["rounds_slider"].value))
+        eps = float(c["epsilon_slider"].value)
+        state.update(by_epsilon.get(eps))
         redraw()
+        if warm:
+            by_epsilon.warm(eps, int(c["rounds_slider"].value))
 
     def next_seed():
         c["seed_box"].value = int(c["seed_box"].value) + 1   # its observer redraws
@@ -173,7 +250,9 @@ def dagger_widget(epsilon: float = 0.05, rounds: int = 3, seed: int = 2, show_ex
     sim.on(redraw, c["rounds_slider"], c["seed_box"], c["expert_box"])
     sim.on(next_seed, c["next_button"])
     redraw()
+    if warm:
+        by_epsilon.warm(epsilon, int(rounds))
     rows = [widgets.HBox([c["epsilon_slider"], c["rounds_slider"]]),
             widgets.HBox([c["seed_box"], c["next_button"], c["expert_box"]])]
-    return sim.box(rows, [status], status=status, world=world, state=state, redraw=redraw)
+    return sim.box(rows, [status], status=status, world=world, state=state, redraw=redraw, by_epsilon=by_epsilon)
 

@@ -19,7 +19,7 @@ def world():
 
 @pytest.fixture()
 def box(world):
-    return dagger_widget(epsilon=0.05, rounds=3, seed=2, world=world)
+    return dagger_widget(epsilon=0.05, rounds=3, seed=2, world=world, warm=False)
 
 
 def _path(box, name):
@@ -168,3 +168,69 @@ def test_road_has_three_paths_and_a_legend_below():
     import matplotlib.pyplot as plt
 
     plt.close(fig)
+
+
+# -- each ε computed once: a cached ε shows what a fresh computation shows -----------------------------
+
+def _shown(box):
+    return {"paths": {n: _path(box, n) for n in box.artists["road"]["paths"]},
+            "curves": {s: _curve(box, s) for s in ("clone", "recovery", "dagger", "expert")},
+            "status": box.status.value, "weights": [np.asarray(w) for w in box.state["run"].weights]}
+
+
+def _assert_same(a, b):
+    assert a["status"] == b["status"]
+    for part in ("paths", "curves"):
+        assert a[part].keys() == b[part].keys()
+        for name in a[part]:
+            for x, y in zip(a[part][name], b[part][name]):
+                np.testing.assert_array_equal(x, y)
+    for x, y in zip(a["weights"], b["weights"]):
+        np.testing.assert_array_equal(x, y)
+
+
+def test_a_cached_epsilon_shows_exactly_what_a_fresh_widget_computes(world):
+    box = dagger_widget(epsilon=0.05, rounds=2, seed=4, world=world, warm=False)
+    box.epsilon_slider.value = 0.12
+    entry = box.by_epsilon.get(0.12)
+    box.epsilon_slider.value = 0.05
+    box.epsilon_slider.value = 0.12                      # from the cache this time
+    assert box.by_epsilon.get(0.12) is entry and box.state["run"] is entry["run"]
+    fresh = dagger_widget(epsilon=0.12, rounds=2, seed=4, world=world, warm=False)
+    _assert_same(_shown(box), _shown(fresh))
+    assert not box.output.outputs
+
+
+def test_the_fixed_learners_and_a_round_measured_apart_equal_one_batch(world):
+    box = dagger_widget(epsilon=0.08, rounds=3, seed=2, world=world, warm=False)
+    run = dagger.dagger(0.08, MAX_ROUNDS, rng=np.random.default_rng(TRAIN_SEED), demos=world.demos)
+    together = dagger.learner_costs({"clone": world.policy("clone"), "recovery": world.policy("recovery"),
+                                     "expert": LanePolicy.expert(), "dagger 3": LanePolicy.linear(run.weights[3])},
+                                    0.08, WIDGET_HORIZONS, world.band, WIDGET_EPISODES, seed=0)
+    shown = box.state["costs"]
+    for name in together.names:
+        for cost in ("outside", "off_road"):
+            np.testing.assert_array_equal(shown.mean(name, cost), together.mean(name, cost))
+
+
+def test_the_neighbours_are_computed_ahead_and_a_move_to_one_only_redraws(world, monkeypatch):
+    from lecture5.widgets import dagger as wd
+
+    box = dagger_widget(epsilon=0.05, rounds=1, seed=2, world=world)
+    box.by_epsilon.thread.join(timeout=60)
+    assert all(e in box.by_epsilon for e in (0.03, 0.04, 0.06, 0.07)) and 0.08 not in box.by_epsilon
+
+    trained, measure = [], wd._measure
+    monkeypatch.setattr(wd, "_measure", lambda w, eps: trained.append(eps) or measure(w, eps))
+    box.epsilon_slider.value = 0.06
+    box.by_epsilon.thread.join(timeout=60)         # the next neighbour out, 0.08, in the background
+    assert not box.output.outputs, box.output.outputs
+    assert box.state["run"].epsilon == 0.06 and "ε = 0.06" in box.status.value
+    assert trained == [0.08], trained               # 0.06 itself came from the cache
+
+
+def test_the_neighbours_stay_inside_the_sliders_range(world):
+    grid = dagger_widget(epsilon=0.2, rounds=0, world=world, warm=False).by_epsilon
+    assert grid.neighbours(0.2) == [0.19, 0.18]
+    assert grid.neighbours(0.0) == [0.01, 0.02]
+    assert grid.neighbours(0.1) == [0.11, 0.09, 0.12, 0.08]
