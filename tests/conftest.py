@@ -64,8 +64,10 @@ SHARED = {
 
 
 #: Groups split by a parameter: one group per chapter (``properties-05_bellman``), so the workers
-#: share the chapters' batches out.
-SPLIT = {"tests/grading/test_properties.py": "path"}
+#: share the chapters' batches out. The two files that read the released notebooks' one execution
+#: split the same way, so a chapter's tests in both run where it was executed.
+SPLIT = {"tests/grading/test_properties.py": "path", "tests/notebooks/test_notebooks.py": "path",
+         "tests/notebooks/test_no_early_answers.py": "path"}
 
 #: The longest groups, longest first: they start first, so that none is left to run alone at the end.
 FIRST = ("properties", "grade-tamper", "browser", "grade-cli", "handin-roundtrip", "released-notebooks",

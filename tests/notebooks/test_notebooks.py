@@ -46,6 +46,8 @@ def test_student_notebook_runs_with_stubs_as_only_errors(path):
                 assert names == ["NotImplementedError"], f"{where} must fail with NotImplementedError, got {names}"
             else:
                 assert names in ([], ["NotImplementedError"]), f"{where} raises {names}"
+            if errors:  # what lets nbval --nbval-lax pass on the release (and on the published copy)
+                assert course.RAISES in cell.metadata.get("tags", []), f"{where} raises but is not tagged {course.RAISES}"
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)

@@ -100,11 +100,23 @@ def test_repo2docker_detects_binder_and_python_311(copy):
     assert "environment.yml" not in text and "setup.py" not in text
 
 
+def test_the_copys_notebooks_are_the_released_ones_byte_for_byte(copy):
+    """So what tests/notebooks/test_notebooks.py proves of ``notebooks/`` (every cell that raises
+    is a stub and carries nbval's ``raises-exception`` tag) holds for the copy's notebooks too."""
+    for path in sorted((copy / "notebooks").glob("*.ipynb")):
+        assert path.read_bytes() == (course.NOTEBOOKS / path.name).read_bytes(), path.name
+
+
 def test_nbval_passes_on_the_copy_and_still_fails_on_a_broken_cell(copy, tmp_path):
+    """nbval in the copy's own layout: on its first chapter and on its last (the hand-in, which reads
+    the copy's chapter list); the other chapters are the same bytes as ``notebooks/`` (test above),
+    each executed once per session there, and nbval's verdict on them follows from their tags."""
     args = [str(BIN / "python"), "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "addopts=",
             "--nbval-lax"]
-    proc = subprocess.run(args + ["notebooks"], cwd=copy, capture_output=True, text=True, timeout=900)
+    ends = [f"notebooks/{MASTERS[0].name}", f"notebooks/{MASTERS[-1].name}"]
+    proc = subprocess.run(args + ends, cwd=copy, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stdout[-3000:]
+    assert re.search(r"\b(\d+) passed", proc.stdout) and " 0 passed" not in proc.stdout, proc.stdout[-500:]
     broken = tmp_path / "broken"
     broken.mkdir()
     nb = notebook.load(copy / "notebooks" / MASTERS[0].name)
