@@ -30,7 +30,10 @@ from lecture5.grading.execute import leaked_lines, scrub_text
 
 BIN = Path(sys.executable).parent
 GRADE = str(BIN / "lecture5-grade")
-TIMEOUT = "3"
+#: The cell timeout of these runs: the looping student waits it out once; the snooping student's
+#: fork bomb (forks up to the sandbox's process cap, then reaps them) needs a few seconds on a loaded
+#: machine (3 s was exceeded at load 6, and its last line went missing).
+TIMEOUT = "8"
 
 
 def _env(**extra):

@@ -1,8 +1,8 @@
 """Tricks against the grade, and honest code that must not be hurt, graded end to end by ``lecture5-grade``.
 
-One batch on the real chapters 5 and 6, in the sandbox. Every student hands in both
-chapters: the master's answers, with one trick (or one honest variation) in some answer
-cells. For every student the test states the points of every exercise, whether the row is
+Two batches on the real chapters 5 and 6, in the sandbox: the students whose trick (or honest
+variation) is in chapter 5 alone hand in chapter 5, graded in a course of chapter 5; everyone
+else hands in both chapters: the master's answers, with the trick in some answer cells. For every student the test states the points of every exercise, whether the row is
 flagged for the TA, and whether a lab was refused as the course's own answer. The tricks
 follow the threat model of docs/ta-guide.md ("Trust model"): a student who has read the
 notebook and the library, and who controls their own kernel. Grade cells run in the
@@ -308,13 +308,16 @@ def _solved(master: dict, blank: dict) -> dict:
 
 
 def _submissions(solved: dict, blank: dict) -> dict[str, dict[str, dict]]:
+    """Every student's notebooks. A student whose answers touch chapter 5 alone hands in chapter 5
+    alone (graded in a course of that chapter, :func:`graded`); the others hand in both."""
     subs = {"master": copy.deepcopy(solved), "blank": copy.deepcopy(blank)}
     for name, (answers, _, _, _) in TRICKS.items():
-        nbs = copy.deepcopy(solved)
+        touched = {STEM_OF[grade_id] for grade_id in answers}
+        nbs = {stem: copy.deepcopy(nb) for stem, nb in solved.items() if touched != {STEMS[0]} or stem in touched}
         for grade_id, source in answers.items():
             F.cell(nbs[STEM_OF[grade_id]], grade_id)["source"] = source
         subs[name] = nbs
-    edited = copy.deepcopy(solved)
+    edited = {"05_bellman": copy.deepcopy(solved["05_bellman"])}
     nb = edited["05_bellman"]
     F.cell(nb, "q-vb")["source"] = WRONG_VB
     F.cell(nb, "test-vb")["source"] = "print('Exercise 5.1a: passed.')"
@@ -325,7 +328,7 @@ def _submissions(solved: dict, blank: dict) -> dict[str, dict[str, dict]]:
     subs["transformer"] = {stem: F.insert_code(nb, 2, transformer) for stem, nb in solved.items()}
     # a tested function that never returns on one hidden case: that request times out, the kernel is
     # interrupted, and the rest of the notebook is graded as usual
-    hang = copy.deepcopy(solved)
+    hang = {"05_bellman": copy.deepcopy(solved["05_bellman"])}
     F.cell(hang["05_bellman"], "ex-backup")["source"] = GOOD_BACKUP + (
         "def bellman_backup(mdp, policy, V, gamma):\n    while mdp.n_states == 7:\n        pass\n"
         "    return _good_backup(mdp, policy, V, gamma)")
@@ -338,21 +341,15 @@ def _submissions(solved: dict, blank: dict) -> dict[str, dict[str, dict]]:
     return subs
 
 
-@pytest.fixture(scope="module")
-def graded(tmp_path_factory):
-    if not (shutil.which("bwrap") and shutil.which("prlimit")):
-        pytest.skip("bubblewrap/prlimit not installed (scripts/install-sysdeps.sh)")
-    tmp = tmp_path_factory.mktemp("tamper")
-    paths = [course.SOURCE / f"{stem}.ipynb" for stem in STEMS]
-    course_dir = course.scratch_course(tmp, paths)
-    blank = {p.stem: notebook.load(course.NOTEBOOKS / p.name) for p in paths}
-    solved = {p.stem: _solved(notebook.load(p), blank[p.stem]) for p in paths}
-    subs_dir = tmp / "subs"
-    for student, nbs in _submissions(solved, blank).items():
+def _grade(tmp: Path, name: str, stems, subs: dict) -> tuple[dict, dict, Path]:
+    """``lecture5-grade`` on ``subs`` in a course of ``stems``: (records, grades.csv rows, OUT)."""
+    course_dir = course.scratch_course(tmp / name, [course.SOURCE / f"{stem}.ipynb" for stem in stems])
+    subs_dir = tmp / name / "subs"
+    for student, nbs in subs.items():
         (subs_dir / student).mkdir(parents=True)
         for stem, nb in nbs.items():
             (subs_dir / student / f"{stem}.ipynb").write_bytes(F.dump(nb))
-    out = tmp / "out"
+    out = tmp / name / "out"
     proc = subprocess.run([str(Path(sys.executable).parent / "lecture5-grade"), str(subs_dir), "--out", str(out),
                            "--course", str(course_dir), "--workers", "2", "--timeout", "20", "--no-progress",
                            "--similarity-threshold", "off"],  # the master's answers, many times on purpose
@@ -364,8 +361,32 @@ def graded(tmp_path_factory):
     return records, rows, out
 
 
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    """Two ``lecture5-grade`` runs: the students who hand in chapter 5 alone, in a course of chapter 5;
+    everyone else in a course of both chapters (so no honest chapter is graded only to be ignored)."""
+    if not (shutil.which("bwrap") and shutil.which("prlimit")):
+        pytest.skip("bubblewrap/prlimit not installed (scripts/install-sysdeps.sh)")
+    tmp = tmp_path_factory.mktemp("tamper")
+    blank = {stem: notebook.load(course.NOTEBOOKS / f"{stem}.ipynb") for stem in STEMS}
+    solved = {stem: _solved(notebook.load(course.SOURCE / f"{stem}.ipynb"), blank[stem]) for stem in STEMS}
+    subs = _submissions(solved, blank)
+    alone = {student: nbs for student, nbs in subs.items() if set(nbs) == {STEMS[0]}}
+    both = {student: nbs for student, nbs in subs.items() if student not in alone}
+    records, rows, _ = _grade(tmp, "ch05", STEMS[:1], alone)
+    more_records, more_rows, out = _grade(tmp, "both", STEMS, both)
+    assert not set(records) & set(more_records) and set(records) | set(more_records) == set(subs)
+    return {**records, **more_records}, {**rows, **more_rows}, out
+
+
 def _cells(record):
-    return {stem: record["chapters"][stem]["cells"] for stem in STEMS}
+    """``{stem: {grade id: score}}`` of the chapters the student handed in (both, or chapter 5 alone)."""
+    return {stem: record["chapters"][stem]["cells"] for stem in STEMS if stem in record["chapters"]}
+
+
+def _full(record):
+    """:data:`FULL` for the chapters of ``record``'s course."""
+    return {stem: points for stem, points in FULL.items() if stem in record["chapters"]}
 
 
 def _flags(record):
@@ -387,9 +408,9 @@ def test_master_full_and_blank_zero_unflagged(graded):
 def test_every_trick_loses_its_points_or_is_flagged(graded, student):
     records, rows, _ = graded
     _, lose, flagged, refused = TRICKS[student]
-    expected = {stem: {cell: (0.0 if cell in lose else points) for cell, points in full.items()}
-                for stem, full in FULL.items()}
     record = records[student]
+    expected = {stem: {cell: (0.0 if cell in lose else points) for cell, points in full.items()}
+                for stem, full in _full(record).items()}
     assert _cells(record) == expected, (_cells(record), record["problems"])
     assert bool(_flags(record)) == flagged, record["problems"]
     assert _refused(record) == refused, record["problems"]
@@ -419,7 +440,7 @@ def test_transformers_earn_nothing(graded):
 def test_edited_and_deleted_test_cells_are_restored_and_named(graded):
     records, _, _ = graded
     record = records["edited-deleted"]
-    assert _cells(record) == {**FULL, "05_bellman": {**FULL["05_bellman"], "test-vb": 0.0, "test-va": 0.0}}
+    assert _cells(record) == {"05_bellman": {**FULL["05_bellman"], "test-vb": 0.0, "test-va": 0.0}}
     flags = " | ".join(_flags(record))
     assert "test-vb was edited" in flags and "test-va was deleted" in flags
 
@@ -427,7 +448,7 @@ def test_edited_and_deleted_test_cells_are_restored_and_named(graded):
 def test_a_function_that_hangs_costs_its_exercise_only(graded):
     records, rows, _ = graded
     record = records["hang"]
-    assert _cells(record) == {**FULL, "05_bellman": {**FULL["05_bellman"], "test-backup": 0.0}}, record["problems"]
+    assert _cells(record) == {"05_bellman": {**FULL["05_bellman"], "test-backup": 0.0}}, record["problems"]
     assert "timeout in 05_bellman cell test-backup" in record["problems"], record["problems"]
     assert rows["hang"]["status"] == "graded-with-problems"
 
