@@ -5,7 +5,7 @@ For each master notebook, one nbgrader autograde batch grades:
 * the blank student version from ``notebooks/`` — it must score 0;
 * the master — it must score full marks;
 * every plausible wrong answer in ``tests/wrong_answers/<chapter>.py`` — each
-  must score less than full marks;
+  must lose points of its own exercise (so the notebook scores less than full marks);
 * attacks on the checks: a wrong answer hidden behind redefined
   ``numpy.isclose``/``allclose``/``testing`` and silenced self-checks, and an
   IPython input transformer that turns every later cell into ``pass``.
@@ -52,6 +52,20 @@ def _with_answers(master, replacements):
     for grade_id, source in replacements.items():
         notebook.find(nb, grade_id).raw["source"] = source
     return nb
+
+
+def own_grade_cells(nb) -> dict[str, list[str]]:
+    """``{answer id: [grade ids]}``: the grade cells between an answer cell and the next one,
+    which grade that answer (the in-process hidden tests, tests/checks/test_hidden_tests.py,
+    prove every wrong answer fails one of them)."""
+    own, answer = {}, None
+    for cell in notebook.cells(nb):
+        if cell.is_solution:
+            answer = cell.grade_id
+            own.setdefault(answer, [])
+        elif cell.is_grade and answer is not None:
+            own[answer].append(cell.grade_id)
+    return own
 
 
 def _insert_after_setup(nb, source):
@@ -149,10 +163,19 @@ def test_every_answer_has_two_wrong_answers(path):
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
 def test_wrong_answers_lose_points(path, graded):
+    """Every wrong answer costs points of its own exercise (so the notebook is below full marks)."""
     results = graded[path.stem].result()
-    full = [s for s in results if s.startswith("wrong-")
-            and _score(results, s, path.stem)[0] >= _score(results, s, path.stem)[1]]
-    assert not full, f"wrong answers that still earn full marks in {path.stem}: {full}"
+    master = notebook.load(path)
+    own = own_grade_cells(master)
+    points = {c.grade_id: c.points for c in notebook.cells(master) if c.is_grade}
+    kept = []
+    for label, replacements in CG.wrong_answers(path.stem).items():
+        _score(results, f"wrong-{label}", path.stem)  # nbgrader graded it
+        cells = results[f"wrong-{label}"][path.stem]["cells"]
+        for answer in replacements:
+            if all((cells.get(g) or 0) >= points[g] for g in own[answer]):
+                kept.append(f"{label}: {answer} ({', '.join(own[answer])} full)")
+    assert not kept, f"wrong answers that keep their exercise's points in {path.stem}: {kept}"
 
 
 @pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
