@@ -19,7 +19,8 @@ One module per idea, each free of matplotlib and ipywidgets:
 
 Drawing lives in :mod:`lecture5.plotting` and widget wiring in :mod:`lecture5.widgets`,
 one module per idea with the same names; self-check feedback in :mod:`lecture5.checks`, the
-hand-in in :mod:`lecture5.student` and TA grading in :mod:`lecture5.grading`. ``import lecture5 as l5`` is all a notebook
+hand-in and the login in :mod:`lecture5.student` (``l5.student()`` is the login that sets a student's
+personal numbers, :mod:`lecture5.personal`; ``l5.login()`` sets it) and TA grading in :mod:`lecture5.grading`. ``import lecture5 as l5`` is all a notebook
 needs: every submodule is imported on first use (``l5.widgets.evaluation``, ``l5.lane``).
 See docs/architecture.md for the layers and what may import what.
 """
@@ -30,7 +31,7 @@ from .cloning import fit_bc, lane_features, predict
 from .compounding import bc_bound, expected_cliff_cost, naive_cost, simulate_cliff_cost
 from .evaluation import (bellman_backup, evaluate_exact, evaluation_sweeps, policy_evaluation,
                          policy_reward, policy_transition, q_values)
-from .student import handin  # l5.handin(), the function; it imports only the standard library
+from .student import handin, login  # l5.handin(), l5.login(); they import only the standard library
 from .lane import Demos, LanePolicy, expert_action, expert_demos, lane_step
 from .mdp import (HALLWAY_ACTIONS, LEFT, RIGHT, STAY, TabularMDP, check_policy, hallway,
                   lean_toward_dock, stay_put, toward_dock)
@@ -46,13 +47,13 @@ __all__ = [
     "policy_reward", "policy_transition",
     "fit_bc", "predict", "lane_features", "expert_action", "lane_step", "Demos", "expert_demos", "LanePolicy",
     "expected_cliff_cost", "simulate_cliff_cost", "naive_cost", "bc_bound",
-    "handin",
+    "handin", "login", "student",
 ]
 
 #: Submodules that ``lecture5.<name>`` imports on first use (PEP 562).
 _SUBMODULES = frozenset({
     "mdp", "returns", "evaluation", "lane", "cliffwalk", "dagger", "shift", "cloning", "compounding", "text",
-    "plotting", "widgets", "checks", "student", "grading", "course", "notebook",
+    "plotting", "widgets", "checks", "student", "grading", "course", "notebook", "personal",
 })
 
 

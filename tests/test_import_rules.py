@@ -25,7 +25,9 @@ PACKAGE = ROOT / "lecture5"
 LAYERS: dict[str, tuple[str, ...]] = {
     # the maths: numpy arrays in, arrays and dataclasses out
     "domain": ("lecture5.mdp", "lecture5.returns", "lecture5.evaluation", "lecture5.lane", "lecture5.cliffwalk",
-               "lecture5.dagger", "lecture5.shift", "lecture5.cloning", "lecture5.compounding", "lecture5.text", "lecture5._validate"),
+               "lecture5.dagger", "lecture5.shift", "lecture5.cloning", "lecture5.compounding", "lecture5.text", "lecture5._validate",
+               # the personal numbers: a pure function of (login, item), and where the login is read
+               "lecture5.personal"),
     "plotting": ("lecture5.plotting", "lecture5.plotting.*"),
     "widgets": ("lecture5.widgets", "lecture5.widgets.*"),
     "checks": ("lecture5.checks", "lecture5.checks.*"),
@@ -35,7 +37,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
     "spy": ("lecture5._spy",),
     "student": ("lecture5.student", "lecture5.student.*"),
     "student side, for students only": ("lecture5.student.run", "lecture5.student.table", "lecture5.student.form",
-                                        "lecture5.student.pack", "lecture5.student.cli"),
+                                        "lecture5.student.pack", "lecture5.student.cli", "lecture5.student.login"),
     "package": ("lecture5",),
     "stdlib": tuple(sorted(sys.stdlib_module_names)) + tuple(f"{m}.*" for m in sorted(sys.stdlib_module_names)),
     "numpy": ("numpy", "numpy.*"),

@@ -19,10 +19,11 @@ from __future__ import annotations
 
 from .core import (CheckFailed, answer_hash, as_array, as_number, as_vector, call_student, call_student_many,
                    close, fail, normalize_choice, passed, require, with_course_function)
-from .declare import (Case, Library, Mistake, check_choice, check_function, check_number, check_prediction,
-                      check_value, first_hint)
+from .declare import (Case, Library, Mistake, check_choice, check_function, check_number, check_personal,
+                      check_prediction, check_value, first_hint)
 
 __all__ = ["CheckFailed", "answer_hash", "normalize_choice", "require", "passed", "fail",
            "call_student", "as_number", "as_array", "as_vector", "close",
            "check_number", "check_choice", "Case", "Mistake", "Library", "first_hint",
-           "check_function", "check_value", "with_course_function", "call_student_many", "check_prediction"]
+           "check_function", "check_value", "with_course_function", "call_student_many", "check_prediction",
+           "check_personal"]

@@ -13,10 +13,11 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from .. import personal
 from .core import answer_hash, as_number, call_student, close, fail, normalize_choice, passed, require
 
 __all__ = ["Case", "Mistake", "Library", "first_hint", "check_function", "check_value", "check_number",
-           "check_choice", "check_prediction"]
+           "check_choice", "check_prediction", "check_personal"]
 
 
 # --------------------------------------------------------------------------- declarative checks
@@ -288,3 +289,49 @@ def check_choice(choice, *, label: str, answer: str, feedback: Mapping[str, str]
         passed(label, feedback[letter])
         return
     fail(label, feedback[letter])
+
+
+def check_personal(value, *, label: str, item: str, answer: Callable, mistakes: Sequence[tuple[str, Callable]] = (),
+                   decimals: int = 3, explanation: str = "",
+                   otherwise: str = "Recompute it from your numbers step by step; the check compares to 3 "
+                                    "decimals.") -> None:
+    """Check a number worked out by hand from the student's own parameters (:mod:`lecture5.personal`).
+
+    ``answer(n)`` computes the right value from the running student's :class:`~lecture5.personal.Numbers`
+    ``n`` (never shown); ``mistakes`` are ``(hint, compute(n))`` pairs of the usual slips, tried in
+    order. The value passes within half a unit of its ``decimals``-th decimal. Without a login it
+    fails with :data:`lecture5.personal.HOW_TO_LOGIN`, never a traceback.
+
+    Examples
+    --------
+    >>> import os
+    >>> os.environ["LECTURE5_STUDENT"] = "alice"
+    >>> n = personal.numbers("chain")
+    >>> V = n.r_A + n.gamma * n.r_B + n.gamma ** 2 * n.r_C
+    >>> check_personal(round(V, 3), label="demo", item="chain",
+    ...                answer=lambda n: n.r_A + n.gamma * n.r_B + n.gamma ** 2 * n.r_C)
+    ✔ demo: passed. Right for your numbers (alice).
+    >>> check_personal(n.r_A + n.r_B + n.r_C, label="demo", item="chain",
+    ...                answer=lambda n: n.r_A + n.gamma * n.r_B + n.gamma ** 2 * n.r_C,
+    ...                mistakes=[("no discount?", lambda n: n.r_A + n.r_B + n.r_C)])
+    Traceback (most recent call last):
+    ...
+    lecture5.checks.CheckFailed: demo: not yet. no discount?
+    >>> del os.environ["LECTURE5_STUDENT"]
+    """
+    require(value, label)
+    x = as_number(label, value)
+    try:
+        mine = personal.mine(item)
+    except personal.NoLogin:
+        fail(label, personal.HOW_TO_LOGIN)
+    tol = 0.5 * 10.0 ** -decimals + 1e-9
+    want = float(answer(mine))
+    if abs(x - want) <= tol:
+        passed(label, f"Right for your numbers ({mine.login}). {explanation}".strip())
+        return
+    for hint, compute in mistakes:
+        wrong = compute(mine)
+        if wrong is not None and abs(float(wrong) - want) > tol and abs(x - float(wrong)) <= tol:
+            fail(label, hint)
+    fail(label, otherwise)

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..notebook import grade_ids, read_notebook
+from ..personal import LOGIN_FILE
 from ..student.find import match_chapters
 from ..student.names import handin_student, safe_name
 
@@ -259,7 +260,7 @@ def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
             plan.renamed[stem] = name
             plan.notes.append(f"{stem} was submitted as {name!r}, graded as {stem}.ipynb")
     left = {name: "not a notebook" if parsed[name][0] is None else "matches no released notebook"
-            for name in match.extra}
+            for name in match.extra if name != LOGIN_FILE}   # the hand-in's login file is read, not graded
     for chapter, copies in match.copies.items():
         left.update({name: f"another copy of {Path(chapter).stem}; {match.use[chapter]!r} stands for it"
                      for name in copies})

@@ -5,6 +5,7 @@
 * :func:`guess_name`: the student's login where the machine knows it;
 * :func:`show_form`: the ipywidgets form (a login field and a button), so that *Run All*
   never starts a hand-in by itself;
+* :func:`show_login`: the same form for chapter 0's login cell (``l5.login()``);
 * :func:`offer_download`: the zip as a download link.
 
 ipywidgets and IPython are imported on first use.
@@ -18,7 +19,7 @@ import os
 from pathlib import Path
 from typing import Callable
 
-__all__ = ["BINDER_VARIABLES", "in_kernel", "on_binder", "guess_name", "show_form", "offer_download"]
+__all__ = ["BINDER_VARIABLES", "in_kernel", "on_binder", "guess_name", "show_form", "show_login", "offer_download"]
 
 #: Environment variables that Binder sets in its sessions.
 BINDER_VARIABLES = ("BINDER_LAUNCH_HOST", "BINDER_REQUEST", "BINDER_REPO_URL", "BINDER_SERVICE_HOST")
@@ -100,6 +101,42 @@ def show_form(submit: Callable[[str], object], *, login: str = "", intro: str = 
     box.login, box.button, box.output = field, button, output
     if intro:
         print(intro)
+    display(box)
+    return box
+
+
+def show_login(submit: Callable[[str], object], *, login: str = ""):
+    """Display chapter 0's login form: a login field (prefilled with ``login``) and a **Log in**
+    button that calls ``submit(login)``, its printout below; and, for a Jupyter that shows no
+    widgets, the line of code that does the same. Returns the ``VBox`` (``login``, ``button``,
+    ``output`` as attributes)."""
+    import ipywidgets as widgets
+    from IPython.display import display
+
+    print("No login is set yet. Type your LMS login (the one your course grades you under) and press "
+          "Log in; it sets your personal numbers in every chapter and names your hand-in.\n"
+          "No form below? Run  l5.login(\"your LMS login\")  in a cell instead.")
+    field = widgets.Text(value=login, placeholder="your LMS login", description="LMS login",
+                         style={"description_width": "initial"})
+    button = widgets.Button(description="Log in", icon="user", layout=widgets.Layout(width="auto"))
+    output = widgets.Output()
+
+    def on_click(_):
+        output.clear_output()
+        with output:
+            if not field.value.strip():
+                print("Type your LMS login first.")
+                return
+            try:
+                submit(field.value.strip())
+            except Exception as exc:  # noqa: BLE001 - a clear message in the form, never a lost click
+                print(f"login failed: {exc}")
+
+    button.on_click(on_click)
+    button.add_class("lecture5-login-button")
+    field.add_class("lecture5-login-field")
+    box = widgets.VBox([widgets.HBox([field, button]), output])
+    box.login, box.button, box.output = field, button, output
     display(box)
     return box
 

@@ -20,6 +20,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
+from .. import personal
 from . import form
 from .find import notebook_folder
 from .names import zip_name
@@ -31,28 +32,31 @@ SAVE_FIRST = ("Save every notebook first (Ctrl+S, or File ▸ Save All): handin 
               "disk, and the files on disk are what gets graded.")
 
 
-def write_zip(dest: Path, files: list[Path]) -> None:
-    """Write ``files`` (by their base names) into the zip ``dest``, atomically: a half-written
-    zip never replaces a good one, and no temporary file is left behind."""
+def write_zip(dest: Path, files: list[Path], texts: dict[str, str] | None = None) -> None:
+    """Write ``files`` (by their base names), and ``texts`` (``{name: text}``), into the zip ``dest``,
+    atomically: a half-written zip never replaces a good one, and no temporary file is left behind."""
     fd, tmp = tempfile.mkstemp(dir=dest.parent, prefix=".handin-", suffix=".zip.tmp")
     os.close(fd)
     try:
         with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
             for path in files:
                 zf.write(path, arcname=path.name)
+            for name, text in (texts or {}).items():
+                zf.writestr(name, text)
         os.replace(tmp, dest)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
 
 
-def _login(name) -> str:
-    """The login that names the zip: ``name``, else :func:`lecture5.student.form.guess_name`'s."""
+def _login(name, folder=None) -> str:
+    """The login that names the zip: ``name``, else the login of the personal numbers
+    (:func:`lecture5.personal.student`), else :func:`lecture5.student.form.guess_name`'s."""
     if name is not None:
         if not str(name).strip():
             raise ValueError("handin: name is empty; give your LMS login, e.g. handin(name='jdoe')")
         return str(name)
-    guess = form.guess_name()
+    guess = personal.student(folder=folder) or form.guess_name()
     if not guess:
         raise ValueError("handin needs your name: call l5.handin(name='your LMS login') "
                          "(or python3 run.py handin --name YOUR_LOGIN); it goes into the zip's name")
@@ -62,10 +66,18 @@ def _login(name) -> str:
 def pack(folder: Path, name, *, chapters=None, timeout: float = 60, progress_bar: bool = True,
          remind: bool = True) -> Path:
     """Check ``folder``'s chapters, print the warnings and the table, write the zip; its path."""
-    dest = Path(folder) / zip_name(_login(name))
+    login = _login(name, folder)
+    dest = Path(folder) / zip_name(login)
     if remind:
         print(SAVE_FIRST, flush=True)
-    progress = check_progress(folder, chapters=chapters, timeout=timeout, progress_bar=progress_bar)
+    worked = personal.student(folder=folder)
+    if worked and personal.key(worked) != personal.key(login):
+        print(f"warning: your personal numbers were worked out as {personal.key(worked)}, but you hand in as "
+              f"{personal.key(login)}. The grader computes the numbers of {personal.key(login)}, so the "
+              "personal items will not match: hand in under the login you worked as (or set that login "
+              "with l5.login and rerun the chapters).")
+    progress = check_progress(folder, chapters=chapters, timeout=timeout, progress_bar=progress_bar,
+                              student=login)
     for w in progress.warnings:
         print(f"warning: {w}")
     print(progress.table())
@@ -73,7 +85,8 @@ def pack(folder: Path, name, *, chapters=None, timeout: float = 60, progress_bar
     if not files:
         raise FileNotFoundError(f"handin: no chapter notebook in {folder}; nothing to hand in "
                                 f"(expected {', '.join(ch.file for ch in progress.chapters[:3])} …)")
-    write_zip(dest, files)
+    # the login the notebooks were worked under travels with them: the grader compares it with the submitter
+    write_zip(dest, files, {personal.LOGIN_FILE: f"{worked or login}\n"})
     print(f"wrote {dest} ({len(files)} of {len(progress.chapters)} chapter notebooks)")
     if form.in_kernel():
         form.offer_download(dest)
@@ -93,8 +106,9 @@ def handin(folder=None, name=None, *, chapters=None, timeout: float = 60, progre
         The folder with your chapter notebooks; default: the folder of the running
         notebook (in a terminal: the current folder).
     name : str, optional
-        Your LMS login; it names the zip. Default: your user name, except on Binder
-        (where everyone is ``jovyan``), which needs it.
+        Your LMS login; it names the zip. Default: your login (``l5.student()``, the one that
+        set your personal numbers), else your user name, except on Binder (where everyone
+        is ``jovyan``), which needs it.
     chapters, timeout, progress_bar
         The chapter files (default: the course's), seconds per cell, the progress bar.
 
@@ -121,6 +135,6 @@ def handin(folder=None, name=None, *, chapters=None, timeout: float = 60, progre
     if name is None and form.in_kernel():
         # the form says SAVE_FIRST once, above itself, so the hand-in it starts does not repeat it
         form.show_form(lambda login: pack(folder, login, remind=False, **options),
-                       login=form.guess_name(), intro=SAVE_FIRST)
+                       login=personal.student(folder=folder) or form.guess_name(), intro=SAVE_FIRST)
         return None
     return pack(folder, name, **options)

@@ -106,16 +106,20 @@ def _errors(cell) -> list[str]:
     return [o.get("ename", "") for o in cell.get("outputs", []) if o.get("output_type") == "error"]
 
 
-def kernel_env() -> dict:
+def kernel_env(student: str | None = None) -> dict:
     """The environment of a hand-in kernel: :data:`RUNNING` set, and ``NBGRADER_EXECUTION``
-    (the widgets' own switch, :mod:`lecture5.widgets`): no simulation is built, as under nbgrader."""
+    (the widgets' own switch, :mod:`lecture5.widgets`): no simulation is built, as under nbgrader.
+    With ``student``, ``LECTURE5_STUDENT`` is that login, as the grader will set it: the personal
+    items are checked against the numbers of the login the zip is handed in under."""
     env = dict(os.environ)
     env[RUNNING] = "1"
+    if student:
+        env["LECTURE5_STUDENT"] = str(student)
     env.setdefault("NBGRADER_EXECUTION", "validate")
     return env
 
 
-def _execute(node, ch: ChapterProgress, timeout: float, bar) -> None:
+def _execute(node, ch: ChapterProgress, timeout: float, bar, student: str | None = None) -> None:
     """Run ``node`` top to bottom in a fresh kernel in its folder; a dead kernel or a failure
     of nbclient becomes ``ch.problem``, never an exception."""
     from nbclient import NotebookClient
@@ -134,7 +138,7 @@ def _execute(node, ch: ChapterProgress, timeout: float, bar) -> None:
                             kernel_name=kernel, resources={"metadata": {"path": str(ch.path.parent)}},
                             on_cell_executed=executed, record_timing=False)
     try:
-        client.execute(env=kernel_env())
+        client.execute(env=kernel_env(student))
     except DeadKernelError:
         ch.problem = "the kernel died while running this notebook (later cells did not run)"
     except Exception as exc:  # noqa: BLE001 - one chapter's trouble never stops the hand-in
@@ -144,7 +148,7 @@ def _execute(node, ch: ChapterProgress, timeout: float, bar) -> None:
             bar.update(code_cells - ticks[0])  # the cells a dead kernel never ran
 
 
-def run_chapter(ch: ChapterProgress, node, timeout: float, bar=None) -> None:
+def run_chapter(ch: ChapterProgress, node, timeout: float, bar=None, student: str | None = None) -> None:
     """Run the notebook ``node`` (read from ``ch.path``; its check cells without hidden
     regions, its outputs cleared) and set each of ``ch``'s exercises' state."""
     found = exercises(node)
@@ -154,7 +158,7 @@ def run_chapter(ch: ChapterProgress, node, timeout: float, bar=None) -> None:
     for cell in node.cells:
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
-    _execute(node, ch, timeout, bar)
+    _execute(node, ch, timeout, bar, student)
     for index, answers, exercise in found:
         cell = node.cells[index]
         answer_errors = [e for a in answers for e in _errors(node.cells[a])]
@@ -162,12 +166,14 @@ def run_chapter(ch: ChapterProgress, node, timeout: float, bar=None) -> None:
                                                  answer_errors, timeout)
 
 
-def check_progress(folder=None, *, chapters=None, timeout: float = 60, progress_bar: bool = True) -> Progress:
+def check_progress(folder=None, *, chapters=None, timeout: float = 60, progress_bar: bool = True,
+                   student: str | None = None) -> Progress:
     """Run the self-checks of every saved chapter notebook in ``folder``; the :class:`Progress`.
 
     ``chapters`` (default: the course's) lists the chapter files, or dicts with ``file`` and
     ``grade_ids`` (used to recognise a chapter saved under another name). ``timeout`` is
     per cell: a cell that runs longer is interrupted and the rest of the notebook still runs.
+    ``student``: the login the kernels run under (``LECTURE5_STUDENT``), as the grader's will.
     """
     folder = notebook_folder(folder)
     specs = chapter_specs(chapters)
@@ -193,7 +199,7 @@ def check_progress(folder=None, *, chapters=None, timeout: float = 60, progress_
         for ch, node in todo:
             if bar is not None:
                 bar.set_description(Path(ch.file).stem)
-            run_chapter(ch, node, timeout, bar)
+            run_chapter(ch, node, timeout, bar, student)
     finally:
         if bar is not None:
             bar.close()

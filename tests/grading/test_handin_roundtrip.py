@@ -143,8 +143,9 @@ def test_the_zip_holds_the_saved_files_byte_for_byte(path):
     ana, z = path["ana"], path["ana_zip"]
     assert z == ana / f"lecture5-handin-{ANA}.zip"
     with zipfile.ZipFile(z) as zf:
-        names = sorted(zf.namelist())
+        names = sorted(n for n in zf.namelist() if n != "lecture5-login.txt")
         assert names == sorted(p.name for p in ana.glob("*.ipynb"))
+        assert "lecture5-login.txt" in zf.namelist()   # the login the notebooks were worked under
         assert all(zf.read(n) == (ana / n).read_bytes() for n in names)
 
 

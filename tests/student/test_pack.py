@@ -64,8 +64,9 @@ def test_the_printout_warns_tables_and_says_where_the_zip_is(tmp_path, chapter, 
     assert f"wrote {zip_path} (2 of 3 chapter notebooks)" in text
     assert "Upload this zip to the course page on the LMS." in text
     with zipfile.ZipFile(zip_path) as zf:   # every file is handed in under its own name, the broken one too
-        assert sorted(zf.namelist()) == ["02_two.ipynb", "Copy of 01_one.ipynb"]
+        assert sorted(zf.namelist()) == ["02_two.ipynb", "Copy of 01_one.ipynb", "lecture5-login.txt"]
         assert zf.read("02_two.ipynb") == b"{ not json"
+        assert zf.read("lecture5-login.txt").decode().strip() == "tester"   # the login travels with the work
 
 
 def test_on_binder_it_says_how_to_download(tmp_path, chapter, monkeypatch, capsys):
