@@ -22,6 +22,9 @@ import pytest
 
 os.environ["PATH"] = str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")
 os.environ.setdefault("MPLBACKEND", "Agg")
+# The login of the personal numbers (lecture5.personal) for every notebook, kernel and check the suite
+# runs: the masters compute their personal answers from it, and nbval of the release sees its numbers.
+os.environ.setdefault("LECTURE5_STUDENT", "test-student")
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -7,12 +7,12 @@ import numpy as np
 
 from ..mdp import LEFT, RIGHT, STAY, hallway, lean_toward_dock, stay_put, toward_dock
 from ..evaluation import reach_probability
-from . import (Case, Mistake, as_array, as_number, call_student, call_student_many, check_choice, check_function,
+from . import (check_personal, Case, Mistake, as_array, as_number, call_student, call_student_many, check_choice, check_function,
                check_value,
                fail, first_hint, passed)
 
 __all__ = ["check_policy_08", "check_sample_trajectory",
-           "check_reach_estimate", "check_quiz"]
+           "check_reach_estimate", "check_quiz", "check_my_trajectory"]
 
 _SWAP = [RIGHT, STAY, LEFT]
 _SWAPPED = "left and right are swapped: the action order is 0 = left, 1 = stay, 2 = right."
@@ -158,3 +158,37 @@ def check_quiz(choice) -> None:
                  "again samples another trajectory, not another policy.",
             "d": "The hallway's moves are deterministic: a step right always lands one tile to the right. The "
                  "randomness here is in the policy's own draws."})
+
+# ---------------------------------------------------------------------------
+# Exercise 2.4: now yours -- the probability of a trajectory under the student's own policy.
+
+def _trajectory_prob(n, factors=None):
+    probs = {"R": n.p_right, "S": n.p_stay, "L": n.p_left} if factors is None else factors
+    out = 1.0
+    for a in n.actions:
+        out *= probs[a]
+    return out
+
+
+_TRAJECTORY_MISTAKES = [
+    ("You added the probabilities of the steps; the steps are chosen one after the other, independently, "
+     "so their probabilities multiply.", lambda n: sum({"R": n.p_right, "S": n.p_stay, "L": n.p_left}[a]
+                                                       for a in n.actions)),
+    ("You used P(right) for every step; each step's factor is the probability of the action taken there.",
+     lambda n: n.p_right ** len(n.actions)),
+    ("You left out a factor: the probability has one factor per action of the sequence.",
+     lambda n: _trajectory_prob(n) / {"R": n.p_right, "S": n.p_stay, "L": n.p_left}[n.actions[-1]]),
+    ("You swapped two of the probabilities: check which action each factor belongs to.",
+     lambda n: _trajectory_prob(n, {"R": n.p_right, "S": n.p_left, "L": n.p_stay})),
+    ("That is the probability of the other actions at each step (1 − π(a|s)), not of the ones taken.",
+     lambda n: _trajectory_prob(n, {"R": 1 - n.p_right, "S": 1 - n.p_stay, "L": 1 - n.p_left})),
+]
+
+
+def check_my_trajectory(p_mine) -> None:
+    """Now yours: the probability of the printed action sequence under the printed policy (4 decimals)."""
+    check_personal(p_mine, label="Exercise 2.4", item="trajectory", answer=_trajectory_prob, decimals=4,
+                   mistakes=_TRAJECTORY_MISTAKES,
+                   otherwise="Write one factor π(a_t|s_t) per action of the sequence and multiply them; the "
+                             "check compares to 4 decimals.",
+                   explanation="The moves of this hallway are certain, so only the policy's coins count.")

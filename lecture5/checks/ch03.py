@@ -10,9 +10,9 @@ from functools import partial
 
 import numpy as np
 
-from . import Case, Library, Mistake, as_number, check_choice, check_function, check_number
+from . import check_personal, Case, Library, Mistake, as_number, check_choice, check_function, check_number
 
-__all__ = ["check_hand_return", "check_return_function", "check_quiz"]
+__all__ = ["check_hand_return", "check_return_function", "check_quiz", "check_my_return"]
 
 # answer_hash values (3 decimals) of the hand computation and of its typical mistakes.
 _HAND_RETURN = "431e8380d7299429"
@@ -109,3 +109,34 @@ def check_return_function(discounted_return) -> None:
                   "and check each product.",
         library=Library(advice="write the sum yourself.", case=_case([1.0, 2.0, 3.0], 0.5)),
         success="Σ_t γ^t r_t on every case, including the empty episode and numpy input.")
+
+# ---------------------------------------------------------------------------
+# Exercise 3.3: now yours -- the return of the student's own corridor.
+
+def _corridor(n, first=0, dock_power=None, cost=None):
+    cost = n.step_cost if cost is None else cost
+    power = n.steps if dock_power is None else dock_power
+    return sum(cost * n.gamma ** (t + first) for t in range(n.steps)) + n.dock_reward * n.gamma ** (power + first)
+
+
+_CORRIDOR_MISTAKES = [
+    ("That is the plain sum of the rewards: each reward r_t must first be multiplied by γ^t.",
+     lambda n: n.steps * n.step_cost + n.dock_reward),
+    ("Off by a factor of γ: did your exponent start at 1? The first reward is not discounted (γ^0 = 1).",
+     lambda n: _corridor(n, first=1)),
+    ("The dock's reward comes right after the last step cost: its weight is γ^(number of steps), "
+     "counting t from 0.", lambda n: _corridor(n, dock_power=n.steps + 1)),
+    ("The dock's reward comes right after the last step cost: its weight is γ^(number of steps), "
+     "counting t from 0.", lambda n: _corridor(n, dock_power=n.steps - 1)),
+    ("You discounted the step costs but not the dock's reward: it arrives last, so it gets the "
+     "smallest weight.", lambda n: _corridor(n, dock_power=0) + n.dock_reward * 0),
+    ("You kept only the dock's reward; the step costs count too.", lambda n: n.dock_reward * n.gamma ** n.steps),
+    ("Check the signs: the step costs are negative rewards.", lambda n: _corridor(n, cost=-n.step_cost)),
+]
+
+
+def check_my_return(G_mine) -> None:
+    """Now yours: the discounted return of the student's own corridor (3 decimals)."""
+    check_personal(G_mine, label="Exercise 3.3", item="corridor", answer=_corridor, mistakes=_CORRIDOR_MISTAKES,
+                   otherwise="List your rewards r_0, r_1, … (the step costs, then the dock's reward), weight "
+                             "each by γ^t with t from 0, and add; the check compares to 3 decimals.")

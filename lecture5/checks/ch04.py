@@ -11,9 +11,9 @@ import numpy as np
 
 from ..evaluation import evaluate_exact, policy_reward, return_variance
 from ..mdp import hallway, lean_toward_dock, toward_dock
-from . import Mistake, as_number, call_student, check_choice, fail, passed, require
+from . import check_personal, Mistake, as_number, call_student, check_choice, fail, passed, require
 
-__all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES"]
+__all__ = ["check_mc_value", "check_quiz", "FORBIDDEN_MODULES", "check_my_chain"]
 
 #: Library modules a Monte Carlo answer must not call (rollout and discounted_return are allowed).
 FORBIDDEN_MODULES = ("lecture5.evaluation",)
@@ -103,3 +103,31 @@ def check_mc_value(mc_value) -> None:
     call_student(label, mc_value, mdp, policy, 1, 0.9, 20, np.random.default_rng(0), what="mc_value",
                  modules=FORBIDDEN_MODULES, advice="estimate the value by sampling (l5.rollout is allowed).")
     passed(label, "\n  " + "\n  ".join(lines))
+
+# ---------------------------------------------------------------------------
+# Exercise 4.2: now yours -- the value of A on the student's own chain.
+
+def _chain(n):
+    return n.r_A + n.gamma * n.r_B + n.gamma ** 2 * n.r_C
+
+
+_CHAIN_MISTAKES = [
+    ("You added the rewards without discounting: the reward collected t steps from A is weighted by γ^t.",
+     lambda n: n.r_A + n.r_B + n.r_C),
+    ("Off by a factor of γ: A's own reward is collected now, with weight γ^0 = 1.",
+     lambda n: n.gamma * _chain(n)),
+    ("C's reward comes two steps after A's: its weight is γ², not γ.",
+     lambda n: n.r_A + n.gamma * n.r_B + n.gamma * n.r_C),
+    ("You left out a reward: V(A) collects the rewards of A, B and C on the way to the end.",
+     lambda n: n.r_A + n.gamma * n.r_B),
+    ("You left out A's own reward: the value of A starts with what the robot collects in A.",
+     lambda n: n.gamma * n.r_B + n.gamma ** 2 * n.r_C),
+]
+
+
+def check_my_chain(V_A_mine) -> None:
+    """Now yours: V^π(A) of the student's own chain A → B → C → end (3 decimals)."""
+    check_personal(V_A_mine, label="Exercise 4.2", item="chain", answer=_chain, mistakes=_CHAIN_MISTAKES,
+                   otherwise="Follow the chain from A and weight the reward collected t steps later by γ^t; "
+                             "the check compares to 3 decimals.",
+                   explanation="The policy and the moves are certain here, so the value is one return.")

@@ -14,11 +14,11 @@ import numpy as np
 from .. import evaluation
 from ..evaluation import evaluate_exact, evaluation_sweeps
 from ..mdp import TabularMDP, hallway, lean_toward_dock, practice_mdp, toward_dock
-from . import (Case, Library, Mistake, as_vector, check_choice, check_prediction as commit_check, check_function, check_number, close,
+from . import (check_personal, Case, Library, Mistake, as_vector, check_choice, check_prediction as commit_check, check_function, check_number, close,
                require, with_course_function)
 
 __all__ = ["check_hand_VB", "check_hand_VA", "check_backup", "check_policy_evaluation", "check_quiz",
-           "FORBIDDEN_MODULES", "with_correct_backup"]
+           "FORBIDDEN_MODULES", "with_correct_backup", "check_my_sweep_B", "check_my_sweep_A"]
 
 #: Library modules the code lab must not call.
 FORBIDDEN_MODULES = ("lecture5.evaluation",)
@@ -253,3 +253,59 @@ def check_policy_evaluation(policy_evaluation) -> None:
                       "the next one, and stop only when max |V_new − V| < tol.",
             library=Library(FORBIDDEN_MODULES, advice="sweep with your own bellman_backup.", case=spied),
             success="your sweeps reach V^π on both hallways and on the random MDP.")
+
+# ---------------------------------------------------------------------------
+# Exercise 5.4: now yours -- two synchronous sweeps by hand on the student's own chain A → B → DOCK.
+
+def _sweep1(n):
+    """V_1 = r_π from V_0 = 0: (A, B)."""
+    return n.step_cost, n.p_right * n.dock_reward + (1 - n.p_right) * n.step_cost
+
+
+def _sweep2_B(n):
+    return n.p_right * n.dock_reward + (1 - n.p_right) * (n.step_cost + n.gamma * _sweep1(n)[1])
+
+
+def _sweep2_A(n, vb=None, va=None):
+    v1a, v1b = _sweep1(n)
+    vb = v1b if vb is None else vb
+    va = v1a if va is None else va
+    return n.p_right * (n.step_cost + n.gamma * vb) + (1 - n.p_right) * (n.step_cost + n.gamma * va)
+
+
+_SWEEP_B_MISTAKES = [
+    ("That is V_1(B), after one sweep: sweep once more, from V_1.", lambda n: _sweep1(n)[1]),
+    ("You treated the policy as always stepping right: weight each action's term by its probability.",
+     lambda n: n.dock_reward),
+    ("A robot that stays on B pays the step cost and then is worth γ·V_1(B), not γ·V_1(A).",
+     lambda n: n.p_right * n.dock_reward + (1 - n.p_right) * (n.step_cost + n.gamma * _sweep1(n)[0])),
+    ("The dock is terminal and worth 0: the step into it collects the dock's reward and nothing after.",
+     lambda n: n.p_right * (n.dock_reward + n.gamma * _sweep1(n)[1])
+     + (1 - n.p_right) * (n.step_cost + n.gamma * _sweep1(n)[1])),
+]
+_SWEEP_A_MISTAKES = [
+    ("That is V_1(A), after one sweep: sweep once more, from V_1.", lambda n: _sweep1(n)[0]),
+    ("You used the new V_2(B) inside the same sweep: a synchronous sweep computes every new value from the "
+     "old V_1.", lambda n: _sweep2_A(n, vb=_sweep2_B(n))),
+    ("You treated the policy as always stepping right: the robot stays on A with probability P(stay), "
+     "and then it is worth γ·V_1(A).", lambda n: n.step_cost + n.gamma * _sweep1(n)[1]),
+    ("A robot that stays on A is worth γ·V_1(A) afterwards, not 0: keep that term.",
+     lambda n: n.p_right * (n.step_cost + n.gamma * _sweep1(n)[1]) + (1 - n.p_right) * n.step_cost),
+    ("Off by a factor: did you discount the reward collected now? Only the look-ahead V_1(s') gets γ.",
+     lambda n: n.gamma * _sweep2_A(n)),
+]
+
+
+def check_my_sweep_B(V2_B) -> None:
+    """Now yours: V_2(B) after two synchronous sweeps from V_0 = 0 (3 decimals)."""
+    check_personal(V2_B, label="Exercise 5.4a", item="sweeps", answer=_sweep2_B, mistakes=_SWEEP_B_MISTAKES,
+                   otherwise="Do sweep 1 from V_0 = 0 for both states, then sweep 2 from those values, each "
+                             "new value the average of r(s,a) + γ·V_1(s') over the actions; 3 decimals.")
+
+
+def check_my_sweep_A(V2_A) -> None:
+    """Now yours: V_2(A) after two synchronous sweeps from V_0 = 0 (3 decimals)."""
+    check_personal(V2_A, label="Exercise 5.4b", item="sweeps", answer=_sweep2_A, mistakes=_SWEEP_A_MISTAKES,
+                   otherwise="V_2(A) averages r(A,a) + γ·V_1(s') over the two actions, with the V_1 of "
+                             "sweep 1 (not the new V_2(B)); 3 decimals.",
+                   explanation="Two sweeps carried the dock's reward back from B to A.")

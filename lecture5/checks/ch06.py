@@ -14,9 +14,9 @@ import numpy as np
 from ..cloning import fit_bc, lane_features
 from ..lane import demo_data, expert_action, off_lane_states
 from . import Case, Library, Mistake, as_array, as_number, check_choice, check_function, check_value, close, fail
-from . import answer_hash, normalize_choice, passed, require
+from . import check_personal, answer_hash, normalize_choice, passed, require
 
-__all__ = ["check_fit_clone", "check_clone_faults", "check_rmse_off_band", "check_quiz"]
+__all__ = ["check_fit_clone", "check_clone_faults", "check_rmse_off_band", "check_quiz", "check_my_weight"]
 
 _close = partial(close, tol=1e-6)
 #: Exercise 6.1 is about numpy: any call into lecture5 fails it.
@@ -253,3 +253,30 @@ _QUIZ_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is rig
 def check_quiz(answer) -> None:
     """Chapter 6 question: the precise difference between BC and RL."""
     check_choice(answer, label="Chapter 6 question", answer=_QUIZ, feedback=_QUIZ_FEEDBACK)
+
+# ---------------------------------------------------------------------------
+# Exercise 6.4: now yours -- a one-weight least-squares clone a = w·s, fitted by hand.
+
+def _ls_weight(n):
+    return sum(s * a for s, a in zip(n.s, n.a)) / sum(s * s for s in n.s)
+
+
+_WEIGHT_MISTAKES = [
+    ("You divided the sum of the actions by the sum of the states; least squares weights each pair by its "
+     "state: w = Σ s·a / Σ s².", lambda n: sum(n.a) / sum(n.s) if sum(n.s) else None),
+    ("You averaged the ratios a/s; least squares minimises Σ (a − w·s)², whose minimum is Σ s·a / Σ s².",
+     lambda n: sum(a / s for s, a in zip(n.s, n.a)) / len(n.s)),
+    ("Your fraction is upside down: w = Σ s·a / Σ s².", lambda n: sum(s * s for s in n.s) / sum(s * a for s, a in zip(n.s, n.a))),
+    ("The denominator is the sum of the squared states Σ s², not the sum of the states.",
+     lambda n: sum(s * a for s, a in zip(n.s, n.a)) / sum(n.s) if sum(n.s) else None),
+    ("Check the sign: the expert steers against the offset, so w should have the sign of Σ s·a.",
+     lambda n: -_ls_weight(n)),
+]
+
+
+def check_my_weight(w_mine) -> None:
+    """Now yours: the least-squares weight of a = w·s for the student's three demonstrations (3 decimals)."""
+    check_personal(w_mine, label="Exercise 6.4", item="least_squares", answer=_ls_weight, mistakes=_WEIGHT_MISTAKES,
+                   otherwise="Set the derivative of Σ (a − w·s)² to zero and solve for w; the check compares "
+                             "to 3 decimals.",
+                   explanation="The normal equation with one feature: Σ s·(a − w·s) = 0.")

@@ -13,11 +13,11 @@ import math
 import numpy as np
 
 from ..compounding import cliff_cost_std, expected_cliff_cost
-from . import (Case, CheckFailed, Mistake, as_number, call_student, check_choice, check_prediction as commit_check, check_function, fail, passed,
+from . import (check_personal, Case, CheckFailed, Mistake, as_number, call_student, check_choice, check_prediction as commit_check, check_function, fail, passed,
                require)
 
 __all__ = ["check_mc_cliff_cost", "check_lab", "check_prediction", "check_step_argument", "check_summed_bound",
-           "check_question", "Z_TOL"]
+           "check_question", "Z_TOL", "check_my_bound", "check_my_last_step"]
 
 #: How many standard errors a Monte Carlo mean may be away from the closed form.
 Z_TOL = 4.5
@@ -256,3 +256,48 @@ _QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is
 def check_question(answer) -> None:
     """Chapter 8 question: the expected cost of a clone with ε = 0.001 over H = 100 steps."""
     check_choice(answer, label="Chapter 8 question", answer=_QUESTION, feedback=_QUESTION_FEEDBACK)
+
+# ---------------------------------------------------------------------------
+# Exercise 8.4: now yours -- the student's own (ε, H).
+
+def _my_bound(n):
+    return n.epsilon * n.horizon * (n.horizon + 1) / 2
+
+
+def _my_last_step(n, horizon=None):
+    return 1 - (1 - n.epsilon) ** (n.horizon if horizon is None else horizon)
+
+
+_BOUND_MISTAKES = [
+    ("That is ε·H², the looser last link of the chain; the summed bound adds ε·t over t = 1, …, H.",
+     lambda n: n.epsilon * n.horizon ** 2),
+    ("That is ε·H(H−1)/2: the sum runs from t = 1 to H, so it has H terms, the last one ε·H.",
+     lambda n: n.epsilon * n.horizon * (n.horizon - 1) / 2),
+    ("That is ε·H, the bound of the last step alone; add the bounds of all H steps.",
+     lambda n: n.epsilon * n.horizon),
+    ("Forgot the halving? 1 + 2 + … + H = H(H+1)/2.", lambda n: n.epsilon * n.horizon * (n.horizon + 1)),
+]
+_LAST_STEP_MISTAKES = [
+    ("That is the probability of still being on the expert's states; the cost is the other part, "
+     "1 − (1−ε)^H.", lambda n: (1 - n.epsilon) ** n.horizon),
+    ("That is the per-step bound ε·H, not the exact cost of the step.", lambda n: n.epsilon * n.horizon),
+    ("Count the coins: at step H the clone has tossed H of them.", lambda n: _my_last_step(n, n.horizon - 1)),
+    ("Count the coins: at step H the clone has tossed H of them.", lambda n: _my_last_step(n, n.horizon + 1)),
+    ("ε^H is the chance that every coin slipped; being lost needs only one slip.",
+     lambda n: n.epsilon ** n.horizon),
+]
+
+
+def check_my_bound(bound_mine) -> None:
+    """Now yours: the summed union bound ε·H(H+1)/2 at the student's own (ε, H) (3 decimals)."""
+    check_personal(bound_mine, label="Exercise 8.4a", item="slips", answer=_my_bound, mistakes=_BOUND_MISTAKES,
+                   otherwise="Add ε·t over t = 1, …, H (the closed form of 8.3b); 3 decimals.")
+
+
+def check_my_last_step(cost_mine) -> None:
+    """Now yours: the expected cost of step H, 1 − (1−ε)^H, at the student's own (ε, H) (3 decimals)."""
+    check_personal(cost_mine, label="Exercise 8.4b", item="slips", answer=_my_last_step,
+                   mistakes=_LAST_STEP_MISTAKES,
+                   otherwise="The cost of step t is the chance that at least one of its t coins slipped; "
+                             "3 decimals.",
+                   explanation="Compare it with ε·H: the per-step bound is close only while ε·H is small.")

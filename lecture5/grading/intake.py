@@ -232,6 +232,7 @@ class NotebookPlan:
     missing: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)                   # problems worth naming
     renamed: dict[str, str] = field(default_factory=dict)            # stem -> file
+    login: str = ""                                                  # the hand-in's login file, if any
 
 
 def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
@@ -241,6 +242,9 @@ def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
     a chapter that stands under another name, and every file left over, are named in ``notes``.
     """
     plan = NotebookPlan()
+    if LOGIN_FILE in sub.files:
+        lines = sub.files[LOGIN_FILE].decode("utf-8", "replace").splitlines()
+        plan.login = next((ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")), "")[:200]
     parsed = {name: read_notebook(data) if name.endswith(".ipynb") else (None, "is not a notebook file")
               for name, data in sorted(sub.files.items())}
     match = match_chapters({name: nb for name, (nb, _) in parsed.items()},

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 
-from . import intake, lms, similarity
+from . import intake, lms, logins, similarity
 from .plan import Run
 from .results import DbStore, StateStore, StudentRecord, pending_record, summary, write_csv
 
@@ -24,6 +24,8 @@ def report(run: Run, batch: dict, records: dict[str, StudentRecord], interrupted
     rows = [records[s] for s in sorted(batch)]
     # OUT/similarity.csv and .html; similar answers named in problems, scores untouched
     similarity.flag(rows, similarity.for_batch(out, batch, run.tmpl, getattr(run.args, "similarity_threshold", None)))
+    # two students whose notebooks carry the same personal numbers: both named, scores untouched
+    similarity.flag(rows, logins.for_batch(batch, run.tmpl))
     write_csv(out / "grades.csv", rows, run.chapters)
     text = summary(rows)
     (out / "summary.txt").write_text(text + "\n", encoding="utf-8")

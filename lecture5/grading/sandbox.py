@@ -20,7 +20,8 @@ runs the ordinary ipykernel under
   the process cap counts only this kernel's processes.
 
 The launcher reads three variables of its environment (:data:`SCRATCH_VAR`, :data:`UID_VAR`,
-:data:`STDERR_VAR`; :func:`set_kernel_env` sets them). :mod:`lecture5.grading.probe` starts
+:data:`STDERR_VAR`; :func:`set_kernel_env` sets them), and passes one through to the kernel, whose
+environment it otherwise clears: :data:`STUDENT_VAR`, the id of the student being graded. :mod:`lecture5.grading.probe` starts
 kernels of this spec from the host and checks their walls.
 
 Every kernel gets a runtime folder of its own (:func:`prepare_runtime`, fresh, 0700, owned
@@ -48,7 +49,7 @@ from pathlib import Path
 
 from .settings import GradingSettings
 
-__all__ = ["KERNEL_NAME", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "SandboxSettings", "SandboxError",
+__all__ = ["KERNEL_NAME", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "STUDENT_VAR", "SandboxSettings", "SandboxError",
            "install_kernel_spec", "sandbox_uid", "prepare_scratch", "prepare_runtime", "missing_tools",
            "interpreter_paths", "system_paths", "mount_plan", "bwrap_args", "set_kernel_env"]
 
@@ -61,6 +62,9 @@ SCRATCH_VAR = "L5_SANDBOX_SCRATCH"
 UID_VAR = "L5_SANDBOX_UID"
 #: A file the kernel's stdout and stderr are appended to (optional).
 STDERR_VAR = "L5_SANDBOX_STDERR"
+#: The submitting student's id, passed through to the kernel (the launcher clears everything else):
+#: the personal items (:mod:`lecture5.personal`) of the kernel print that student's numbers.
+STUDENT_VAR = "LECTURE5_STUDENT"
 
 _TOOLS = ("bwrap", "prlimit")
 
@@ -264,8 +268,10 @@ def bwrap_args(plan) -> list[str]:
     return args
 
 
-def set_kernel_env(env, scratch, uid: int | None, stderr=None):
+def set_kernel_env(env, scratch, uid: int | None, stderr=None, student: str | None = None):
     """Set the launcher's variables for one kernel in ``env`` (``os.environ`` or a copy); return it.
+
+    ``student`` (the id being graded) becomes :data:`STUDENT_VAR`, which the launcher passes on.
 
     Examples
     --------
@@ -273,8 +279,10 @@ def set_kernel_env(env, scratch, uid: int | None, stderr=None):
     >>> sorted(env.items())
     [('L5_SANDBOX_SCRATCH', '/srv/out/work/w0/scratch/alice'), ('PATH', '/usr/bin')]
     """
-    for var in (SCRATCH_VAR, UID_VAR, STDERR_VAR):
+    for var in (SCRATCH_VAR, UID_VAR, STDERR_VAR) + ((STUDENT_VAR,) if student is not None else ()):
         env.pop(var, None)
+    if student is not None:
+        env[STUDENT_VAR] = str(student)
     env[SCRATCH_VAR] = str(scratch)
     if uid is not None:
         env[UID_VAR] = str(uid)
@@ -325,6 +333,8 @@ env = {"PATH": S["path"], "HOME": "/tmp", "MPLCONFIGDIR": "/tmp/mpl", "MPLBACKEN
        "LANG": "C.UTF-8", "PYTHONNOUSERSITE": "1", "PYTHONDONTWRITEBYTECODE": "1",
        "OPENBLAS_NUM_THREADS": "1", "MALLOC_ARENA_MAX": "2", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
        "NBGRADER_EXECUTION": os.environ.get("NBGRADER_EXECUTION", "autograde")}
+if os.environ.get(STUDENT_VAR):
+    env[STUDENT_VAR] = os.environ[STUDENT_VAR]
 for key, value in env.items():
     args += ["--setenv", key, value]
 args += ["--chdir", scratch]
@@ -355,7 +365,8 @@ def _launcher_script(s: dict) -> str:
     functions = "\n\n".join(inspect.getsource(f) for f in (_inside, _clean, _readonly_mounts, mount_plan,
                                                             bwrap_args))
     constants = "\n".join(f"{name} = {value!r}" for name, value in
-                          (("SCRATCH_VAR", SCRATCH_VAR), ("UID_VAR", UID_VAR), ("STDERR_VAR", STDERR_VAR)))
+                          (("SCRATCH_VAR", SCRATCH_VAR), ("UID_VAR", UID_VAR), ("STDERR_VAR", STDERR_VAR),
+                           ("STUDENT_VAR", STUDENT_VAR)))
     return (_LAUNCHER.replace("SETTINGS", json.dumps(s), 1).replace("CONSTANTS", constants, 1)
             .replace("FUNCTIONS", functions, 1))
 

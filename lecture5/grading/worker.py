@@ -25,7 +25,7 @@ from pathlib import Path
 
 from ..notebook import ASSIGNMENT, cell_label, cells, load
 from . import execute as ex
-from . import sandbox
+from . import logins, sandbox
 from .intake import NotebookPlan, read_notebook
 from .pipeline import nbgrader_config
 from .results import ChapterResult, ChapterState, Status, StudentRecord
@@ -137,8 +137,20 @@ class Grader:
         started = time.monotonic()
         self._clean(student)
         problems: list[str] = list(plan.notes)
+        # worked under another login? read from what the submission carries, before anything re-runs it
+        problems += logins.worked_as_problems(student, plan)
         chapters = self._submit(student, plan, problems)
-        logs = self._autograde_all(student, plan, chapters, problems)
+        # the personal numbers are the submitter's: for the grade cells judged here, in the grader's own
+        # process, and (passed through the sandbox's cleared environment) for the student's kernel
+        saved = os.environ.get(sandbox.STUDENT_VAR)
+        os.environ[sandbox.STUDENT_VAR] = student
+        try:
+            logs = self._autograde_all(student, plan, chapters, problems)
+        finally:
+            if saved is None:
+                os.environ.pop(sandbox.STUDENT_VAR, None)
+            else:
+                os.environ[sandbox.STUDENT_VAR] = saved
         self._read_scores(student, chapters)
         if any(c.graded for c in chapters.values()):
             ok, log = self._run(GenerateFeedback, student)
@@ -215,7 +227,7 @@ class Grader:
         if self.settings.sandbox:
             sandbox.prepare_scratch(scratch, self.uid)
             sandbox.prepare_runtime(runtime, self.uid)
-            sandbox.set_kernel_env(os.environ, scratch, self.uid, self.kernel_log)  # the launcher reads them
+            sandbox.set_kernel_env(os.environ, scratch, self.uid, self.kernel_log, student)  # the launcher reads them
             os.environ["JUPYTER_RUNTIME_DIR"] = str(runtime)
             # nbclient builds the kernel manager from the converter's config, built anew in _run
             self.config.KernelManager.ip = str(runtime / "kernel")
