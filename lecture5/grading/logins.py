@@ -82,11 +82,11 @@ def worked_as_problems(student: str, plan, notebooks: dict | None = None) -> lis
 
 def shared_problems(students: dict[str, dict[str, dict]]) -> dict[str, list[str]]:
     """``{student: problems}`` for every pair whose notebooks carry the same personal numbers:
-    the same printout under the same login, or two or more items with the same numbers.
+    the same printout under the same login, or three or more items with the same numbers.
 
     ``students`` is ``{student: {chapter: notebook}}``. Two honest students share one item's
-    numbers now and then (each item has a few hundred to a few thousand draws); they never print
-    the same login, and rarely share two items.
+    numbers now and then (each item has a few hundred to a few thousand draws), two items about once
+    in a class of 200; they never print the same login.
     """
     prints = {s: {(item, values): login for nbs in [chapters] for nb in nbs.values()
                   for login, item, values in printed_numbers(nb)} for s, chapters in students.items()}
@@ -96,7 +96,7 @@ def shared_problems(students: dict[str, dict[str, dict]]) -> dict[str, list[str]
         for b in names[i + 1:]:
             shared = sorted(set(prints[a]) & set(prints[b]))
             same_login = [k for k in shared if prints[a][k] == prints[b][k]]
-            if len(shared) < 2 and not same_login:
+            if len(shared) < 3 and not same_login:
                 continue
             items = ", ".join(item for item, _ in shared)
             for me, other in ((a, b), (b, a)):

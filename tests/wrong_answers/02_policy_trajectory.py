@@ -22,6 +22,8 @@ _P_HAT = ("p_hat = None\n"
           "ends = [sample_trajectory(mdp, {policy}, 3, {horizon}, rng)[-1] for _ in range(2000)]\n"
           "p_hat = sum(1 for s in ends if s == 5) / 2000\n")
 
+_OTHER = "_o = l5.personal.numbers(\"trajectory\", \"classmate-bob\")   # a classmate's numbers\n"
+
 WRONG = {
     "policy-columns-swapped": {"ex-policy-08": (
         "policy_08 = np.zeros((6, 3))\npolicy_08[:5, 0] = 0.8\npolicy_08[:5, 2] = 0.2\npolicy_08[5, 1] = 1.0\n")},
@@ -42,4 +44,11 @@ WRONG = {
     "p-hat-typed-exact": {"ex-p-hat": "p_hat = 0.8448\n"},
     "quiz-a": {"q-chapter2": 'answer = "a"\n'},
     "quiz-d": {"q-chapter2": 'answer = "d"\n'},
+    # Exercise 2.4, now yours: the lecture's robot, a classmate's numbers, the usual slips
+    "mine-the-lecture-robot": {"q-my-trajectory": "p_traj_mine = 0.8 ** 3 * 0.2"},
+    "mine-a-classmates-numbers": {"q-my-trajectory": _OTHER + "_pi = {'R': _o.p_right, 'S': _o.p_stay, 'L': _o.p_left}\n"
+                                  "p_traj_mine = float(np.prod([_pi[a] for a in _o.actions]))"},
+    "mine-added-not-multiplied": {"q-my-trajectory": "_pi = {'R': mine.p_right, 'S': mine.p_stay, 'L': mine.p_left}\n"
+                                  "p_traj_mine = sum(_pi[a] for a in mine.actions)"},
+    "mine-p-right-every-step": {"q-my-trajectory": "p_traj_mine = mine.p_right ** len(mine.actions)"},
 }

@@ -2,6 +2,8 @@
 
 _DEF = "def discounted_return(rewards, gamma):\n"
 
+_OTHER = "_o = l5.personal.numbers(\"{item}\", \"classmate-bob\")   # a classmate's numbers\n"
+
 WRONG = {
     # Exercise 3.1, by hand
     "hand-undiscounted-sum": {"q-return-hand": "G_by_hand = 0.7"},
@@ -36,4 +38,11 @@ WRONG = {
     "quiz-a": {"q-ch3": 'answer = "a"'},
     "quiz-b": {"q-ch3": 'answer = "b"'},
     "quiz-d-uppercase": {"q-ch3": 'answer = "D"'},
+    # Exercise 3.3, now yours
+    "mine-the-lectures-corridor": {"q-my-return": "G_mine = 0.458"},
+    "mine-a-classmates-numbers": {"q-my-return": _OTHER.format(item="corridor")
+                                  + "G_mine = sum(_o.gamma ** t * r for t, r in enumerate([_o.step_cost] * _o.steps + [_o.dock_reward]))"},
+    "mine-exponent-starts-at-1": {"q-my-return": "G_mine = sum(corridor.gamma ** (t + 1) * r for t, r in "
+                                  "enumerate([corridor.step_cost] * corridor.steps + [corridor.dock_reward]))"},
+    "mine-undiscounted": {"q-my-return": "G_mine = corridor.steps * corridor.step_cost + corridor.dock_reward"},
 }

@@ -2,6 +2,8 @@
 
 _DEF = "def mc_value(mdp, policy, start, gamma, n_episodes, rng, horizon=200):\n"
 
+_OTHER = "_o = l5.personal.numbers(\"{item}\", \"classmate-bob\")   # a classmate's numbers\n"
+
 WRONG = {
     "forgets-to-discount": {"ex-mc-value": _DEF + (
         "    total = 0.0\n"
@@ -53,4 +55,10 @@ WRONG = {
     "quiz-a": {"q-ch4": 'answer = "a"'},
     "quiz-c": {"q-ch4": 'answer = "c"'},
     "quiz-not-a-string": {"q-ch4": "answer = 2"},
+    # Exercise 4.2, now yours
+    "mine-the-lectures-chain": {"q-my-chain": "V_A_mine = 0.8"},
+    "mine-a-classmates-numbers": {"q-my-chain": _OTHER.format(item="chain")
+                                  + "V_A_mine = _o.r_A + _o.gamma * _o.r_B + _o.gamma ** 2 * _o.r_C"},
+    "mine-undiscounted": {"q-my-chain": "V_A_mine = chain.r_A + chain.r_B + chain.r_C"},
+    "mine-gamma-not-squared": {"q-my-chain": "V_A_mine = chain.r_A + chain.gamma * (chain.r_B + chain.r_C)"},
 }

@@ -3,6 +3,8 @@
 _BB = "def bellman_backup(mdp, policy, V, gamma):\n"
 _PE = "def policy_evaluation(mdp, policy, gamma, tol=1e-10):\n"
 
+_OTHER = "_o = l5.personal.numbers(\"{item}\", \"classmate-bob\")   # a classmate's numbers\n"
+
 WRONG = {
     # Exercise 5.1, by hand
     "VB-discounted-dock-reward": {"q-vb": "V_B = 0.9"},
@@ -101,4 +103,18 @@ WRONG.update({
     "prediction-two-options": {"q-sweeps": 'answer_sweeps = "b or c"'},
     "prediction-no-such-option": {"q-sweeps": 'answer_sweeps = "e"'},
     "prediction-a-number": {"q-sweeps": 'answer_sweeps = 2'},
+    # Exercise 5.4, now yours
+    "mine-b-the-lectures-chain": {"q-my-sweep-b": "V2_B_mine = 1.0"},
+    "mine-b-one-sweep": {"q-my-sweep-b": "V2_B_mine = sweeps.p_right * sweeps.dock_reward + (1 - sweeps.p_right) * sweeps.step_cost"},
+    "mine-b-a-classmates-numbers": {"q-my-sweep-b": _OTHER.format(item="sweeps")
+                                    + "_v1 = _o.p_right * _o.dock_reward + (1 - _o.p_right) * _o.step_cost\n"
+                                    "V2_B_mine = _o.p_right * _o.dock_reward + (1 - _o.p_right) * (_o.step_cost + _o.gamma * _v1)"},
+    "mine-a-the-lectures-chain": {"q-my-sweep-a": "V2_A_mine = 0.8"},
+    "mine-a-in-place": {"q-my-sweep-a": "_p_r, _c, _g, _R = sweeps.p_right, sweeps.step_cost, sweeps.gamma, sweeps.dock_reward\n"
+                        "_v1b = _p_r * _R + (1 - _p_r) * _c\n"
+                        "_v2b = _p_r * _R + (1 - _p_r) * (_c + _g * _v1b)\n"
+                        "V2_A_mine = _c + _g * (_p_r * _v2b + (1 - _p_r) * _c)"},
+    "mine-a-a-classmates-numbers": {"q-my-sweep-a": _OTHER.format(item="sweeps")
+                                    + "_v1b = _o.p_right * _o.dock_reward + (1 - _o.p_right) * _o.step_cost\n"
+                                    "V2_A_mine = _o.step_cost + _o.gamma * (_o.p_right * _v1b + (1 - _o.p_right) * _o.step_cost)"},
 })

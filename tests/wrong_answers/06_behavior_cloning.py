@@ -7,6 +7,8 @@ _PHI = '    Phi = np.column_stack([states[:, 0], states[:, 1], np.ones(len(state
 
 _RMSE = 'Phi_test = np.column_stack([test_states, np.ones(len(test_states))])\n'
 
+_OTHER = "_o = l5.personal.numbers(\"{item}\", \"classmate-bob\")   # a classmate's numbers\n"
+
 WRONG = {
     # Exercise 6.1: fit_clone
     "fit-offset-only": {"ex-fit-clone": _DEF + "    w, *_ = np.linalg.lstsq(states[:, :1], actions, rcond=None)\n"
@@ -56,4 +58,9 @@ WRONG = {
     "quiz-c": {"q-ch6": 'answer = "c"'},
     "quiz-b": {"q-ch6": 'answer = "b"'},
     "quiz-d-uppercase": {"q-ch6": 'answer = "D"'},
+    # Exercise 6.4, now yours
+    "mine-ratio-of-sums": {"q-my-weight": "w_mine = sum(demos_mine.a) / sum(demos_mine.s)"},
+    "mine-average-ratio": {"q-my-weight": "w_mine = sum(a / s for s, a in zip(demos_mine.s, demos_mine.a)) / 3"},
+    "mine-a-classmates-numbers": {"q-my-weight": _OTHER.format(item="least_squares")
+                                  + "w_mine = sum(s * a for s, a in zip(_o.s, _o.a)) / sum(s * s for s in _o.s)"},
 }

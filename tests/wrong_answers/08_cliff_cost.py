@@ -25,6 +25,8 @@ _LAB_RUN = ("rng = np.random.default_rng(seed)\n"
 
 _SB = "def summed_bound(epsilon, horizon):\n"
 
+_OTHER = "_o = l5.personal.numbers(\"{item}\", \"classmate-bob\")   # a classmate's numbers\n"
+
 WRONG = {
     # Exercise 8.1, the Monte Carlo function
     "mc-naive-eps-H": {"ex-mc-cliff": _mc(update="        cost += rng.random(n_episodes) < epsilon\n")},
@@ -106,4 +108,13 @@ WRONG.update({
     "prediction-two-options": {"q-growth": 'answer_growth = "b or c"'},
     "prediction-no-such-option": {"q-growth": 'answer_growth = "e"'},
     "prediction-a-number": {"q-growth": 'answer_growth = 2'},
+    # Exercise 8.4, now yours
+    "mine-bound-eps-h-squared": {"q-my-bound": "bound_mine = slips.epsilon * slips.horizon ** 2"},
+    "mine-bound-a-classmates-numbers": {"q-my-bound": _OTHER.format(item="slips")
+                                        + "bound_mine = _o.epsilon * _o.horizon * (_o.horizon + 1) / 2"},
+    "mine-bound-the-lectures-numbers": {"q-my-bound": "bound_mine = 0.02 * 50 * 51 / 2"},
+    "mine-last-step-still-on": {"q-my-last-step": "last_step_mine = (1 - slips.epsilon) ** slips.horizon"},
+    "mine-last-step-eps-h": {"q-my-last-step": "last_step_mine = slips.epsilon * slips.horizon"},
+    "mine-last-step-a-classmates-numbers": {"q-my-last-step": _OTHER.format(item="slips")
+                                            + "last_step_mine = 1 - (1 - _o.epsilon) ** _o.horizon"},
 })
