@@ -31,10 +31,9 @@ from tests.grading import grading_fixtures as F
 from lecture5 import course, notebook
 
 STEMS = ("05_bellman", "06_behavior_cloning")
-FULL = {"05_bellman": {"test-vb": 1.0, "test-va": 1.0, "test-backup": 2.0, "test-policy-eval": 2.0,
-                       "test-q-sweeps": 1.0, "test-q-ch5": 1.0},
-        "06_behavior_cloning": {"test-fit-clone": 3.0, "test-clone-faults": 1.0, "test-rmse-off-band": 2.0,
-                                "test-q-ch6": 1.0}}
+# every grade cell's points, read from the masters (the points follow the course, not this file)
+FULL = {stem: {c.grade_id: float(c.points) for c in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
+               if c.is_grade and c.points} for stem in STEMS}
 STEM_OF = {"q-vb": "05_bellman", "q-va": "05_bellman", "ex-backup": "05_bellman", "ex-policy-eval": "05_bellman",
            "q-sweeps": "05_bellman", "q-ch5": "05_bellman", "ex-fit-clone": "06_behavior_cloning",
            "q-clone-faults": "06_behavior_cloning", "q-rmse-off-band": "06_behavior_cloning",

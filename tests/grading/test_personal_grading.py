@@ -1,0 +1,141 @@
+"""Personal numbers end to end, through ``lecture5-grade`` in the sandbox (issue 20's "Done when").
+
+Three students hand in every chapter:
+
+* ``alice`` works honestly under her own login (``LECTURE5_STUDENT``, as a local install would
+  set it), and types her personal answers as numbers, rounded as asked; her notebooks are saved
+  with their outputs (``Your numbers (alice) …``);
+* ``bob`` hands in alice's saved notebooks, unchanged, under his own name;
+* ``carol`` copies alice's letters and numbers into her answer cells and writes no code.
+
+Alice gets full marks; bob is named in problems ("worked as alice, handed in by bob") and both
+are named for carrying the same personal numbers; carol scores at most 25% of the points, even
+counting as hers every shared value whose master computes it with code (those her run cannot
+earn without code: a classmate could still send her the number). Honest students on a hub
+(``JUPYTERHUB_USER``) and through the hand-in zip are graded in tests/grading/test_handin_roundtrip.py
+and tests/student/test_login.py.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+
+from lecture5 import course, notebook
+from tests.grading.test_points_share import graded_items
+from tests.library.test_personal import GRADED
+
+GRADE = str(Path(sys.executable).parent / "lecture5-grade")
+pytestmark = pytest.mark.skipif(not (shutil.which("bwrap") and shutil.which("prlimit")), reason="no sandbox tools")
+
+#: the answer cell of each personal item, and the label of its check (tests/library/test_personal.py)
+PERSONAL = {"q-my-trajectory": ("p_traj_mine", "Exercise 2.4", 4), "q-my-return": ("G_mine", "Exercise 3.3", 3),
+            "q-my-chain": ("V_A_mine", "Exercise 4.2", 3), "q-my-sweep-b": ("V2_B_mine", "Exercise 5.4a", 3),
+            "q-my-sweep-a": ("V2_A_mine", "Exercise 5.4b", 3), "q-my-weight": ("w_mine", "Exercise 6.4", 3),
+            "q-my-bound": ("bound_mine", "Exercise 8.4a", 3), "q-my-last-step": ("last_step_mine", "Exercise 8.4b", 3)}
+
+
+def _typed(login, grade_id):
+    """A personal answer as a student types it: the number of ``login``, rounded as asked."""
+    from lecture5 import personal
+
+    name, label, decimals = PERSONAL[grade_id]
+    item, f = GRADED[label]
+    return f"{name} = {round(f(personal.numbers(item, login)), decimals)!r}"
+
+
+def _solution(master, grade_id):
+    return "\n".join(ln for ln in notebook.find(master, grade_id).source.splitlines() if "### " not in ln)
+
+
+def _visible_def(cell) -> bool:
+    return any(ln.lstrip().startswith("def ") for ln in notebook.visible_lines(cell.source))
+
+
+def _notebook(stem, *, code: bool, login="alice"):
+    """The released chapter with the master's answers; personal ones typed for ``login``; with
+    ``code`` False every function answer stays blank."""
+    master = notebook.load(course.SOURCE / f"{stem}.ipynb")
+    nb = copy.deepcopy(notebook.load(course.NOTEBOOKS / f"{stem}.ipynb"))
+    for cell in notebook.cells(nb):
+        if cell.role != notebook.ANSWER:
+            continue
+        if cell.grade_id in PERSONAL:
+            cell.raw["source"] = _typed(login, cell.grade_id)
+        elif code or not _visible_def(cell):
+            cell.raw["source"] = _solution(master, cell.grade_id)
+    return nb
+
+
+def _executed(nb, folder, login):
+    """``nb`` run as the student runs it (their login set), outputs saved."""
+    node = nbformat.from_dict(copy.deepcopy(nb))
+    env = dict(os.environ, LECTURE5_STUDENT=login, NBGRADER_EXECUTION="")
+    env.pop("NBGRADER_EXECUTION")
+    NotebookClient(node, timeout=120, allow_errors=True, resources={"metadata": {"path": str(folder)}}).execute(env=env)
+    return json.loads(nbformat.writes(node))
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("personal")
+    subs = tmp / "subs"
+    stems = [p.stem for p in course.masters()]
+    for student in ("alice", "bob", "carol"):
+        (subs / student).mkdir(parents=True)
+    for stem in stems:
+        alice = _executed(_notebook(stem, code=True), tmp, "alice")
+        for student in ("alice", "bob"):   # bob: alice's saved notebook, byte for byte
+            notebook.write(alice, subs / student / f"{stem}.ipynb")
+        notebook.write(_notebook(stem, code=False), subs / "carol" / f"{stem}.ipynb")
+    out = tmp / "out"
+    proc = subprocess.run([GRADE, str(subs), "--out", str(out), "--no-progress", "--workers", "1",
+                           "--similarity-threshold", "off"], capture_output=True, text=True, timeout=1800)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    with open(out / "grades.csv", encoding="utf-8", newline="") as fh:
+        rows = {r["student"]: r for r in csv.DictReader(fh)}
+    return rows
+
+
+def test_the_honest_student_gets_full_marks_and_no_problem(graded):
+    alice = graded["alice"]
+    assert float(alice["score"]) == pytest.approx(float(alice["max_score"])), alice
+    assert "worked as" not in alice["problems"]
+
+
+def test_a_classmates_notebooks_under_another_name_are_flagged_for_both(graded):
+    bob, alice = graded["bob"], graded["alice"]
+    assert "worked as alice, handed in by bob" in bob["problems"], bob["problems"]
+    assert "carries the same personal numbers as alice" in bob["problems"]
+    assert "carries the same personal numbers as bob" in alice["problems"]
+    personal_points = sum(p for _, gid, kind, p in graded_items() if kind == "personal")
+    # flagged, and the personal items score nothing: they were alice's numbers
+    assert float(bob["score"]) == pytest.approx(float(alice["score"]) - personal_points)
+
+
+def test_copying_letters_and_numbers_without_code_earns_at_most_a_quarter(graded):
+    carol = graded["carol"]
+    items = graded_items()
+    total = sum(p for *_, p in items)
+    # value answers a master computes with code could still be copied as numbers: count them as earned
+    computed = 0.0
+    for path in course.masters():
+        master = notebook.load(path)
+        for cell in notebook.cells(master):
+            if cell.role == notebook.ANSWER and not _visible_def(cell) and cell.grade_id not in PERSONAL:
+                solution = notebook.region_lines(cell.source, notebook.SOLUTION)
+                if len([ln for ln in solution if ln.strip() and not ln.strip().startswith("#")]) > 1:
+                    computed += sum(p for ch, gid, kind, p in items if ch == path.stem and gid == "test-"
+                                    + cell.grade_id.removeprefix("q-").removeprefix("ex-"))
+    assert float(carol["max_score"]) == pytest.approx(total)
+    assert (float(carol["score"]) + computed) / total <= 0.25, (carol["score"], computed, total)
