@@ -9,9 +9,9 @@ Three students hand in every chapter:
 * ``carol`` copies alice's letters and numbers into her answer cells and writes no code.
 
 Alice gets full marks; bob is named in problems ("worked as alice, handed in by bob") and both
-are named for carrying the same personal numbers; carol scores at most 25% of the points, even
-counting as hers every shared value whose master computes it with code (those her run cannot
-earn without code: a classmate could still send her the number). Honest students on a hub
+are named for carrying the same personal numbers; carol scores at most 25% of the points, and no more
+than the choices and shared values (which tests/grading/test_points_share.py bounds by 25%, counting
+too the values a master computes with code, which a classmate could send as numbers). Honest students on a hub
 (``JUPYTERHUB_USER``) and through the hand-in zip are graded in tests/grading/test_handin_roundtrip.py
 and tests/student/test_login.py.
 """
@@ -79,7 +79,7 @@ def _notebook(stem, *, code: bool, login="alice"):
 
 def _executed(nb, folder, login):
     """``nb`` run as the student runs it (their login set), outputs saved."""
-    node = nbformat.from_dict(copy.deepcopy(nb))
+    node = nbformat.reads(json.dumps(nb), as_version=4)
     env = dict(os.environ, LECTURE5_STUDENT=login, NBGRADER_EXECUTION="")
     env.pop("NBGRADER_EXECUTION")
     NotebookClient(node, timeout=120, allow_errors=True, resources={"metadata": {"path": str(folder)}}).execute(env=env)
@@ -127,15 +127,8 @@ def test_copying_letters_and_numbers_without_code_earns_at_most_a_quarter(graded
     carol = graded["carol"]
     items = graded_items()
     total = sum(p for *_, p in items)
-    # value answers a master computes with code could still be copied as numbers: count them as earned
-    computed = 0.0
-    for path in course.masters():
-        master = notebook.load(path)
-        for cell in notebook.cells(master):
-            if cell.role == notebook.ANSWER and not _visible_def(cell) and cell.grade_id not in PERSONAL:
-                solution = notebook.region_lines(cell.source, notebook.SOLUTION)
-                if len([ln for ln in solution if ln.strip() and not ln.strip().startswith("#")]) > 1:
-                    computed += sum(p for ch, gid, kind, p in items if ch == path.stem and gid == "test-"
-                                    + cell.grade_id.removeprefix("q-").removeprefix("ex-"))
+    # every choice and shared value, even one a master computes with code, could be copied as it is:
+    # carol earns no more than those, and those are at most a quarter (test_points_share)
+    copyable = sum(p for _, _, kind, p in items if kind in ("choice", "value"))
     assert float(carol["max_score"]) == pytest.approx(total)
-    assert (float(carol["score"]) + computed) / total <= 0.25, (carol["score"], computed, total)
+    assert float(carol["score"]) <= copyable and float(carol["score"]) / total <= 0.25, (carol["score"], total)
