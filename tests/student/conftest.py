@@ -62,3 +62,11 @@ def clean_env(monkeypatch):
     for name in ("NBGRADER_EXECUTION", RUNNING, "JPY_SESSION_NAME"):
         monkeypatch.delenv(name, raising=False)
     return monkeypatch
+
+
+@pytest.fixture(autouse=True)
+def _no_login(monkeypatch):
+    """The student side is tested as a student meets it: no login set (tests/conftest.py sets one for
+    the notebooks); a test that needs one sets it."""
+    monkeypatch.delenv("LECTURE5_STUDENT", raising=False)
+    monkeypatch.delenv("JUPYTERHUB_USER", raising=False)
