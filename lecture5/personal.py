@@ -120,6 +120,13 @@ def _items():
                       {"epsilon": tuple(e for e in _steps(0.004, 0.03, 0.002) if e != 0.02),
                        "horizon": tuple(range(10, 61, 2))},
                       {"epsilon": "ε = {v:g}", "horizon": "H = {v:g} steps"}),
+        # chapter 9: one DAgger round of the clean clone over one episode of `horizon` steps, kicked by
+        # `kick` rad/s on `kicked` steps from step `start` on; every draw leaves the road before the
+        # episode ends (tests/library/test_personal.py), so both of the round's rules matter
+        "round": Item("round", "09_dagger_preview",
+                      {"horizon": tuple(range(16, 31)), "kick": (-2.0, -1.75, -1.5, -1.25, 1.25, 1.5, 1.75, 2.0),
+                       "kicked": (3, 4, 5), "start": tuple(range(5))},
+                      {"horizon": "", "kick": "", "kicked": "", "start": ""}),
     }
 
 
@@ -236,6 +243,10 @@ def _describe(item: str, values: dict) -> str:
         names = {"R": "right", "S": "stay", "L": "left"}
         return (f"P(right) = {values['p_right']:g}, P(stay) = {values['p_stay']:g}, P(left) = {values['p_left']:g}; "
                 f"actions {', '.join(names[a] for a in values['actions'])}")
+    if item == "round":
+        last = values["start"] + values["kicked"] - 1
+        return (f"H = {values['horizon']} steps, a kick of {values['kick']:+g} rad/s on steps {values['start']} to "
+                f"{last}, none on the others")
     if item == "least_squares":
         pairs = ", ".join(f"(s={s:g}, a={a:g})" for s, a in zip(values["s"], values["a"]))
         return f"demonstrations {pairs}"
@@ -265,6 +276,10 @@ def _derived(item: str, values: dict) -> dict:
         s = values["s"]
         a = tuple(round(values["w_true"] * x + e, 2) for x, e in zip(s, NOISE[values["noise"]]))
         return {"s": s, "a": a}
+    if item == "round":
+        kicks = tuple(values["kick"] if values["start"] <= t < values["start"] + values["kicked"] else 0.0
+                      for t in range(values["horizon"]))
+        return dict(values, kicks=kicks)
     return dict(values)
 
 

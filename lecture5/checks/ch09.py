@@ -14,9 +14,10 @@ from ..cloning import fit_bc, lane_features
 from ..cliffwalk import kick_schedule, make_world, rollout_offsets
 from ..dagger import DAGGER_EPISODES, dagger, dagger_round, shoulder_gaps
 from ..lane import CLIFF_OFFSET, HORIZON, LanePolicy, expert_action, lane_rule
-from . import Library, as_array, call_student, check_choice, fail, passed, require
+from . import Library, as_array, call_student, check_choice, check_personal, fail, passed, require
 
-__all__ = ["check_dagger_round", "check_lab", "show_rounds", "check_question", "ROUND_HELPERS", "LAB"]
+__all__ = ["check_dagger_round", "check_lab", "show_rounds", "check_question", "check_my_pairs", "check_my_gain",
+           "ROUND_HELPERS", "LAB"]
 
 #: Library functions a DAgger round may use (rolling out, the expert, the fit) and the helpers they call.
 #: Calling the library's own round (``dagger_round``, ``dagger``) is what the exercise rules out.
@@ -281,3 +282,84 @@ _QUESTION_FEEDBACK = {  # every option's feedback: why it is wrong, or why it is
 def check_question(answer) -> None:
     """Chapter 9 question: what DAgger's bound J <= J* + uTε_N + O(1) promises when mistakes cannot be undone."""
     check_choice(answer, label="Chapter 9 question", answer=_QUESTION, feedback=_QUESTION_FEEDBACK)
+
+
+# ---------------------------------------------------------------------------
+# Exercise 9.3: now yours -- one round of the clean clone over the student's own kicked episode.
+
+def _my_kicks(n):
+    return np.asarray([n.kicks], dtype=float)
+
+
+def _my_visited(n, upto_last=False, on_road_only=True):
+    """The states a round over the student's episode labels (or a slip's version of them)."""
+    return _visited(LanePolicy.linear(_world().w_clone), _my_kicks(n), upto_last, on_road_only)
+
+
+def _my_pairs(n):
+    """How many labelled pairs the round adds: s_0..s_(H-1) while on the road."""
+    return len(_my_visited(n))
+
+
+def _refit(n, visited=None, new_only=False):
+    """The clone's weights refit after the round (or after a slip's version of it)."""
+    world = _world()
+    visited = _my_visited(n) if visited is None else visited
+    if new_only:
+        S, A = visited, expert_action(visited)
+    else:
+        S = np.concatenate([world.demos.states, visited])
+        A = np.concatenate([world.demos.actions, expert_action(visited)])
+    return fit_bc(lane_features(S), A)
+
+
+def _refit_gain(n, visited=None, new_only=False):
+    return float(_refit(n, visited, new_only)[0])
+
+
+def _my_gain(n):
+    """The new clone's offset gain w_new[0] after the round, on the demonstrations plus the new pairs."""
+    return _refit_gain(n)
+
+
+_PAIRS_MISTAKES = [
+    ("That counts all H + 1 states, s_H and the ones in the ditch included. The clone steers from s_0 to "
+     "s_(H-1) only, and only while it is on the road.", lambda n: n.horizon + 1),
+    ("That counts s_0 to s_(H-1) of the whole episode. Your car leaves the road before the end: past "
+     "l5.lane.CLIFF_OFFSET it is frozen in the ditch and steers no more, so those states get no label.",
+     lambda n: n.horizon),
+    ("One too many: the first state past the lane's edge (|offset| > CLIFF_OFFSET) is already off the road.",
+     lambda n: _my_pairs(n) + 1),
+    ("One too few: s_0, where the episode starts, is a state the clone steers from, and it is labelled too.",
+     lambda n: _my_pairs(n) - 1),
+]
+_GAIN_MISTAKES = [
+    ("That is the clean clone's own offset gain: the round refits the clone on the aggregated data.",
+     lambda n: float(_world().w_clone[0])),
+    ("That is a fit on the new pairs only. DAgger aggregates: the refit uses the demonstrations and the new "
+     "pairs together.", lambda n: _refit_gain(n, new_only=True)),
+    ("That fit also labels states in the ditch. Keep only the states the clone steered from while on the "
+     "road.", lambda n: _refit_gain(n, _my_visited(n, on_road_only=False))),
+    ("That fit also labels s_H, where the episode ends and nobody steers.",
+     lambda n: _refit_gain(n, _my_visited(n, upto_last=True, on_road_only=False))),
+    ("That looks like the heading gain w_new[1]; the offset gain is the first weight, w_new[0].",
+     lambda n: float(_refit(n)[1])),
+]
+
+
+def check_my_pairs(pairs_mine) -> None:
+    """Now yours: how many labelled pairs one round adds from the student's own kicked episode."""
+    check_personal(pairs_mine, label="Exercise 9.3a", item="round", answer=_my_pairs, mistakes=_PAIRS_MISTAKES,
+                   decimals=0,
+                   otherwise="Count the states s_0, ..., s_(H-1) of your episode at which the car is still on the "
+                             "road (l5.shift.steered_from marks them); a whole number.",
+                   explanation="Every one of them is a state the clean demonstrations never showed.")
+
+
+def check_my_gain(gain_mine) -> None:
+    """Now yours: the offset gain w_new[0] of the clone refit after the student's own round (3 decimals)."""
+    check_personal(gain_mine, label="Exercise 9.3b", item="round", answer=_my_gain, mistakes=_GAIN_MISTAKES,
+                   otherwise="Run your dagger_round once from world.w_clone and the demonstrations with your kicks "
+                             "and l5.expert_action, and report w_new[0]; 3 decimals.",
+                   explanation="A handful of labelled shoulder states moves the weights of a fit on 1,200 "
+                               "demonstrations: they are where the demonstrations had nothing to say.")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from lecture5 import personal
-from lecture5.checks import CheckFailed, ch02, ch03, ch04, ch05, ch06, ch08
+from lecture5.checks import CheckFailed, ch02, ch03, ch04, ch05, ch06, ch08, ch09
 
 from tests.checks.hints import assert_hint_hides
 from tests.library.test_personal import GRADED
@@ -17,8 +17,16 @@ CHECKS = {"Exercise 2.4": (ch02.check_my_trajectory, ch02._TRAJECTORY_MISTAKES, 
           "Exercise 5.4b": (ch05.check_my_sweep_A, ch05._SWEEP_A_MISTAKES, 3),
           "Exercise 6.4": (ch06.check_my_weight, ch06._WEIGHT_MISTAKES, 3),
           "Exercise 8.4a": (ch08.check_my_bound, ch08._BOUND_MISTAKES, 3),
-          "Exercise 8.4b": (ch08.check_my_last_step, ch08._LAST_STEP_MISTAKES, 3)}
+          "Exercise 8.4b": (ch08.check_my_last_step, ch08._LAST_STEP_MISTAKES, 3),
+          "Exercise 9.3a": (ch09.check_my_pairs, ch09._PAIRS_MISTAKES, 0),
+          "Exercise 9.3b": (ch09.check_my_gain, ch09._GAIN_MISTAKES, 3)}
 LOGINS = ["alice", "bob", "jdoe", "Zoë O'Brien", "s1234567", "t.student@uni.edu"]
+
+
+def _hide_tol(decimals, want):
+    """The oracle's tolerance for a hint: the check's own, except for a count (0 decimals), where the
+    oracle's scaling by the value would let it hear 8 in "Exercise 9.3a"; a count is shown only as itself."""
+    return 0.5 * 10 ** -decimals if decimals else 0.25 / max(1.0, abs(want))
 
 
 def _want(label, login):
@@ -37,7 +45,7 @@ def test_the_check_passes_ones_own_number_rounded_and_fails_a_classmates(label, 
     if abs(other - _want(label, login)) > 10 ** -decimals:
         with pytest.raises(CheckFailed) as info:
             check(round(other, decimals))
-        assert_hint_hides(str(info.value), _want(label, login), tol=0.5 * 10 ** -decimals,
+        assert_hint_hides(str(info.value), _want(label, login), tol=_hide_tol(decimals, _want(label, login)),
                           allowed=_given(label, login))
 
 
@@ -60,13 +68,13 @@ def test_each_slip_gets_its_hint_and_no_hint_shows_the_answer(label, monkeypatch
         n, want = personal.numbers(GRADED[label][0], login), _want(label, login)
         for hint, compute in mistakes:
             wrong = compute(n)
-            if wrong is None or abs(wrong - want) <= 10 ** -decimals:
+            if wrong is None or abs(wrong - want) <= 0.5 * 10 ** -decimals + 1e-9:
                 continue
             with pytest.raises(CheckFailed) as info:
                 check(wrong)
             message = str(info.value)
             assert "not yet" in message
-            assert_hint_hides(message, want, tol=0.5 * 10 ** -decimals, allowed=_given(label, login))
+            assert_hint_hides(message, want, tol=_hide_tol(decimals, want), allowed=_given(label, login))
             seen += 1
     assert seen >= len(mistakes)
 

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from lecture5 import personal
-from lecture5.checks import ch02, ch03, ch04, ch05, ch06, ch08
+from lecture5.checks import ch02, ch03, ch04, ch05, ch06, ch08, ch09
 from lecture5.student.names import safe_name
 
 #: Every graded personal item: (its item, the reference its check computes).
@@ -21,12 +21,15 @@ GRADED = {
     "Exercise 6.4": ("least_squares", ch06._ls_weight),
     "Exercise 8.4a": ("slips", ch08._my_bound),
     "Exercise 8.4b": ("slips", ch08._my_last_step),
+    "Exercise 9.3a": ("round", ch09._my_pairs),
+    "Exercise 9.3b": ("round", ch09._my_gain),
 }
 LOGINS = [f"{first}{k}" for first in ("s", "jdoe", "anna.b", "x") for k in range(250)]
 
 
-def answers(login):
-    return {label: f(personal.numbers(item, login)) for label, (item, f) in GRADED.items()}
+def answers(login, labels=None):
+    return {label: f(personal.numbers(item, login)) for label, (item, f) in GRADED.items()
+            if labels is None or label in labels}
 
 
 def test_the_login_is_read_in_order(tmp_path):
@@ -105,10 +108,14 @@ def test_every_draw_is_sensible_and_hand_computable(item):
             assert len(set(n.s)) >= 2 and all(s != 0 for s in n.s)
         if item == "slips":
             assert 0 < n.epsilon < 0.05 and n.epsilon != 0.02 and 10 <= n.horizon <= 60
+        if item == "round":   # the car leaves the road before the end, so both of the round's rules matter
+            assert len(n.kicks) == n.horizon and sum(k != 0 for k in n.kicks) == n.kicked
+            assert 0 < ch09._my_pairs(n) < n.horizon - 1
+            assert len(ch09._my_visited(n, on_road_only=False)) == n.horizon
 
 
 def test_each_graded_answer_is_far_from_the_lectures_numbers_for_most_logins():
     lecture = {"Exercise 3.3": 0.458, "Exercise 4.2": 0.8, "Exercise 5.4a": 1.0, "Exercise 5.4b": 0.8}
     for label, value in lecture.items():
-        hits = sum(abs(answers(login)[label] - value) <= 5e-4 for login in LOGINS[:300])
+        hits = sum(abs(answers(login, [label])[label] - value) <= 5e-4 for login in LOGINS[:300])
         assert hits <= 3, f"{label}: {hits} logins have the lecture's own answer"

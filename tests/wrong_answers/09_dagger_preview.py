@@ -27,6 +27,13 @@ def _lab(body):
             "    lab_sizes.append(len(actions))\n")
 
 
+_MY_ROUND = ("my_kicks = np.array([my_round.kicks])\n"
+             "w_mine, states_mine, actions_mine = dagger_round(world.w_clone, world.demos.states, "
+             "world.demos.actions, my_kicks, l5.expert_action)\n")
+_OTHER = ("_o = l5.personal.numbers(\"round\", \"classmate-bob\")   # a classmate's numbers\n"
+          "_wo, _So, _Ao = dagger_round(world.w_clone, world.demos.states, world.demos.actions, "
+          "np.array([_o.kicks]), l5.expert_action)\n")
+
 _KICKS = "    kicks = l5.cliffwalk.kick_schedule(epsilon, l5.lane.HORIZON, n_episodes, rng=rng)\n"
 
 WRONG = {
@@ -66,6 +73,19 @@ WRONG = {
     "lab-without-round-zero": {"ex-dagger-lab": _lab(
         _KICKS + "    w, states, actions = dagger_round(w, states, actions, kicks, l5.expert_action)\n")
         + "lab_weights, lab_sizes = lab_weights[1:], lab_sizes[1:]\n"},
+    # Exercise 9.3, now yours: the whole episode counted, a classmate's numbers, the usual slips
+    "mine-pairs-every-step": {"q-my-pairs": _MY_ROUND + "pairs_mine = my_round.horizon"},
+    "mine-pairs-with-s-h": {"q-my-pairs": _MY_ROUND + "pairs_mine = my_round.horizon + 1"},
+    "mine-pairs-the-whole-data-set": {"q-my-pairs": _MY_ROUND + "pairs_mine = len(actions_mine)"},
+    "mine-pairs-a-classmates-numbers": {"q-my-pairs": _MY_ROUND + _OTHER
+                                        + "pairs_mine = len(_Ao) - len(world.demos.actions)"},
+    "mine-gain-the-clean-clones": {"q-my-gain": "gain_mine = world.w_clone[0]"},
+    "mine-gain-the-heading-gain": {"q-my-gain": "gain_mine = w_mine[1]"},
+    "mine-gain-the-lab-clone": {"q-my-gain": "gain_mine = lab_weights[1][0]"},
+    "mine-gain-a-classmates-numbers": {"q-my-gain": _OTHER + "gain_mine = _wo[0]"},
+    "mine-gain-new-pairs-only": {"q-my-gain": (
+        "_new = states_mine[len(world.demos.states):]\n"
+        "gain_mine = l5.fit_bc(l5.lane_features(_new), l5.expert_action(_new))[0]")},
     # Chapter question
     "quiz-a": {"q-dagger": 'answer = "a"'},
     "quiz-c": {"q-dagger": 'answer = "c"'},
