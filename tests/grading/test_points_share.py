@@ -90,3 +90,17 @@ def test_at_most_a_quarter_of_the_points_can_be_earned_by_retrying_committing_or
     assert by_kind["code"] + by_kind["personal"] >= 3 * copyable   # the bulk is code and personal work
     assert sum(1 for *_, kind, _ in items if kind == "personal") >= 8
     assert len({ch for ch, _, kind, _ in items if kind == "personal"}) >= 5
+
+
+def test_every_graded_chapter_is_counted_the_last_two_included():
+    """Each master with a grade cell is in the count, chapter 9 (the DAgger preview) and chapter 10 (the
+    cheat sheet's self-test) too, and the personal items reach the DAgger preview."""
+    items = graded_items()
+    with_grades = {path.stem for path in MASTERS
+                   if any(cell.is_grade and cell.points for cell in notebook.cells(notebook.load(path)))}
+    counted = {ch for ch, *_ in items}
+    assert counted == with_grades and len(counted) == len(MASTERS)
+    last_two = [path.stem for path in MASTERS][-2:]
+    assert all(any(ch == stem for ch, *_ in items) for stem in last_two)
+    dagger = next(path.stem for path in MASTERS if path.stem.startswith("09_"))
+    assert {kind for ch, _, kind, _ in items if ch == dagger} >= {"code", "personal", "choice"}
