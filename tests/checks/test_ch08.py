@@ -217,9 +217,14 @@ def _cells(stem):
 
 
 def _pairs(cells):
+    """(answer's grade id, its source, the hidden tests) in order; a personal item's printout cell
+    (``l5.personal.show``), which its answers read, comes in as ``(None, source, "")``."""
     out, answer = [], None
     for cell in cells:
-        if cell.is_solution:
+        if cell.cell_type == "code" and not cell.is_solution and not cell.is_grade \
+                and "l5.personal.show(" in cell.source:
+            out.append((None, cell.source, ""))
+        elif cell.is_solution:
             answer = cell
         elif cell.is_grade and answer is not None:
             out.append((answer.grade_id, answer.source, "\n".join(cell.lines(notebook.HIDDEN))))
