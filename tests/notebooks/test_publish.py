@@ -11,6 +11,7 @@ from __future__ import annotations
 import filecmp
 import importlib.util
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -145,7 +146,8 @@ def test_solutions_keep_the_solutions_and_lose_every_hidden_test(tmp_path):
         assert not [m for pair in notebook.MARKERS.values() for m in pair if any(m in s for s in sources)]
     nb = nbformat.read(written[3], as_version=4)  # a solution notebook runs, its self-checks pass
     NotebookClient(nb, timeout=120, kernel_name="python3",
-                   resources={"metadata": {"path": str(tmp_path)}}).execute(env={"NBGRADER_EXECUTION": "validate"})
+                   resources={"metadata": {"path": str(tmp_path)}}).execute(env={"NBGRADER_EXECUTION": "validate",   # the kernel's whole environment: the login of
+                                 "LECTURE5_STUDENT": os.environ["LECTURE5_STUDENT"]})   # its "Now yours"
     outputs = "".join(o.get("text", "") for c in nb.cells for o in c.get("outputs", []))
     assert outputs.count("passed.") == sum(c.role == notebook.GRADE for c in notebook.cells(nb))
 
