@@ -35,7 +35,7 @@ pytestmark = [
 
 ANA, BEN = "ana.silva@uni.example", "20240017"
 # how Ana left each chapter: every answer solved / garbage / blank, or per exercise
-PLAN = {0: "solve", 1: "blank", 2: "garbage", 3: ["solve", "garbage", "blank"], 4: "solve",
+PLAN = {0: "solve", 1: "blank", 2: "garbage", 3: ["solve", "garbage", "solve", "blank"], 4: "solve",
         5: "solve", 6: "solve", 7: "solve", 8: "missing", 9: "blank"}
 RENAMED = {4: "{stem} (1).ipynb"}  # chapter 4 saved under JupyterLab's "copy" name
 STATE = {"solve": PASSED, "garbage": NOT_YET, "blank": NOT_TRIED}
@@ -77,6 +77,7 @@ def _student_notebook(i: int, how):
     master = _master(name)
     groups = _groups(nb)
     plan = how if isinstance(how, list) else [how] * len(groups)
+    plan = (list(plan) + ["blank"] * len(groups))[:len(groups)]   # exercises the plan does not name: blank
     for (answers, _), h in zip(groups, plan):
         for cell in answers:
             cell.raw["source"] = _answer(cell, master, h)
@@ -159,6 +160,8 @@ def test_intake_reads_the_zips_as_the_students_losing_nothing(path, tmp_path):
     assert set(batch) == {ANA, BEN} and warnings == []
     for student, sub in batch.items():
         originals = {p.name: p.read_bytes() for p in path[student == ANA and "ana" or "ben"].glob("*.ipynb")}
+        with zipfile.ZipFile(path[student == ANA and "ana_zip" or "ben_zip"]) as zf:   # and the login it carries
+            originals["lecture5-login.txt"] = zf.read("lecture5-login.txt")
         assert sub.files == originals
     lms_zip = tmp_path / "canvas-download.zip"  # Canvas prefixes each upload: <name>_<ids>_<file>
     with zipfile.ZipFile(lms_zip, "w") as zf:
