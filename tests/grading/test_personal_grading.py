@@ -42,7 +42,15 @@ pytestmark = pytest.mark.skipif(not (shutil.which("bwrap") and shutil.which("prl
 PERSONAL = {"q-my-trajectory": ("p_traj_mine", "Exercise 2.4", 4), "q-my-return": ("G_mine", "Exercise 3.3", 3),
             "q-my-chain": ("V_A_mine", "Exercise 4.2", 3), "q-my-sweep-b": ("V2_B_mine", "Exercise 5.4a", 3),
             "q-my-sweep-a": ("V2_A_mine", "Exercise 5.4b", 3), "q-my-weight": ("w_mine", "Exercise 6.4", 3),
-            "q-my-bound": ("bound_mine", "Exercise 8.4a", 3), "q-my-last-step": ("last_step_mine", "Exercise 8.4b", 3)}
+            "q-my-bound": ("bound_mine", "Exercise 8.4a", 3), "q-my-last-step": ("last_step_mine", "Exercise 8.4b", 3),
+            "q-my-pairs": ("pairs_mine", "Exercise 9.3a", 0), "q-my-gain": ("gain_mine", "Exercise 9.3b", 3)}
+
+
+def test_every_personal_item_is_typed_as_a_number():
+    """Each personal answer cell of the masters is in PERSONAL, so no copy recomputes a classmate's
+    answer from the submitter's login (a solution computed with code would)."""
+    answers = {gid for _, gid, kind, _ in graded_items() if kind == "personal"}
+    assert {"test-" + gid[len("q-"):] for gid in PERSONAL} == answers
 
 
 def _typed(login, grade_id):
