@@ -48,9 +48,10 @@ def test_handin_cell_offers_the_zip_as_a_download(open_notebook, lab_root, artif
 
     with zipfile.ZipFile(saved) as zf:
         names = sorted(zf.namelist())
-        expected = sorted(p.name for p in course.masters())
-        assert names == expected, f"the zip holds {names}, not the chapters {expected}"
-        for name in names:
+        expected = sorted([p.name for p in course.masters()] + ["lecture5-login.txt"])   # and the login
+        assert names == expected, f"the zip holds {names}, not the chapters and the login file {expected}"
+        assert zf.read("lecture5-login.txt").decode("utf-8").strip(), "the login file is empty"
+        for name in (n for n in names if n.endswith(".ipynb")):   # the login file is the hand-in's own
             assert zf.read(name) == (served / name).read_bytes(), f"{name} in the zip differs from the saved file"
     assert (served / saved.name).read_bytes() == saved.read_bytes(), "the download is not the zip on disk"
     (served / saved.name).unlink()
