@@ -22,6 +22,9 @@ import pytest
 
 os.environ["PATH"] = str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")
 os.environ.setdefault("MPLBACKEND", "Agg")
+# The login of the personal numbers (lecture5.personal) for every notebook, kernel and check the suite
+# runs: the masters compute their personal answers from it, and nbval of the release sees its numbers.
+os.environ.setdefault("LECTURE5_STUDENT", "test-student")
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -41,6 +44,7 @@ HEAVY = [
     ("sandbox", "tests/grading/test_tamper.py", None),
     ("sandbox", "tests/grading/test_sandbox.py", {"host", "test_one_worker_gives_each_kernel_its_own_runtime_folder"}),
     ("sandbox", "tests/grading/test_handin_roundtrip.py", None),
+    ("sandbox", "tests/grading/test_personal_grading.py", None),
     ("sandbox", "tests/grading/test_environment.py", {"test_grades_with_a_venv_under_tmp"}),
     ("sandbox", "tests/grading/test_similarity.py", {"test_lecture5_grade_writes_the_report_and_names_the_copied_pair"}),
     ("nbgrader", "tests/grading/test_properties.py", {"graded"}),
@@ -56,6 +60,7 @@ SHARED = {
     "tests/grading/test_tamper.py": "grade-tamper",
     "tests/grading/test_sandbox.py": "grade-sandbox",
     "tests/grading/test_handin_roundtrip.py": "handin-roundtrip",
+    "tests/grading/test_personal_grading.py": "personal-grading",
     "tests/grading/test_properties.py": "properties",
     "tests/notebooks/test_notebooks.py": "released-notebooks",
     "tests/notebooks/test_no_early_answers.py": "released-notebooks",

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..notebook import grade_ids, read_notebook
+from ..personal import LOGIN_FILE
 from ..student.find import match_chapters
 from ..student.names import handin_student, safe_name
 
@@ -231,6 +232,7 @@ class NotebookPlan:
     missing: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)                   # problems worth naming
     renamed: dict[str, str] = field(default_factory=dict)            # stem -> file
+    login: str = ""                                                  # the hand-in's login file, if any
 
 
 def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
@@ -240,6 +242,9 @@ def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
     a chapter that stands under another name, and every file left over, are named in ``notes``.
     """
     plan = NotebookPlan()
+    if LOGIN_FILE in sub.files:
+        lines = sub.files[LOGIN_FILE].decode("utf-8", "replace").splitlines()
+        plan.login = next((ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")), "")[:200]
     parsed = {name: read_notebook(data) if name.endswith(".ipynb") else (None, "is not a notebook file")
               for name, data in sorted(sub.files.items())}
     match = match_chapters({name: nb for name, (nb, _) in parsed.items()},
@@ -259,7 +264,7 @@ def plan_student(sub: Submission, released: dict[str, dict]) -> NotebookPlan:
             plan.renamed[stem] = name
             plan.notes.append(f"{stem} was submitted as {name!r}, graded as {stem}.ipynb")
     left = {name: "not a notebook" if parsed[name][0] is None else "matches no released notebook"
-            for name in match.extra}
+            for name in match.extra if name != LOGIN_FILE}   # the hand-in's login file is read, not graded
     for chapter, copies in match.copies.items():
         left.update({name: f"another copy of {Path(chapter).stem}; {match.use[chapter]!r} stands for it"
                      for name in copies})
