@@ -305,6 +305,7 @@ def check_personal(value, *, label: str, item: str, answer: Callable, mistakes: 
     Examples
     --------
     >>> import os
+    >>> saved = os.environ.get("LECTURE5_STUDENT")
     >>> os.environ["LECTURE5_STUDENT"] = "alice"
     >>> n = personal.numbers("chain")
     >>> V = n.r_A + n.gamma * n.r_B + n.gamma ** 2 * n.r_C
@@ -317,7 +318,10 @@ def check_personal(value, *, label: str, item: str, answer: Callable, mistakes: 
     Traceback (most recent call last):
     ...
     lecture5.checks.CheckFailed: demo: not yet. no discount?
-    >>> del os.environ["LECTURE5_STUDENT"]
+    >>> if saved is None:   # the process's own login back (a test run's other tests need it)
+    ...     del os.environ["LECTURE5_STUDENT"]
+    ... else:
+    ...     os.environ["LECTURE5_STUDENT"] = saved
     """
     require(value, label)
     x = as_number(label, value)
