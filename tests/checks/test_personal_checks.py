@@ -89,3 +89,41 @@ def test_blank_is_not_answered_and_no_login_says_how_to_set_one(label, monkeypat
     monkeypatch.chdir(tmp_path)
     with pytest.raises(CheckFailed, match="No login is set"):
         check(0.5)
+
+
+# -- the hidden tests agree with the self-checks on what a right answer is -------------------
+
+def _personal_grade_cells():
+    from lecture5 import course, notebook
+    from tests.grading.test_personal_grading import PERSONAL
+
+    for path in course.masters():
+        master = notebook.load(path)
+        for answer_id, (name, label, decimals) in PERSONAL.items():
+            try:
+                cell = notebook.find(master, "test-" + answer_id[len("q-"):])
+            except KeyError:
+                continue
+            yield pytest.param(answer_id, name, label, decimals, "\n".join(cell.lines(notebook.HIDDEN)),
+                               id=f"{path.stem}-{label}")
+
+
+@pytest.mark.parametrize("answer_id, name, label, decimals, hidden", list(_personal_grade_cells()))
+def test_the_hidden_tests_take_every_answer_rounded_as_asked(answer_id, name, label, decimals, hidden,
+                                                              monkeypatch):
+    """An honest student types their number rounded as the exercise asks; the grade cell's hidden
+    tests must take it for every login, also when the exact value sits half a unit between two
+    roundings (dana's chain: V = 2.1875, typed 2.188, was refused while the self-check passed)."""
+    from tests.grading.test_personal_grading import _typed
+
+    logins = [f"student{i}" for i in range(150)] + ["dana", "alice", "bob"]
+    refused = []
+    for login in logins:
+        monkeypatch.setenv("LECTURE5_STUDENT", login)
+        ns = {}
+        exec(_typed(login, answer_id), ns)  # noqa: S102 — the typed answer, e.g. "G_mine = 1.234"
+        try:
+            exec(hidden, ns)  # noqa: S102 — the master's hidden tests, as the grader runs them
+        except AssertionError as exc:
+            refused.append((login, ns[name], str(exc)))
+    assert not refused, refused[:5]

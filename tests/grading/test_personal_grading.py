@@ -1,19 +1,19 @@
 """Personal numbers end to end, through ``lecture5-grade`` in the sandbox (issue 20's "Done when").
 
-Three students hand in every chapter:
+Four students hand in every chapter:
 
 * ``alice`` works honestly under her own login (``LECTURE5_STUDENT``, as a local install would
   set it), and types her personal answers as numbers, rounded as asked; her notebooks are saved
   with their outputs (``Your numbers (alice) …``);
 * ``bob`` hands in alice's saved notebooks, unchanged, under his own name;
-* ``carol`` copies alice's letters and numbers into her answer cells and writes no code.
+* ``carol`` copies alice's letters and numbers into her answer cells and writes no code;
+* ``dana`` works on a JupyterHub (``JUPYTERHUB_USER`` alone names her) and hands in the zip
+  ``l5.handin()`` packs, without giving a name.
 
 Alice gets full marks; bob is named in problems ("worked as alice, handed in by bob") and both
 are named for carrying the same personal numbers; carol scores at most 25% of the points, and no more
 than the choices and shared values (which tests/grading/test_points_share.py bounds by 25%, counting
-too the values a master computes with code, which a classmate could send as numbers). Honest students on a hub
-(``JUPYTERHUB_USER``) and through the hand-in zip are graded in tests/grading/test_handin_roundtrip.py
-and tests/student/test_login.py.
+too the values a master computes with code, which a classmate could send as numbers). Dana gets full marks and no problem.
 """
 
 from __future__ import annotations
@@ -85,11 +85,19 @@ def _notebook(stem, *, code: bool, login="alice"):
     return nb
 
 
-def _executed(nb, folder, login):
+def _hub_env(login):
+    """The environment of a JupyterHub user ``login``: ``JUPYTERHUB_USER`` alone says who it is."""
+    env = dict(os.environ, JUPYTERHUB_USER=login)
+    for var in ("LECTURE5_STUDENT", "NBGRADER_EXECUTION"):
+        env.pop(var, None)
+    return env
+
+
+def _executed(nb, folder, login, env=None):
     """``nb`` run as the student runs it (their login set), outputs saved."""
     node = nbformat.reads(json.dumps(nb), as_version=4)
-    env = dict(os.environ, LECTURE5_STUDENT=login, NBGRADER_EXECUTION="")
-    env.pop("NBGRADER_EXECUTION")
+    env = dict(os.environ, LECTURE5_STUDENT=login) if env is None else dict(env)
+    env.pop("NBGRADER_EXECUTION", None)
     NotebookClient(node, timeout=120, allow_errors=True, resources={"metadata": {"path": str(folder)}}).execute(env=env)
     return json.loads(nbformat.writes(node))
 
@@ -101,11 +109,30 @@ def graded(tmp_path_factory):
     stems = [p.stem for p in course.masters()]
     for student in ("alice", "bob", "carol"):
         (subs / student).mkdir(parents=True)
+    hub = tmp / "dana-on-the-hub"   # dana works on a JupyterHub, then hands in with l5.handin()
+    hub.mkdir()
     for stem in stems:
         alice = _executed(_notebook(stem, code=True), tmp, "alice")
         for student in ("alice", "bob"):   # bob: alice's saved notebook, byte for byte
             notebook.write(alice, subs / student / f"{stem}.ipynb")
         notebook.write(_notebook(stem, code=False), subs / "carol" / f"{stem}.ipynb")
+        notebook.write(_executed(_notebook(stem, code=True, login="dana"), hub, "dana", env=_hub_env("dana")),
+                       hub / f"{stem}.ipynb")
+    saved, hub_env = dict(os.environ), _hub_env("dana")
+    os.environ.clear()
+    os.environ.update(hub_env)
+    try:
+        import lecture5 as l5
+        from contextlib import redirect_stdout
+        from io import StringIO
+
+        with redirect_stdout(StringIO()):
+            handed_in = l5.handin(hub, progress_bar=False)   # no name given: the hub's login names the zip
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+    assert Path(handed_in).name == "lecture5-handin-dana.zip"
+    shutil.copy(handed_in, subs / Path(handed_in).name)
     out = tmp / "out"
     proc = subprocess.run([GRADE, str(subs), "--out", str(out), "--no-progress", "--workers", "1",
                            "--similarity-threshold", "off"], capture_output=True, text=True, timeout=1800)
@@ -119,6 +146,14 @@ def test_the_honest_student_gets_full_marks_and_no_problem(graded):
     alice = graded["alice"]
     assert float(alice["score"]) == pytest.approx(float(alice["max_score"])), alice
     assert "worked as" not in alice["problems"]
+
+
+def test_an_honest_student_on_a_hub_through_the_hand_in_zip_gets_full_marks(graded):
+    """dana's login came from JUPYTERHUB_USER alone; her zip, packed by l5.handin() without a name,
+    is graded as hers, with her numbers."""
+    dana = graded["dana"]
+    assert float(dana["score"]) == pytest.approx(float(dana["max_score"])), dana
+    assert dana["status"] == "graded" and not dana["problems"], dana
 
 
 def test_a_classmates_notebooks_under_another_name_are_flagged_for_both(graded):
