@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, ch07
 from tests import course_grading as CG
 from tests.checks.hints import assert_hint_hides
+from tests.checks.inprocess import hidden_scores as _hidden_scores
 
 
 def _phi(S):
@@ -111,36 +111,6 @@ def test_quiz_hashes_are_the_right_letters():
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
 
 
-def _hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
-    """Run the master's code in one namespace; score each grade cell on its hidden tests only
-    (``whole_cell``: on the visible self-check and the hidden tests, as nbgrader runs it)."""
-    ns, scores, checked_by, pending = {"__name__": "__main__"}, {}, {}, None
-    for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):
-        if cell.cell_type != "code":
-            continue
-        src = cell.source
-        if replacements and cell.grade_id in replacements:
-            src = replacements[cell.grade_id]
-        src = "\n".join(line for line in src.splitlines() if not line.startswith("%"))
-        if not cell.nbgrader and ("new_figure" in src or "widgets.show" in src):
-            continue   # drawing only
-        if cell.is_solution:
-            pending = cell.grade_id
-        if cell.is_grade:
-            checked_by[pending] = cell.grade_id
-            hidden = src if whole_cell else "\n".join(notebook.region_lines(src, notebook.HIDDEN))
-            try:
-                exec(hidden, ns)
-                scores[cell.grade_id] = cell.points
-            except Exception:  # noqa: BLE001 - a failing hidden test scores 0
-                scores[cell.grade_id] = 0
-            continue
-        try:
-            exec(src, ns)
-        except Exception:  # noqa: BLE001 - a broken answer cell is the student's loss
-            if not cell.is_solution:
-                raise
-    return scores, checked_by
 
 
 @pytest.mark.parametrize("stem", ["07_not_iid"])

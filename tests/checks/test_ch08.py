@@ -13,8 +13,8 @@ import pytest
 
 from tests import course_grading as CG
 from tests.checks.hints import assert_hint_hides
+from tests.checks.inprocess import hidden_failures as _run
 import lecture5 as l5
-from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, answer_hash, ch08
 
 # --------------------------------------------------------------------------- Monte Carlo variants
@@ -212,41 +212,6 @@ def test_hashes_in_the_checks_are_of_the_right_answers():
 
 # --------------------------------------------------------------------------- hidden tests, in process
 
-def _cells(stem):
-    return notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
-
-
-def _pairs(cells):
-    """(answer's grade id, its source, the hidden tests) in order; a personal item's printout cell
-    (``l5.personal.show``), which its answers read, comes in as ``(None, source, "")``."""
-    out, answer = [], None
-    for cell in cells:
-        if cell.cell_type == "code" and not cell.is_solution and not cell.is_grade \
-                and "l5.personal.show(" in cell.source:
-            out.append((None, cell.source, ""))
-        elif cell.is_solution:
-            answer = cell
-        elif cell.is_grade and answer is not None:
-            out.append((answer.grade_id, answer.source, "\n".join(cell.lines(notebook.HIDDEN))))
-            answer = None
-    return out
-
-
-def _run(stem, replacements):
-    """Exec the setup and every answer (replaced where asked), then each hidden test; return failures."""
-    cells = _cells(stem)
-    ns = {"__name__": "__main__"}
-    setup = next(c for c in cells if c.cell_type == "code").source
-    exec("\n".join(ln for ln in setup.splitlines() if not ln.startswith("%")), ns)
-    failed = set()
-    for grade_id, src, hidden in _pairs(cells):
-        src = replacements.get(grade_id, src)
-        try:
-            exec(src, ns)
-            exec(hidden, ns)
-        except Exception:  # noqa: BLE001 - any failure counts
-            failed.add(grade_id)
-    return failed
 
 
 @pytest.mark.parametrize("stem", ["08_cliff_cost"])

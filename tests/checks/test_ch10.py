@@ -12,6 +12,7 @@ import pytest
 
 from tests import course_grading as CG
 from tests.checks.hints import assert_hint_hides
+from tests.checks.inprocess import hidden_failures as _run
 from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, answer_hash, ch10
 
@@ -66,36 +67,6 @@ def test_hashes_in_the_checks_are_of_the_right_answers():
 
 # --------------------------------------------------------------------------- hidden tests, in process
 
-def _cells(stem):
-    return notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
-
-
-def _pairs(cells):
-    out, answer = [], None
-    for cell in cells:
-        if cell.is_solution:
-            answer = cell
-        elif cell.is_grade and answer is not None:
-            out.append((answer.grade_id, answer.source, "\n".join(cell.lines(notebook.HIDDEN))))
-            answer = None
-    return out
-
-
-def _run(stem, replacements):
-    """Exec the setup and every answer (replaced where asked), then each hidden test; return failures."""
-    cells = _cells(stem)
-    ns = {"__name__": "__main__"}
-    setup = next(c for c in cells if c.cell_type == "code").source
-    exec("\n".join(ln for ln in setup.splitlines() if not ln.startswith("%")), ns)
-    failed = set()
-    for grade_id, src, hidden in _pairs(cells):
-        src = replacements.get(grade_id, src)
-        try:
-            exec(src, ns)
-            exec(hidden, ns)
-        except Exception:  # noqa: BLE001 - any failure counts
-            failed.add(grade_id)
-    return failed
 
 
 @pytest.mark.parametrize("stem", ["10_cheat_sheet"])

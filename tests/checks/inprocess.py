@@ -1,0 +1,75 @@
+"""Masters run in-process with their grade cells cut down to the hidden tests: the runners that
+several chapters' check tests share (nbgrader proves the same end to end in tests/grading/)."""
+
+from __future__ import annotations
+
+from lecture5 import course, notebook
+
+
+def hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
+    """Run the master's code in one namespace; score each grade cell on its hidden tests only
+    (``whole_cell``: on the visible self-check and the hidden tests, as nbgrader runs it)."""
+    ns, scores, checked_by, pending = {"__name__": "__main__"}, {}, {}, None
+    for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):
+        if cell.cell_type != "code":
+            continue
+        src = cell.source
+        if replacements and cell.grade_id in replacements:
+            src = replacements[cell.grade_id]
+        src = "\n".join(line for line in src.splitlines() if not line.startswith("%"))
+        if not cell.nbgrader and ("new_figure" in src or "widgets.show" in src):
+            continue   # drawing only
+        if cell.is_solution:
+            pending = cell.grade_id
+        if cell.is_grade:
+            checked_by[pending] = cell.grade_id
+            hidden = src if whole_cell else "\n".join(notebook.region_lines(src, notebook.HIDDEN))
+            try:
+                exec(hidden, ns)
+                scores[cell.grade_id] = cell.points
+            except Exception:  # noqa: BLE001 - a failing hidden test scores 0
+                scores[cell.grade_id] = 0
+            continue
+        try:
+            exec(src, ns)
+        except Exception:  # noqa: BLE001 - a broken answer cell is the student's loss
+            if not cell.is_solution:
+                raise
+    return scores, checked_by
+
+
+def _cells(stem):
+    return notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
+
+
+def _pairs(cells):
+    """(answer's grade id, its source, the hidden tests) in order; a personal item's printout cell
+    (``l5.personal.show``), which its answers read, comes in as ``(None, source, "")``."""
+    out, answer = [], None
+    for cell in cells:
+        if cell.cell_type == "code" and not cell.is_solution and not cell.is_grade \
+                and "l5.personal.show(" in cell.source:
+            out.append((None, cell.source, ""))
+        elif cell.is_solution:
+            answer = cell
+        elif cell.is_grade and answer is not None:
+            out.append((answer.grade_id, answer.source, "\n".join(cell.lines(notebook.HIDDEN))))
+            answer = None
+    return out
+
+
+def hidden_failures(stem, replacements):
+    """Exec the setup and every answer (replaced where asked), then each hidden test; return failures."""
+    cells = _cells(stem)
+    ns = {"__name__": "__main__"}
+    setup = next(c for c in cells if c.cell_type == "code").source
+    exec("\n".join(ln for ln in setup.splitlines() if not ln.startswith("%")), ns)
+    failed = set()
+    for grade_id, src, hidden in _pairs(cells):
+        src = replacements.get(grade_id, src)
+        try:
+            exec(src, ns)
+            exec(hidden, ns)
+        except Exception:  # noqa: BLE001 - any failure counts
+            failed.add(grade_id)
+    return failed
