@@ -31,6 +31,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # a script's sys.path holds benchmarks/, not the root
 
+from lecture5.personal import LOGIN_FILE  # noqa: E402
 from scripts import build_binder_env, lab_harness  # noqa: E402
 
 LANDING = "notebooks/00_hallway.ipynb"
@@ -151,6 +152,8 @@ def main(argv=None) -> int:
         root = tmp / "root"
         shutil.copytree(ROOT / "notebooks", root / "notebooks")
         shutil.copytree(ROOT / "autograder" / "source" / "lecture5", root / "masters")
+        for folder in ("notebooks", "masters"):   # logged in, as chapter 0's form leaves a student:
+            (root / folder / LOGIN_FILE).write_text("bench-student\n")   # the personal items then run
         server = lab_harness.LabServer(env / "venv", root, tmp / "work", start_script=env / "repo" / "binder" / "start")
         with sync_playwright() as p:
             context = lab_harness.launch_chromium(p, tmp / "profile")
@@ -171,7 +174,8 @@ def main(argv=None) -> int:
                       f"median {median_ms(rt):.0f} ms over {len(rt)}")
                 for master in masters:
                     path, label, src_ms, load_ms = slider_latency(lab, f"masters/{master.name}", args.moves)
-                    if label is None:
+                    if label is None:   # said, not skipped in silence: a lost slider is seen
+                        print(f"browser: {master.stem}: no slider next to a figure after Run All: not measured")
                         continue
                     print(f"browser: {master.stem} slider '{label}': key press -> figure src changed: "
                           f"median {median_ms(src_ms):.0f} ms, -> new figure loaded: median {median_ms(load_ms):.0f} ms "
