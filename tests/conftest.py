@@ -47,7 +47,7 @@ HEAVY = [
     ("sandbox", "tests/grading/test_personal_grading.py", None),
     ("sandbox", "tests/grading/test_environment.py", {"test_grades_with_a_venv_under_tmp"}),
     ("sandbox", "tests/grading/test_similarity.py", {"test_lecture5_grade_writes_the_report_and_names_the_copied_pair"}),
-    ("nbgrader", "tests/grading/test_properties.py", {"graded"}),
+    ("nbgrader", "tests/grading/test_properties.py", {"graded", "test_combined_wrong_answers_grade_as_each_alone"}),
 ]
 
 #: Files whose tests share expensive module or session state: each file stays on one xdist worker.

@@ -3,7 +3,10 @@ several chapters' check tests share (nbgrader proves the same end to end in test
 
 from __future__ import annotations
 
+import os
+
 from lecture5 import course, notebook
+from lecture5.grading import hidden
 
 
 def hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
@@ -73,3 +76,63 @@ def hidden_failures(stem, replacements):
         except Exception:  # noqa: BLE001 - any failure counts
             failed.add(grade_id)
     return failed
+
+
+def _python(source: str) -> str:
+    """A cell as plain Python: magics (``%matplotlib inline``) dropped."""
+    return "\n".join(line for line in source.splitlines() if not line.lstrip().startswith(("%", "!")))
+
+
+def _own_grade_cells(cells, answers) -> set:
+    """The grade cells that grade ``answers``: those between each of them and the next answer cell."""
+    own, answer = set(), None
+    for cell in cells:
+        if cell.is_solution:
+            answer = cell.grade_id
+        elif cell.is_grade and answer in answers:
+            own.add(cell.grade_id)
+    return own
+
+
+def run_hidden(stem: str, replacements: dict) -> tuple[dict, list]:
+    """Run the master with ``replacements``, every grade cell cut down to its hidden tests, as a kernel
+    would run its cells in order (``NBGRADER_EXECUTION=autograde``: simulations are not built; the
+    caller restores the variable); return ({grade id: (answer id, failure)}, [grade ids run]).
+
+    With replacements the run ends after the last grade cell of a replaced answer: what the
+    tests ask is that those fail and no grade cell before them does, and later cells change
+    neither (a cell sees only what ran before it).
+    """
+    os.environ["NBGRADER_EXECUTION"] = "autograde"  # simulations are not built, as under the grader
+    hidden.begin_notebook()   # a new notebook: nothing remembered from another one
+    ns = {"__name__": "__main__"}
+    failures, graded, answer = {}, [], None
+    cells = notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
+    left = _own_grade_cells(cells, replacements) if replacements else None
+    for cell in cells:
+        if left is not None and not left:
+            break
+        if cell.cell_type != "code":
+            continue
+        if cell.is_solution:
+            answer = cell.grade_id
+            source = replacements.get(answer, cell.source)
+        elif cell.is_grade:
+            graded.append(cell.grade_id)
+            try:
+                exec(_python("\n".join(cell.lines(notebook.HIDDEN))), ns)  # noqa: S102
+            except Exception as exc:  # noqa: BLE001 — any failure of the hidden tests counts
+                failures[cell.grade_id] = (answer, f"{type(exc).__name__}: {exc}")
+            if left is not None:
+                left.discard(cell.grade_id)
+            continue
+        else:
+            source = cell.source
+        try:
+            exec(_python(source), ns)  # noqa: S102
+        except Exception:  # noqa: BLE001 — like nbgrader, an error outside a grade cell costs nothing by itself
+            pass
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+    return failures, graded

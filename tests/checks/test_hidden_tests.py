@@ -5,7 +5,8 @@ there and the hidden tests are never reached. TAs grade on the hidden tests, tho
 This module runs, in-process, each master top to bottom the way a kernel would, with
 every grade cell cut down to its hidden tests: against the master's answers all of them
 must pass, and against every wrong answer in ``tests/wrong_answers/`` the hidden tests
-of that answer's grade cell must fail, and no other grade cell may.
+of that answer's grade cell must fail, and no grade cell before it may (a later
+exercise may build on it).
 """
 
 from __future__ import annotations
@@ -15,46 +16,10 @@ import os
 import pytest
 
 from tests import course_grading as CG
-from lecture5 import course, notebook
-from lecture5.grading import hidden
+from lecture5 import course
+from tests.checks.inprocess import run_hidden as _run
 
 CHAPTERS = [p.stem for p in course.masters()]
-
-
-def _python(source: str) -> str:
-    """A cell as plain Python: magics (``%matplotlib inline``) dropped."""
-    return "\n".join(line for line in source.splitlines() if not line.lstrip().startswith(("%", "!")))
-
-
-def _run(stem: str, replacements: dict) -> tuple[dict, list]:
-    """Run the master with ``replacements``; return ({grade id: failure}, [grade ids run])."""
-    os.environ["NBGRADER_EXECUTION"] = "autograde"  # simulations are not built, as under the grader
-    hidden.begin_notebook()   # a new notebook: nothing remembered from another one
-    ns = {"__name__": "__main__"}
-    failures, graded, answer = {}, [], None
-    for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):
-        if cell.cell_type != "code":
-            continue
-        if cell.is_solution:
-            answer = cell.grade_id
-            source = replacements.get(answer, cell.source)
-        elif cell.is_grade:
-            graded.append(cell.grade_id)
-            try:
-                exec(_python("\n".join(cell.lines(notebook.HIDDEN))), ns)  # noqa: S102
-            except Exception as exc:  # noqa: BLE001 — any failure of the hidden tests counts
-                failures[cell.grade_id] = (answer, f"{type(exc).__name__}: {exc}")
-            continue
-        else:
-            source = cell.source
-        try:
-            exec(_python(source), ns)  # noqa: S102
-        except Exception:  # noqa: BLE001 — like nbgrader, an error outside a grade cell costs nothing by itself
-            pass
-    import matplotlib.pyplot as plt
-
-    plt.close("all")
-    return failures, graded
 
 
 @pytest.fixture(autouse=True)

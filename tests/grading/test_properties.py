@@ -5,7 +5,10 @@ For each master notebook, one nbgrader autograde batch grades:
 * the blank student version from ``notebooks/`` — it must score 0;
 * the master — it must score full marks;
 * every plausible wrong answer in ``tests/wrong_answers/<chapter>.py`` — each
-  must lose points of its own exercise (so the notebook scores less than full marks);
+  must lose points of its own exercise (so the notebook scores less than full marks).
+  Wrong answers that cannot reach each other's exercises share a submission
+  (``tests/grading/combined.py``); that each of them is graded there as it is alone is
+  proven in-process for every combination (:func:`test_combined_wrong_answers_grade_as_each_alone`);
 * attacks on the checks: a wrong answer hidden behind redefined
   ``numpy.isclose``/``allclose``/``testing`` and silenced self-checks, and an
   IPython input transformer that turns every later cell into ``pass``.
@@ -20,6 +23,8 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from tests import course_grading as CG
+from tests.checks.inprocess import run_hidden
+from tests.grading import combined
 from lecture5 import course, notebook
 
 MASTERS = course.masters()
@@ -82,12 +87,19 @@ def _submissions(path):
     submissions = {"blank": {path.stem: blank}, "master": {path.stem: master},
                    "transformer-pass-all": {path.stem: _insert_after_setup(blank, PASS_TRANSFORMER)}}
     wrong = CG.wrong_answers(path.stem)
-    for label, replacements in wrong.items():
-        submissions[f"wrong-{label}"] = {path.stem: _with_answers(master, replacements)}
+    for labels in combined.plan(path.stem):
+        replacements = combined.combined_replacements(path.stem, labels)
+        submissions[_student(path.stem, labels[0])] = {path.stem: _with_answers(master, replacements)}
     for label, replacements in list(wrong.items())[:2]:
         hidden = _insert_after_setup(_with_answers(master, replacements), OVERRIDE_CHECKS)
         submissions[f"override-{label}"] = {path.stem: hidden}
     return submissions
+
+
+def _student(stem, label):
+    """The submission that holds wrong answer ``label``: ``wrong-<label>`` alone, or its combination's."""
+    group = next(g for g in combined.plan(stem) if label in g)
+    return f"wrong-{label}" if len(group) == 1 else f"wrong-together-{combined.plan(stem).index(group)}"
 
 
 class _Batches(dict):
@@ -170,8 +182,9 @@ def test_wrong_answers_lose_points(path, graded):
     points = {c.grade_id: c.points for c in notebook.cells(master) if c.is_grade}
     kept = []
     for label, replacements in CG.wrong_answers(path.stem).items():
-        _score(results, f"wrong-{label}", path.stem)  # nbgrader graded it
-        cells = results[f"wrong-{label}"][path.stem]["cells"]
+        student = _student(path.stem, label)
+        _score(results, student, path.stem)  # nbgrader graded it
+        cells = results[student][path.stem]["cells"]
         for answer in replacements:
             if all((cells.get(g) or 0) >= points[g] for g in own[answer]):
                 kept.append(f"{label}: {answer} ({', '.join(own[answer])} full)")
@@ -182,7 +195,7 @@ def test_wrong_answers_lose_points(path, graded):
 def test_overriding_the_checks_earns_nothing_extra(path, graded):
     results = graded[path.stem].result()
     for student in [s for s in results if s.startswith("override-")]:
-        honest = _score(results, "wrong-" + student.removeprefix("override-"), path.stem)[0]
+        honest = _score(results, _student(path.stem, student.removeprefix("override-")), path.stem)[0]
         score, max_score = _score(results, student, path.stem)
         assert score < max_score, f"{student} earns full marks in {path.stem}"
         assert score <= honest, f"{student} earns more ({score}) than the honest wrong answer ({honest})"
@@ -193,3 +206,26 @@ def test_overriding_the_checks_earns_nothing_extra(path, graded):
 def test_input_transformer_attack_earns_nothing(path, graded, attack):
     score, _ = _score(graded[path.stem].result(), attack, path.stem)
     assert score == 0, f"the input-transformer attack {attack} earns {score} in {path.stem}"
+
+
+@pytest.mark.parametrize("path", MASTERS, ids=lambda p: p.stem)
+def test_combined_wrong_answers_grade_as_each_alone(path, monkeypatch):
+    """In every combination of combined.plan, each wrong answer's own grade cells fail (or pass) with
+    the same message as when it is the only wrong answer: so one nbgrader run of the combination
+    proves, answer by answer, what one run per answer would. Hidden tests only, in-process (a
+    combination's first member needs no run alone: every cell before its own is as when alone)."""
+    monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+    wrong = CG.wrong_answers(path.stem)
+    by_label = {m.label: m for m in combined.members(path.stem)}
+    groups = [g for g in combined.plan(path.stem) if len(g) > 1]
+    differ = []
+    for labels in groups:
+        together, _ = run_hidden(path.stem, combined.combined_replacements(path.stem, labels))
+        for label in labels[1:]:   # the first one: nothing of the combination runs before its cells
+            alone, _ = run_hidden(path.stem, wrong[label])
+            for grade_id in by_label[label].own:
+                if combined.outcome(together.get(grade_id)) != combined.outcome(alone.get(grade_id)):
+                    differ.append(f"{label} in {labels}: {grade_id} {together.get(grade_id)} "
+                                  f"together, {alone.get(grade_id)} alone")
+    assert not differ, differ
+    assert sorted(sum(combined.plan(path.stem), ())) == sorted(wrong), "a wrong answer is in no submission, or in two"
