@@ -25,6 +25,7 @@ import os
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import nbformat
@@ -111,13 +112,15 @@ def graded(tmp_path_factory):
         (subs / student).mkdir(parents=True)
     hub = tmp / "dana-on-the-hub"   # dana works on a JupyterHub, then hands in with l5.handin()
     hub.mkdir()
-    for stem in stems:
-        alice = _executed(_notebook(stem, code=True), tmp, "alice")
-        for student in ("alice", "bob"):   # bob: alice's saved notebook, byte for byte
-            notebook.write(alice, subs / student / f"{stem}.ipynb")
-        notebook.write(_notebook(stem, code=False), subs / "carol" / f"{stem}.ipynb")
-        notebook.write(_executed(_notebook(stem, code=True, login="dana"), hub, "dana", env=_hub_env("dana")),
-                       hub / f"{stem}.ipynb")
+    with ThreadPoolExecutor(max_workers=2) as pool:   # each run waits on its own kernel: two at a time
+        alices = pool.map(lambda stem: _executed(_notebook(stem, code=True), tmp, "alice"), stems)
+        danas = pool.map(lambda stem: _executed(_notebook(stem, code=True, login="dana"), hub, "dana",
+                                                env=_hub_env("dana")), stems)
+        for stem, alice, dana in zip(stems, alices, danas):
+            for student in ("alice", "bob"):   # bob: alice's saved notebook, byte for byte
+                notebook.write(alice, subs / student / f"{stem}.ipynb")
+            notebook.write(_notebook(stem, code=False), subs / "carol" / f"{stem}.ipynb")
+            notebook.write(dana, hub / f"{stem}.ipynb")
     saved, hub_env = dict(os.environ), _hub_env("dana")
     os.environ.clear()
     os.environ.update(hub_env)
@@ -134,7 +137,7 @@ def graded(tmp_path_factory):
     assert Path(handed_in).name == "lecture5-handin-dana.zip"
     shutil.copy(handed_in, subs / Path(handed_in).name)
     out = tmp / "out"
-    proc = subprocess.run([GRADE, str(subs), "--out", str(out), "--no-progress", "--workers", "1",
+    proc = subprocess.run([GRADE, str(subs), "--out", str(out), "--no-progress", "--workers", "2",
                            "--similarity-threshold", "off"], capture_output=True, text=True, timeout=1800)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     with open(out / "grades.csv", encoding="utf-8", newline="") as fh:

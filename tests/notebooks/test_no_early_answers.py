@@ -13,14 +13,17 @@ three or more significant digits and agrees with the answer to the digits writte
 from __future__ import annotations
 
 import ast
+import contextlib
 import copy
 import functools
-import json
+import io
+import numbers
+import os
 import re
 
 import nbformat
+import numpy as np
 import pytest
-from nbclient import NotebookClient
 
 from lecture5 import course, notebook
 
@@ -29,7 +32,6 @@ from tests.notebooks.released import DRAWN as _DRAWN, executed_student
 MASTERS = course.masters()
 pytestmark = pytest.mark.skipif(not MASTERS, reason="no master notebooks yet")
 
-_PROBE = "__l5_probe__"
 _NUMBER = re.compile(r"(?<![\d.])[-+−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?![\d])")
 
 
@@ -52,48 +54,48 @@ def _assigned(source: str) -> list[str]:
     return names
 
 
-_PROBE_CODE = """
-import json as _json, numbers as _numbers
-import numpy as _np
-def _flat(_v):
-    if isinstance(_v, bool) or _v is None:
+def _flat(value) -> list[float]:
+    """The numbers of an answer value: a number, or a short numeric list or array; else none."""
+    if isinstance(value, bool) or value is None:
         return []
-    if isinstance(_v, _numbers.Real):
-        return [float(_v)]
-    if isinstance(_v, (list, tuple, _np.ndarray)):
-        _a = _np.asarray(_v)
-        if _a.dtype.kind in "fiu" and 0 < _a.size <= 64:
-            return [float(_x) for _x in _a.ravel()]
+    if isinstance(value, numbers.Real):
+        return [float(value)]
+    if isinstance(value, (list, tuple, np.ndarray)):
+        arr = np.asarray(value)
+        if arr.dtype.kind in "fiu" and 0 < arr.size <= 64:
+            return [float(x) for x in arr.ravel()]
     return []
-print("{probe}" + _json.dumps({{_n: _flat(globals().get(_n)) for _n in {names!r}}}))
-"""
 
 
 @functools.cache
 def graded_answers(stem: str) -> dict[str, list[float]]:
-    """``{grade_id: numbers}``: what each answer cell of the master binds, executed."""
-    path = course.SOURCE / f"{stem}.ipynb"
-    nb = nbformat.read(path, as_version=4)
-    cells, probes = [], {}
-    for cell in nb.cells:
-        cells.append(cell)
-        view = notebook.Cell(cell)
-        if view.role == notebook.ANSWER and cell.cell_type == "code":
-            names = _assigned(cell.source)
-            if names:
-                probe = nbformat.v4.new_code_cell(_PROBE_CODE.format(probe=_PROBE, names=names))
-                probes[id(probe)] = view.grade_id
-                cells.append(probe)
-    nb.cells = cells
-    NotebookClient(nb, timeout=120, kernel_name="python3",
-                   resources={"metadata": {"path": str(course.SOURCE)}}).execute()
-    found = {}
-    for cell in nb.cells:
-        if id(cell) in probes:
-            text = "".join(o.get("text", "") for o in cell.outputs if o.output_type == "stream")
-            line = next(l for l in text.splitlines() if l.startswith(_PROBE))
-            values = json.loads(line[len(_PROBE):])
-            found[probes[id(cell)]] = [v for vs in values.values() for v in vs]
+    """``{grade_id: numbers}``: what each answer cell of the master binds, executed.
+
+    The master runs in this process, its cells in order in one namespace, as under the grader
+    (``NBGRADER_EXECUTION=autograde``: no simulation is built, and no answer depends on one);
+    grade cells are left out (they bind nothing in a student's kernel).
+    """
+    import matplotlib.pyplot as plt
+
+    saved = os.environ.get("NBGRADER_EXECUTION")
+    os.environ["NBGRADER_EXECUTION"] = "autograde"
+    ns, found = {"__name__": "__main__"}, {}
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):
+                if cell.cell_type != "code" or cell.is_grade:
+                    continue
+                source = "\n".join(ln for ln in cell.source.splitlines() if not ln.lstrip().startswith("%"))
+                exec(source, ns)  # noqa: S102 - the course's own master, magics (%matplotlib) left out
+                names = _assigned(cell.source) if cell.role == notebook.ANSWER else []
+                if names:
+                    found[cell.grade_id] = [v for name in names for v in _flat(ns.get(name))]
+    finally:
+        plt.close("all")
+        if saved is None:
+            os.environ.pop("NBGRADER_EXECUTION", None)
+        else:
+            os.environ["NBGRADER_EXECUTION"] = saved
     return found
 
 
