@@ -75,7 +75,7 @@ SPLIT = {"tests/grading/test_properties.py": "path", "tests/notebooks/test_noteb
          "tests/notebooks/test_no_early_answers.py": "path"}
 
 #: The longest groups, longest first: they start first, so that none is left to run alone at the end.
-FIRST = ("properties", "personal-grading", "grade-tamper", "browser", "grade-cli", "handin-roundtrip", "released-notebooks",
+FIRST = ("browser", "personal-grading", "grade-cli", "grade-tamper", "handin-roundtrip", "properties", "released-notebooks",
          "grade-sandbox", "publish", "binder-env")
 
 
