@@ -83,14 +83,16 @@ def _python(source: str) -> str:
     return "\n".join(line for line in source.splitlines() if not line.lstrip().startswith(("%", "!")))
 
 
-def _own_grade_cells(cells, answers) -> set:
-    """The grade cells that grade ``answers``: those between each of them and the next answer cell."""
-    own, answer = set(), None
+def own_grade_cells(cells) -> dict[str, list[str]]:
+    """``{answer id: [grade ids]}``: the grade cells between an answer cell and the next one, which
+    grade that answer (``cells``: :class:`lecture5.notebook.Cell` s, in notebook order)."""
+    own, answer = {}, None
     for cell in cells:
         if cell.is_solution:
             answer = cell.grade_id
-        elif cell.is_grade and answer in answers:
-            own.add(cell.grade_id)
+            own.setdefault(answer, [])
+        elif cell.is_grade and answer is not None:
+            own[answer].append(cell.grade_id)
     return own
 
 
@@ -108,7 +110,8 @@ def run_hidden(stem: str, replacements: dict) -> tuple[dict, list]:
     ns = {"__name__": "__main__"}
     failures, graded, answer = {}, [], None
     cells = notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
-    left = _own_grade_cells(cells, replacements) if replacements else None
+    own = own_grade_cells(cells)
+    left = {g for a in replacements for g in own.get(a, [])} if replacements else None
     for cell in cells:
         if left is not None and not left:
             break

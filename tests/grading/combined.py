@@ -32,6 +32,7 @@ from lecture5 import course, notebook
 from lecture5.grading.judge import cell_bindings
 from lecture5.notebook import python_source
 from tests import course_grading as CG
+from tests.checks.inprocess import own_grade_cells
 
 __all__ = ["Member", "members", "plan", "reach", "combined_replacements", "outcome", "SINGLE"]
 
@@ -99,22 +100,11 @@ def _chapter(stem: str):
     return master, code
 
 
-def _own(code) -> dict:
-    own, answer = {}, None
-    for cell in code:
-        if cell.is_solution:
-            answer = cell.grade_id
-            own.setdefault(answer, [])
-        elif cell.is_grade and answer is not None:
-            own[answer].append(cell.grade_id)
-    return own
-
-
 def members(stem: str) -> list[Member]:
     """The chapter's wrong answers as :class:`Member` s, in ``tests/wrong_answers/`` order."""
     _, code = _chapter(stem)
     ids = [c.grade_id for c in code]
-    own = _own(code)
+    own = own_grade_cells(code)
     return [Member(label, reps, ids, own) for label, reps in CG.wrong_answers(stem).items()]
 
 

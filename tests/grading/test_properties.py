@@ -23,7 +23,7 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from tests import course_grading as CG
-from tests.checks.inprocess import run_hidden
+from tests.checks.inprocess import own_grade_cells, run_hidden
 from tests.grading import combined
 from lecture5 import course, notebook
 
@@ -57,20 +57,6 @@ def _with_answers(master, replacements):
     for grade_id, source in replacements.items():
         notebook.find(nb, grade_id).raw["source"] = source
     return nb
-
-
-def own_grade_cells(nb) -> dict[str, list[str]]:
-    """``{answer id: [grade ids]}``: the grade cells between an answer cell and the next one,
-    which grade that answer (the in-process hidden tests, tests/checks/test_hidden_tests.py,
-    prove every wrong answer fails one of them)."""
-    own, answer = {}, None
-    for cell in notebook.cells(nb):
-        if cell.is_solution:
-            answer = cell.grade_id
-            own.setdefault(answer, [])
-        elif cell.is_grade and answer is not None:
-            own[answer].append(cell.grade_id)
-    return own
 
 
 def _insert_after_setup(nb, source):
@@ -178,7 +164,7 @@ def test_wrong_answers_lose_points(path, graded):
     """Every wrong answer costs points of its own exercise (so the notebook is below full marks)."""
     results = graded[path.stem].result()
     master = notebook.load(path)
-    own = own_grade_cells(master)
+    own = own_grade_cells(notebook.cells(master))
     points = {c.grade_id: c.points for c in notebook.cells(master) if c.is_grade}
     kept = []
     for label, replacements in CG.wrong_answers(path.stem).items():
