@@ -5,6 +5,10 @@
 2. policy_evaluation (iterative sweeps) against evaluate_exact (one linear
    solve) on a 500-state MDP with a dense random P.
 3. The calls a widget makes on every slider move, for a sense of "instant".
+4. The library-call spy (lecture5/_spy.py) on chapter 4's graded workload, a student's
+   Monte Carlo loop of 1,000 rollouts: bare, under the spy (sys.settrace: called only
+   when a Python frame is entered), and under a sys.setprofile spy (called on every C
+   call and return too), the way the spy was written before.
 
 Times are medians over repeats of time.perf_counter(); the two sides of each
 ratio are timed in alternation, so both see the same load on a shared machine.
@@ -140,6 +144,65 @@ def bench_widget_calls():
         print(f"  {name:48s} {t * 1e6:9.1f} us")
 
 
+def _profile_spy(fn):
+    """The spy as it was written before (lecture5/_spy.py up to December 2026): a sys.setprofile hook."""
+    from lecture5 import _spy
+
+    seen = set()
+
+    def spy(frame, event, arg):
+        inside = getattr(_spy._INSIDE, "frame", None)
+        if event != "call":
+            if event == "return" and inside is frame:
+                _spy._INSIDE.frame = None
+            return
+        if inside is not None:
+            return
+        if frame.f_code in _spy._EXEMPT:
+            _spy._INSIDE.frame = frame
+            return
+        hit = _spy.counts(frame, ("lecture5.evaluation",), ())
+        if hit:
+            seen.add(hit)
+
+    sys.setprofile(spy)
+    try:
+        return fn()
+    finally:
+        sys.setprofile(None)
+
+
+def bench_spy(repeats=9):
+    from lecture5 import _spy
+
+    mdp = l5.hallway(6)
+    policy = l5.lean_toward_dock(mdp, 0.8)
+
+    def student_mc_value():   # Exercise 4.1 as a student writes it: one l5.rollout per episode
+        rng, total = np.random.default_rng(0), 0.0
+        for _ in range(1000):
+            rewards = l5.rollout(mdp, policy, 0, 200, rng).rewards
+            total += float(np.sum(0.9 ** np.arange(len(rewards)) * rewards))
+        return total / 1000
+
+    bare = lambda: student_mc_value()  # noqa: E731
+    traced = lambda: _spy.library_calls(student_mc_value, modules=("lecture5.evaluation",))[0]  # noqa: E731
+    profiled = lambda: _profile_spy(student_mc_value)  # noqa: E731
+    times = {name: [] for name in ("bare", "traced", "profiled")}
+    for _ in range(repeats):
+        for name, fn in (("bare", bare), ("traced", traced), ("profiled", profiled)):
+            start = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - start)
+    med = {name: statistics.median(ts) for name, ts in times.items()}
+    print(f"library-call spy, a student's mc_value of 1,000 rollouts (median of {repeats}, interleaved):")
+    print(f"  bare                                  {med['bare'] * 1e3:8.1f} ms")
+    print(f"  under the spy (sys.settrace)          {med['traced'] * 1e3:8.1f} ms   "
+          f"{med['traced'] / med['bare']:.2f}x bare")
+    print(f"  under a sys.setprofile spy (before)   {med['profiled'] * 1e3:8.1f} ms   "
+          f"{med['profiled'] / med['bare']:.2f}x bare, {med['profiled'] / med['traced']:.2f}x the trace spy")
+
+
 def main():
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}, "
           f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")
@@ -147,6 +210,7 @@ def main():
     bench_evaluation()
     bench_gamma_one_refusal()
     bench_widget_calls()
+    bench_spy()
 
 
 if __name__ == "__main__":

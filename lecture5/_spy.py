@@ -49,6 +49,11 @@ def exempt(func):
     return active()
 
 
+def _counted_file(path: str) -> bool:
+    """Code from this file may count: it is lecture5's, and not the machinery that makes the call."""
+    return path.startswith(_PACKAGE) and not path.startswith(_NOT_COUNTED) and path not in _NOT_COUNTED_FILES
+
+
 def counts(frame, modules, allowed) -> str | None:
     """``"module.function"`` if entering ``frame`` is a call into the library that counts, else None.
 
@@ -56,10 +61,7 @@ def counts(frame, modules, allowed) -> str | None:
     when re-bound under another module's name.
     """
     code = frame.f_code
-    if code.co_name in allowed:
-        return None
-    path = code.co_filename
-    if not path.startswith(_PACKAGE) or path.startswith(_NOT_COUNTED) or path in _NOT_COUNTED_FILES:
+    if code.co_name in allowed or not _counted_file(code.co_filename):
         return None
     mod = frame.f_globals.get("__name__", "") or ""
     if not isinstance(mod, str):
@@ -92,27 +94,39 @@ def library_calls(func, *args, modules=("lecture5",), allowed=(), **kwargs):
         return results[0], sorted(set(names))
     seen = set()
 
+    # sys.settrace calls ``spy`` only when a frame of Python code is entered (C functions, lines and
+    # returns cost nothing: returning None leaves the frame untraced). sys.setprofile, which calls
+    # back on every C call and return too, made a spied rollout loop three times slower.
+    # Code from files outside what may count (numpy's, the student's) is looked at once.
+    outside = set()
+
     def spy(frame, event, arg):
-        inside = getattr(_INSIDE, "frame", None)
-        if event != "call":
-            if event == "return" and inside is frame:
-                _INSIDE.frame = None
-            return
-        if inside is not None:
-            return
-        if frame.f_code in _EXEMPT:
+        code = frame.f_code
+        if code in outside or getattr(_INSIDE, "frame", None) is not None:
+            return None
+        if code in _EXEMPT:
             _INSIDE.frame = frame
-            return
+            frame.f_trace_lines = False
+            return leave   # this frame's own tracer: its "return" ends the exemption
+        if not _counted_file(code.co_filename):
+            outside.add(code)
+            return None
         hit = counts(frame, modules, allowed)
         if hit:
             seen.add(hit)
+        return None
 
-    previous = sys.getprofile()
-    threading.setprofile(spy)
-    sys.setprofile(spy)
+    def leave(frame, event, arg):
+        if event == "return" and getattr(_INSIDE, "frame", None) is frame:
+            _INSIDE.frame = None
+        return leave
+
+    previous, previous_threads = sys.gettrace(), threading.gettrace()
+    threading.settrace(spy)
+    sys.settrace(spy)
     try:
         result = func(*args, **kwargs)
     finally:
-        sys.setprofile(previous)
-        threading.setprofile(None)
+        sys.settrace(previous)
+        threading.settrace(previous_threads)
     return result, sorted(seen)
