@@ -1,7 +1,7 @@
 """Test-side grading of the real course: the wrong answers of a chapter, and nbgrader autograde.
 
 The shipped package never reads ``tests/``; the tests that prove the grading properties
-(``test_grading_properties.py``) and the in-process hidden-test checks of the chapters
+(``tests/grading/test_properties.py``) and the in-process hidden-test checks of the chapters
 load their wrong answers and run nbgrader through this module::
 
     from tests import course_grading as CG
@@ -9,8 +9,12 @@ load their wrong answers and run nbgrader through this module::
 
 from __future__ import annotations
 
+import atexit
+import functools
 import importlib.util
+import shutil
 import tempfile
+import threading
 from pathlib import Path
 
 from lecture5 import course
@@ -54,6 +58,37 @@ def _scores(course_dir: Path, master_paths, submissions: dict, log: str) -> dict
     return results
 
 
+_RELEASING = threading.Lock()   # test_properties' batches start in threads when not under xdist
+
+
+def _released_course() -> Path:
+    with _RELEASING:
+        return _release_all()
+
+
+@functools.cache
+def _release_all() -> Path:
+    """A scratch course of every master, released once per process (``generate_assignment``: about
+    8 s for the eleven chapters together, 5 s for each alone); each batch grades in a copy of it."""
+    tmp = Path(tempfile.mkdtemp(prefix="l5-released-"))
+    atexit.register(shutil.rmtree, tmp, ignore_errors=True)
+    course_dir = course.scratch_course(tmp, course.masters())
+    course.release_to(course_dir)
+    return course_dir
+
+
+def _course_for(tmp: Path, master_paths) -> Path:
+    """A released course holding ``master_paths``, in ``tmp``: a copy of :func:`_released_course` when
+    they are masters of the course (the gradebook then knows every chapter; a submission that lacks
+    one is graded on the ones it has), else a course of their own."""
+    paths = [Path(p).resolve() for p in master_paths]
+    if all(p.parent == course.SOURCE.resolve() for p in paths):
+        return Path(shutil.copytree(_released_course(), Path(tmp) / "course"))
+    course_dir = course.scratch_course(Path(tmp), master_paths)
+    course.release_to(course_dir)
+    return course_dir
+
+
 def autograde(master_paths, submissions: dict, timeout: int | None = None) -> dict:
     """Autograde ``submissions`` with nbgrader in a throw-away copy of the course.
 
@@ -67,11 +102,11 @@ def autograde(master_paths, submissions: dict, timeout: int | None = None) -> di
     -------
     ``{student: {notebook_stem: {"score": float | None, "max_score": float,
     "cells": {grade_id: float | None}, "log": str}}}`` read back from the
-    gradebook. A score of ``None`` means nbgrader could not grade that notebook.
+    gradebook, for the notebooks of ``master_paths``. A score of ``None`` means nbgrader
+    could not grade that notebook.
     """
     with tempfile.TemporaryDirectory() as tmp:
-        course_dir = course.scratch_course(Path(tmp), master_paths)
-        course.release_to(course_dir)
+        course_dir = _course_for(Path(tmp), master_paths)
         for student, notebooks in submissions.items():
             folder = course_dir / "submitted" / student / ASSIGNMENT
             folder.mkdir(parents=True)
