@@ -53,13 +53,23 @@ def install_args(root: Path = ROOT) -> list[str]:
     return ["-c", "constraints.txt", "-e", ".[course,test]"]
 
 
+def workers(cores: int | None = None) -> int:
+    """pytest-xdist workers: one per core and half as many again. About a quarter of the suite's
+    time waits, not computes (kernels starting, sandboxed cells running out their timeouts, the
+    browser), so with one worker per core a quarter of the CPU stood idle (measured: 35 CPU-minutes
+    in a 24-minute run on two cores)."""
+    if cores is None:
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    return cores + cores // 2
+
+
 def parallel(args: list[str]) -> list[str]:
-    """pytest-xdist on every core, heavy modules kept whole on one worker (tests/conftest.py),
-    unless the arguments choose (``-n 0`` runs in one process)."""
+    """pytest-xdist on every core (:func:`workers`), heavy modules kept whole on one worker
+    (tests/conftest.py), unless the arguments choose (``-n 0`` runs in one process)."""
     if any(a in ("-n", "--numprocesses", "--dist", "no:xdist", "-pno:xdist")
            or a.startswith(("-n", "--numprocesses=", "--dist=")) for a in args):
         return []
-    return ["-n", "auto", "--dist", "loadgroup", "--no-loadscope-reorder"]
+    return ["-n", str(workers()), "--dist", "loadgroup", "--no-loadscope-reorder"]
 
 
 def _fingerprint() -> str:

@@ -4,7 +4,7 @@
 * The markers of the heavy tests, registered here and only here (:data:`TIERS`), and which
   tests carry them (:data:`HEAVY`): ``--quick`` leaves every one of them out, for iterating.
   ``python3 run.py test`` runs them all.
-* Under pytest-xdist (``run.py test`` passes ``-n auto --dist loadgroup``), each heavy module is
+* Under pytest-xdist (``run.py test`` passes ``-n <workers> --dist loadgroup``, one worker per core and half as many again), each heavy module is
   one group (:data:`SHARED`, :func:`group_of`) run by one worker, so its module fixture (an
   nbgrader batch, a sandboxed ``lecture5-grade`` run, the executed notebooks, the JupyterLab
   server) is built once; the longest groups start first (:data:`FIRST`); the rest is spread
