@@ -129,7 +129,12 @@ def main(argv: list[str]) -> int:
         code = _run(["bash", "scripts/install-sysdeps.sh"])
         if code != 0:
             return code
-        return _run([BIN / "python", "-m", "pytest", *parallel(rest), *rest])
+        # Bytecode caches (in the ignored __pycache__/ folders) let every pytest worker reuse the
+        # assertion-rewritten test modules instead of rewriting all of them: 4 s of each collection.
+        env = _env()
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        return subprocess.run([str(c) for c in (BIN / "python", "-m", "pytest", *parallel(rest), *rest)],
+                              cwd=ROOT, env=env).returncode
     if command == "bench":
         return _run([BIN / "python", "benchmarks/run.py", *rest])
     if command == "student":

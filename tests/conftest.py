@@ -90,9 +90,15 @@ def pytest_configure(config):
 
 
 def _under(item, place: str) -> bool:
-    path = Path(str(item.fspath)).resolve()
-    target = (ROOT / place).resolve()
-    return path == target or target in path.parents
+    """``item`` is in the file or folder ``place`` (relative to the repository). Paths are compared
+    as text: resolving each of 2,500 items' paths for each of ten places took 3 s of every collection."""
+    path = Path(item.path)
+    try:
+        rel = path.relative_to(ROOT).as_posix()
+    except ValueError:   # reached through a symlink
+        rel = path.resolve().relative_to(ROOT).as_posix()
+    place = place.rstrip("/")
+    return rel == place or rel.startswith(place + "/")
 
 
 def group_of(nodeid: str) -> str | None:
