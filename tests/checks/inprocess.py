@@ -103,7 +103,11 @@ def run_hidden(stem: str, replacements: dict) -> tuple[dict, list]:
 
     With replacements the run ends after the last grade cell of a replaced answer: what the
     tests ask is that those fail and no grade cell before them does, and later cells change
-    neither (a cell sees only what ran before it).
+    neither (a cell sees only what ran before it). The grade cells before the first replaced
+    answer are not run either, unless they remember something for a later one
+    (:func:`lecture5.grading.hidden.remember`): they come before every replaced cell, so they grade
+    the master's own answers, which :func:`test_master_answers_pass_every_hidden_test` runs whole
+    (chapter 4's Monte Carlo test alone is two seconds of every run of its later exercises).
     """
     os.environ["NBGRADER_EXECUTION"] = "autograde"  # simulations are not built, as under the grader
     hidden.begin_notebook()   # a new notebook: nothing remembered from another one
@@ -112,6 +116,7 @@ def run_hidden(stem: str, replacements: dict) -> tuple[dict, list]:
     cells = notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb"))
     own = own_grade_cells(cells)
     left = {g for a in replacements for g in own.get(a, [])} if replacements else None
+    before_first = bool(replacements)
     for cell in cells:
         if left is not None and not left:
             break
@@ -120,7 +125,10 @@ def run_hidden(stem: str, replacements: dict) -> tuple[dict, list]:
         if cell.is_solution:
             answer = cell.grade_id
             source = replacements.get(answer, cell.source)
+            before_first = before_first and answer not in replacements
         elif cell.is_grade:
+            if before_first and "remember(" not in cell.source:
+                continue
             graded.append(cell.grade_id)
             try:
                 exec(_python("\n".join(cell.lines(notebook.HIDDEN))), ns)  # noqa: S102
