@@ -19,7 +19,7 @@ def hidden_scores(stem, replacements=None, monkeypatch=None, whole_cell=False):
         src = cell.source
         if replacements and cell.grade_id in replacements:
             src = replacements[cell.grade_id]
-        src = "\n".join(line for line in src.splitlines() if not line.startswith("%"))
+        src = without_magics(src)
         if not cell.nbgrader and ("new_figure" in src or "widgets.show" in src):
             continue   # drawing only
         if cell.is_solution:
@@ -66,7 +66,7 @@ def hidden_failures(stem, replacements):
     cells = _cells(stem)
     ns = {"__name__": "__main__"}
     setup = next(c for c in cells if c.cell_type == "code").source
-    exec("\n".join(ln for ln in setup.splitlines() if not ln.startswith("%")), ns)
+    exec(without_magics(setup), ns)
     failed = set()
     for grade_id, src, hidden in _pairs(cells):
         src = replacements.get(grade_id, src)
@@ -78,7 +78,7 @@ def hidden_failures(stem, replacements):
     return failed
 
 
-def _python(source: str) -> str:
+def without_magics(source: str) -> str:
     """A cell as plain Python: magics (``%matplotlib inline``) dropped."""
     return "\n".join(line for line in source.splitlines() if not line.lstrip().startswith(("%", "!")))
 
@@ -131,7 +131,7 @@ def run_hidden(stem: str, replacements: dict) -> tuple[dict, list]:
                 continue
             graded.append(cell.grade_id)
             try:
-                exec(_python("\n".join(cell.lines(notebook.HIDDEN))), ns)  # noqa: S102
+                exec(without_magics("\n".join(cell.lines(notebook.HIDDEN))), ns)  # noqa: S102
             except Exception as exc:  # noqa: BLE001 — any failure of the hidden tests counts
                 failures[cell.grade_id] = (answer, f"{type(exc).__name__}: {exc}")
             if left is not None:
@@ -140,7 +140,7 @@ def run_hidden(stem: str, replacements: dict) -> tuple[dict, list]:
         else:
             source = cell.source
         try:
-            exec(_python(source), ns)  # noqa: S102
+            exec(without_magics(source), ns)  # noqa: S102
         except Exception:  # noqa: BLE001 — like nbgrader, an error outside a grade cell costs nothing by itself
             pass
     import matplotlib.pyplot as plt

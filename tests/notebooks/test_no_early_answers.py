@@ -27,6 +27,7 @@ import pytest
 
 from lecture5 import course, notebook
 
+from tests.checks.inprocess import without_magics
 from tests.notebooks.released import DRAWN as _DRAWN, executed_student
 
 MASTERS = course.masters()
@@ -85,8 +86,7 @@ def graded_answers(stem: str) -> dict[str, list[float]]:
             for cell in notebook.cells(notebook.load(course.SOURCE / f"{stem}.ipynb")):
                 if cell.cell_type != "code" or cell.is_grade:
                     continue
-                source = "\n".join(ln for ln in cell.source.splitlines() if not ln.lstrip().startswith("%"))
-                exec(source, ns)  # noqa: S102 - the course's own master, magics (%matplotlib) left out
+                exec(without_magics(cell.source), ns)  # noqa: S102 - the course's own master, magics left out
                 names = _assigned(cell.source) if cell.role == notebook.ANSWER else []
                 if names:
                     found[cell.grade_id] = [v for name in names for v in _flat(ns.get(name))]
