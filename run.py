@@ -102,8 +102,8 @@ def _env() -> dict:
     return env
 
 
-def _run(cmd, **kw) -> int:
-    return subprocess.run([str(c) for c in cmd], cwd=ROOT, env=_env(), **kw).returncode
+def _run(cmd, env=None, **kw) -> int:
+    return subprocess.run([str(c) for c in cmd], cwd=ROOT, env=_env() if env is None else env, **kw).returncode
 
 
 def main(argv: list[str]) -> int:
@@ -133,8 +133,7 @@ def main(argv: list[str]) -> int:
         # assertion-rewritten test modules instead of rewriting all of them: 4 s of each collection.
         env = _env()
         env.pop("PYTHONDONTWRITEBYTECODE", None)
-        return subprocess.run([str(c) for c in (BIN / "python", "-m", "pytest", *parallel(rest), *rest)],
-                              cwd=ROOT, env=env).returncode
+        return _run([BIN / "python", "-m", "pytest", *parallel(rest), *rest], env=env)
     if command == "bench":
         return _run([BIN / "python", "benchmarks/run.py", *rest])
     if command == "student":

@@ -32,6 +32,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import lecture5 as l5  # noqa: E402
+from _timing import side_by_side as side_by_side_ms  # noqa: E402  (benchmarks/: this script's folder)
 
 
 def median_time(fn, repeats):
@@ -185,16 +186,12 @@ def bench_spy(repeats=9):
             total += float(np.sum(0.9 ** np.arange(len(rewards)) * rewards))
         return total / 1000
 
-    bare = lambda: student_mc_value()  # noqa: E731
-    traced = lambda: _spy.library_calls(student_mc_value, modules=("lecture5.evaluation",))[0]  # noqa: E731
-    profiled = lambda: _profile_spy(student_mc_value)  # noqa: E731
-    times = {name: [] for name in ("bare", "traced", "profiled")}
-    for _ in range(repeats):
-        for name, fn in (("bare", bare), ("traced", traced), ("profiled", profiled)):
-            start = time.perf_counter()
-            fn()
-            times[name].append(time.perf_counter() - start)
-    med = {name: statistics.median(ts) for name, ts in times.items()}
+    wall = {name: ms for name, (ms, _) in side_by_side_ms({
+        "bare": lambda i: student_mc_value(),
+        "traced": lambda i: _spy.library_calls(student_mc_value, modules=("lecture5.evaluation",)),
+        "profiled": lambda i: _profile_spy(student_mc_value),
+    }, repeats).items()}
+    med = {name: statistics.median(ms) / 1e3 for name, ms in wall.items()}
     print(f"library-call spy, a student's mc_value of 1,000 rollouts (median of {repeats}, interleaved):")
     print(f"  bare                                  {med['bare'] * 1e3:8.1f} ms")
     print(f"  under the spy (sys.settrace)          {med['traced'] * 1e3:8.1f} ms   "
