@@ -112,7 +112,12 @@ def autograde(master_paths, submissions: dict, timeout: int | None = None) -> di
             folder.mkdir(parents=True)
             for name, nb in notebooks.items():
                 write(nb, folder / (Path(name).stem + ".ipynb"))
-        args = ["autograde", ASSIGNMENT, "--force"]
+        # ipc sockets under this batch's own folder, as lecture5-grade's kernels (grading/pipeline.py):
+        # TCP ports are picked before a kernel binds them, and batches side by side on the xdist
+        # workers could pick the same one (a kernel then dies before its first cell). nbgrader runs
+        # one kernel at a time; each takes the first socket names free under this prefix.
+        args = ["autograde", ASSIGNMENT, "--force", "--KernelManager.transport=ipc",
+                f"--KernelManager.ip={Path(tmp) / 'kernel'}"]
         if timeout:
             args.append(f"--Execute.timeout={int(timeout)}")
         proc = course.nbgrader(course_dir, *args)

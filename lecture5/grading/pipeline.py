@@ -24,6 +24,7 @@ True
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from ..notebook import ASSIGNMENT
@@ -130,8 +131,13 @@ def nbgrader_config(course_config: Path, root: Path, db_url: str, settings: Grad
         c.Execute.timeout = int(settings.timeout)
     c.GradingExecute.notebook_budget = int(settings.notebook_budget)
     c.GradingExecute.max_output_bytes = int(settings.max_output_bytes)
+    if settings.sandbox or os.name == "posix":
+        # ipc sockets in a folder of the kernel's own (Grader._autograde_one), never TCP ports: those
+        # cannot cross the sandbox's --unshare-net, and without it (--no-sandbox) the workers' kernels,
+        # started side by side, could pick the same port (a TCP port is chosen before the kernel
+        # binds it) and die before their first cell
+        c.KernelManager.transport = "ipc"
     if settings.sandbox:
         c.Execute.kernel_name = KERNEL_NAME
-        c.KernelManager.transport = "ipc"
         # KernelManager.ip and .connection_file: per kernel, in Grader._autograde_one
     return c

@@ -229,6 +229,9 @@ class Grader:
             sandbox.prepare_runtime(runtime, self.uid)
             sandbox.set_kernel_env(os.environ, scratch, self.uid, self.kernel_log, student)  # the launcher reads them
             os.environ["JUPYTER_RUNTIME_DIR"] = str(runtime)
+        elif self.config.KernelManager.get("transport") == "ipc":
+            sandbox.prepare_runtime(runtime, None)  # --no-sandbox: the sockets still get their own folder
+        if self.config.KernelManager.get("transport") == "ipc":
             # nbclient builds the kernel manager from the converter's config, built anew in _run
             self.config.KernelManager.ip = str(runtime / "kernel")
             self.config.KernelManager.connection_file = str(runtime / "kernel.json")

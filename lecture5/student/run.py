@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
+import tempfile
 from pathlib import Path
 
 from ..notebook import ANSWER, GRADE, HIDDEN, MARKERS, cells, read_notebook, visible_lines
@@ -25,7 +27,7 @@ from .find import find_chapters, notebook_folder
 from .manifest import chapter_specs
 from .table import NOT_TRIED, NOT_YET, PASSED, ChapterProgress, Exercise, Progress
 
-__all__ = ["RUNNING", "exercises", "visible", "state_of", "kernel_env", "run_chapter", "check_progress"]
+__all__ = ["RUNNING", "exercises", "visible", "state_of", "kernel_env", "kernel_config", "run_chapter", "check_progress"]
 
 #: Set in the kernels the hand-in starts: a chapter's own ``l5.handin()`` cell then does nothing.
 RUNNING = "LECTURE5_HANDIN_RUNNING"
@@ -134,9 +136,10 @@ def _execute(node, ch: ChapterProgress, timeout: float, bar, student: str | None
             bar.update(1)
 
     kernel = (node.get("metadata", {}).get("kernelspec") or {}).get("name", "python3")
+    sockets = tempfile.mkdtemp(prefix="l5-kernel-") if os.name == "posix" else None
     client = NotebookClient(node, timeout=timeout, interrupt_on_timeout=True, allow_errors=True,
                             kernel_name=kernel, resources={"metadata": {"path": str(ch.path.parent)}},
-                            on_cell_executed=executed, record_timing=False)
+                            on_cell_executed=executed, record_timing=False, config=kernel_config(sockets))
     try:
         client.execute(env=kernel_env(student))
     except DeadKernelError:
@@ -146,6 +149,24 @@ def _execute(node, ch: ChapterProgress, timeout: float, bar, student: str | None
     finally:
         if bar is not None and ticks[0] < code_cells:
             bar.update(code_cells - ticks[0])  # the cells a dead kernel never ran
+        if sockets is not None:
+            shutil.rmtree(sockets, ignore_errors=True)
+
+
+def kernel_config(sockets: str | None):
+    """nbclient's config for a hand-in kernel: with a folder ``sockets`` (POSIX), the kernel talks
+    over ipc sockets in it. Over TCP the ports are picked before the kernel binds them, so two
+    kernels starting at once elsewhere on the machine can pick the same one and this kernel dies
+    before it runs a cell (measured: 2 of 90 starts, six processes starting kernels side by side).
+    ``None`` (Windows, where there are no ipc sockets): TCP, as Jupyter's default."""
+    from traitlets.config import Config
+
+    config = Config()
+    if sockets is not None:
+        config.KernelManager.transport = "ipc"
+        config.KernelManager.ip = os.path.join(sockets, "k")
+        config.KernelManager.connection_file = os.path.join(sockets, "kernel.json")
+    return config
 
 
 def run_chapter(ch: ChapterProgress, node, timeout: float, bar=None, student: str | None = None) -> None:

@@ -5,6 +5,7 @@ The student record (lecture5.grading.results) is tested in test_results.py.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -74,6 +75,15 @@ def test_each_points_the_pipeline_at_its_own_folder(tmp_path):
     assert grader.Execute.timeout == 7 and _grader_config(root).Execute.timeout == 30
     assert grader.GradingExecute.notebook_budget == 120 and grader.GradingExecute.max_output_bytes == 1000
     assert grader.Execute.kernel_name == "lecture5-sandbox"
+
+
+@pytest.mark.parametrize("sandbox", [True, False])
+def test_the_graders_kernels_talk_over_ipc_sockets_sandboxed_or_not(tmp_path, sandbox):
+    """TCP cannot cross the sandbox's --unshare-net; without the sandbox, TCP ports picked side by side
+    by the workers' kernels could be the same one (Grader._autograde_one gives each kernel its folder)."""
+    if os.name != "posix" and not sandbox:
+        pytest.skip("no ipc sockets off POSIX")
+    assert _grader_config(tmp_path / "w0", sandbox=sandbox).KernelManager.transport == "ipc"
 
 
 def test_a_course_config_with_another_pipeline_is_refused(tmp_path):

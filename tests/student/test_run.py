@@ -3,6 +3,9 @@ or a broken file does (the rest still runs), and that a hidden-test region is ne
 
 from __future__ import annotations
 
+import os
+import tempfile
+
 import nbformat
 import pytest
 from nbformat.v4 import new_code_cell, new_markdown_cell
@@ -109,7 +112,7 @@ def test_hidden_test_regions_are_never_run(tmp_path, build):
              new_code_cell(leaky, metadata=build.meta("test-1", grade=True, locked=True, points=1))]
     nbformat.write(build.notebook(cells), tmp_path / "01_master.ipynb")
     progress = R.check_progress(tmp_path, chapters=["01_master.ipynb"], progress_bar=False)
-    assert [e.state for e in progress.chapters[0].exercises] == [PASSED]
+    assert (progress.chapters[0].problem, [e.state for e in progress.chapters[0].exercises]) == ("", [PASSED])
     assert "hidden test ran" not in progress.table()
 
 
@@ -117,8 +120,40 @@ def test_a_chapters_own_hand_in_cell_does_nothing_inside_the_run(tmp_path, chapt
     chapter(tmp_path / "01_one.ipynb", ["x1 = 1"],
             extra=[new_code_cell("import lecture5 as l5\nprint(l5.handin(name='inner'))")])
     progress = R.check_progress(tmp_path, chapters=["01_one.ipynb"], progress_bar=False)
-    assert [e.state for e in progress.chapters[0].exercises] == [PASSED]
+    assert (progress.chapters[0].problem, [e.state for e in progress.chapters[0].exercises]) == ("", [PASSED])
     assert not list(tmp_path.glob("*.zip"))
+
+
+def test_kernels_talk_over_ipc_sockets_in_a_folder_of_their_own_on_posix(tmp_path):
+    """No TCP port to race for (two kernels starting at once could pick the same one), and the
+    sockets' path stays short (a Unix socket's path has at most 104-108 bytes)."""
+    config = R.kernel_config(str(tmp_path))
+    assert config.KernelManager.transport == "ipc"
+    assert config.KernelManager.ip == str(tmp_path / "k")
+    assert config.KernelManager.connection_file == str(tmp_path / "kernel.json")
+    assert "transport" not in R.kernel_config(None).KernelManager  # Windows: Jupyter's TCP
+
+
+@pytest.mark.skipif(os.name != "posix", reason="ipc sockets are POSIX only")
+def test_a_run_uses_ipc_sockets_and_removes_their_folder(tmp_path, chapter, monkeypatch):
+    chapter(tmp_path / "01_one.ipynb", ["x1 = 1"],
+            extra=[new_code_cell("import json, os\nfrom ipykernel.connect import get_connection_file\n"
+                                 "print(json.load(open(get_connection_file()))['transport'])")])
+    sockets = tmp_path / "tmp"
+    sockets.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(sockets))
+    seen = []
+    monkeypatch.setattr(R, "_execute", _spying(R._execute, seen))
+    progress = R.check_progress(tmp_path, chapters=["01_one.ipynb"], progress_bar=False)
+    assert [e.state for e in progress.chapters[0].exercises] == [PASSED]
+    assert seen == ["ipc"] and not list(sockets.iterdir())
+
+
+def _spying(execute, seen):
+    def run(node, ch, *args, **kwargs):
+        execute(node, ch, *args, **kwargs)
+        seen.extend(o.get("text", "").strip() for o in node.cells[-1].outputs if o.get("name") == "stdout")
+    return run
 
 
 def test_a_course_without_chapters_is_refused(tmp_path):
