@@ -63,14 +63,14 @@ def _env() -> dict:
     return env
 
 
-def nbgrader(course: Path, *args: str) -> subprocess.CompletedProcess:
+def nbgrader(course: Path, *args: str, env: dict | None = None) -> subprocess.CompletedProcess:
     """Run this environment's ``nbgrader`` command in the course folder ``course``.
 
     Its output is captured (text); the venv's ``bin/`` comes first on ``PATH``, because
-    nbgrader runs ``alembic`` from there.
+    nbgrader runs ``alembic`` from there. ``env``: variables to set on top of this process's.
     """
     cmd = [str(Path(sys.executable).parent / "nbgrader"), *args]
-    return subprocess.run(cmd, cwd=course, env=_env(), capture_output=True, text=True)
+    return subprocess.run(cmd, cwd=course, env={**_env(), **(env or {})}, capture_output=True, text=True)
 
 
 def scratch_course(tmp: Path, master_paths) -> Path:

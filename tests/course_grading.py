@@ -18,9 +18,11 @@ import threading
 from pathlib import Path
 
 from lecture5 import course
+from tests import zygote
 from lecture5.notebook import ASSIGNMENT, write
 
-WRONG_ANSWERS = Path(__file__).resolve().parent / "wrong_answers"
+ROOT = Path(__file__).resolve().parent.parent
+WRONG_ANSWERS = ROOT / "tests" / "wrong_answers"
 
 
 def wrong_answers(stem: str) -> dict:
@@ -117,8 +119,9 @@ def autograde(master_paths, submissions: dict, timeout: int | None = None) -> di
         # workers could pick the same one (a kernel then dies before its first cell). nbgrader runs
         # one kernel at a time; each takes the first socket names free under this prefix.
         args = ["autograde", ASSIGNMENT, "--force", "--KernelManager.transport=ipc",
-                f"--KernelManager.ip={Path(tmp) / 'kernel'}"]
+                f"--KernelManager.ip={Path(tmp) / 'kernel'}",
+                "--Execute.kernel_manager_class=tests.zygote.ForkingKernelManager"]
         if timeout:
             args.append(f"--Execute.timeout={int(timeout)}")
-        proc = course.nbgrader(course_dir, *args)
+        proc = course.nbgrader(course_dir, *args, env={**zygote.environ(), "PYTHONPATH": str(ROOT)})
         return _scores(course_dir, master_paths, submissions, proc.stdout + proc.stderr)
