@@ -47,11 +47,13 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .fontlist import build_font_list
 from .settings import GradingSettings
 
-__all__ = ["KERNEL_NAME", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "STUDENT_VAR", "SandboxSettings", "SandboxError",
-           "install_kernel_spec", "sandbox_uid", "prepare_scratch", "prepare_runtime", "missing_tools",
-           "interpreter_paths", "system_paths", "mount_plan", "bwrap_args", "set_kernel_env"]
+__all__ = ["KERNEL_NAME", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "STUDENT_VAR", "MPL_DIR", "SandboxSettings",
+           "SandboxError", "install_kernel_spec", "sandbox_uid", "prepare_scratch",
+           "prepare_runtime", "missing_tools", "interpreter_paths", "system_paths", "mount_plan", "bwrap_args",
+           "set_kernel_env"]
 
 KERNEL_NAME = "lecture5-sandbox"
 
@@ -65,6 +67,11 @@ STDERR_VAR = "L5_SANDBOX_STDERR"
 #: The submitting student's id, passed through to the kernel (the launcher clears everything else):
 #: the personal items (:mod:`lecture5.personal`) of the kernel print that student's numbers.
 STUDENT_VAR = "LECTURE5_STUDENT"
+
+#: The kernel's matplotlib folder (``MPLCONFIGDIR``), in its fresh ``/tmp``. The launcher puts a copy
+#: of the font list (:func:`lecture5.grading.fontlist.build_font_list`) there, so that no kernel scans
+#: the system's fonts again.
+MPL_DIR = "/tmp/mpl"
 
 _TOOLS = ("bwrap", "prlimit")
 
@@ -327,9 +334,15 @@ if os.environ.get(STDERR_VAR):
     os.dup2(fd, 1)
 args = ["prlimit", "--as=%d" % S["memory"], "--nproc=%d" % S["nproc"], "--fsize=%d" % S["fsize"],
         "--core=0", "--", "bwrap"] + bwrap_args(plan)
+if S.get("fontlist"):
+    # a copy in the kernel's own MPL_DIR (writable, as matplotlib wants it), not a bind of the file
+    fd = os.open(S["fontlist"], os.O_RDONLY)
+    os.set_inheritable(fd, True)
+    args += ["--perms", "1777", "--dir", MPL_DIR, "--perms", "0644", "--file", str(fd),
+             MPL_DIR + "/" + os.path.basename(S["fontlist"])]
 args += ["--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts", "--hostname", "lecture5",
          "--die-with-parent", "--new-session", "--clearenv"]
-env = {"PATH": S["path"], "HOME": "/tmp", "MPLCONFIGDIR": "/tmp/mpl", "MPLBACKEND": "Agg",
+env = {"PATH": S["path"], "HOME": "/tmp", "MPLCONFIGDIR": MPL_DIR, "MPLBACKEND": "Agg",
        "LANG": "C.UTF-8", "PYTHONNOUSERSITE": "1", "PYTHONDONTWRITEBYTECODE": "1",
        "OPENBLAS_NUM_THREADS": "1", "MALLOC_ARENA_MAX": "2", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
        "NBGRADER_EXECUTION": os.environ.get("NBGRADER_EXECUTION", "autograde")}
@@ -366,7 +379,7 @@ def _launcher_script(s: dict) -> str:
                                                             bwrap_args))
     constants = "\n".join(f"{name} = {value!r}" for name, value in
                           (("SCRATCH_VAR", SCRATCH_VAR), ("UID_VAR", UID_VAR), ("STDERR_VAR", STDERR_VAR),
-                           ("STUDENT_VAR", STUDENT_VAR)))
+                           ("STUDENT_VAR", STUDENT_VAR), ("MPL_DIR", MPL_DIR)))
     return (_LAUNCHER.replace("SETTINGS", json.dumps(s), 1).replace("CONSTANTS", constants, 1)
             .replace("FUNCTIONS", functions, 1))
 
@@ -380,6 +393,9 @@ def install_kernel_spec(data_dir: Path, settings: SandboxSettings) -> Path:
     spec_dir = Path(data_dir) / "kernels" / KERNEL_NAME
     spec_dir.mkdir(parents=True, exist_ok=True)
     s = _launcher_settings(settings)
+    fontlist = build_font_list(spec_dir / "mpl", s["path"])
+    if fontlist is not None:   # (no None in s: the launcher reads it as Python source)
+        s["fontlist"] = str(fontlist)
     launcher = spec_dir / "launch.py"
     launcher.write_text(_launcher_script(s), encoding="utf-8")
     (spec_dir / "sandbox.json").write_text(json.dumps(s, indent=1), encoding="utf-8")

@@ -340,6 +340,25 @@ def test_the_kernel_imports_numpy_matplotlib_lecture5_and_writes_its_scratch(hos
 
 
 @needs_sandbox
+def test_the_kernel_finds_matplotlibs_font_list_ready_in_its_own_folder(host):
+    """The grader builds the font list once (sandbox.build_font_list); each kernel gets a copy in its
+    own MPL_DIR instead of scanning the system's fonts again, and may still write there."""
+    code = ("import io, logging, os\nlog = io.StringIO()\nlogger = logging.getLogger('matplotlib')\n"
+            "logger.addHandler(logging.StreamHandler(log)); logger.setLevel(logging.INFO)\n"
+            f"before = sorted(os.listdir({sandbox.MPL_DIR!r}))\n"
+            "import matplotlib, matplotlib.font_manager as fm\n"
+            f"open(os.path.join({sandbox.MPL_DIR!r}, 'mine.txt'), 'w').write('x')\n"
+            "print('FONTS', before, matplotlib.get_cachedir(), len(fm.fontManager.ttflist) > 0, "
+            "'generated new fontManager' in log.getvalue())")
+    with _kernel(host, "fonts") as k:
+        status, text = k.run(code, timeout=60)
+    assert status == "ok", text
+    fontlist = json.loads((host["data"] / "kernels" / sandbox.KERNEL_NAME / "sandbox.json").read_text())["fontlist"]
+    line = text.split("FONTS ", 1)[1].splitlines()[0]
+    assert line == f"[{Path(fontlist).name!r}] {sandbox.MPL_DIR} True False", text
+
+
+@needs_sandbox
 def test_probe_passes_here_and_fails_on_a_leaky_allowlist(host):
     result = probe.probe(host["data"], host["out"] / "work" / "probe", host["uid"],
                            sensitive=host["protected"] + [str(host["base"] / "old-out")],
