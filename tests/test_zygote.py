@@ -30,9 +30,12 @@ def _run(tmp_path, sources, monkeypatch, timeout=30, env=None):
 
 
 def test_the_kernel_is_a_fork_of_the_warm_zygote(tmp_path, monkeypatch):
-    (out, errors), = _run(tmp_path, ["import sys, os\nprint('matplotlib.pyplot' in sys.modules, os.getppid() != "
-                                     f"{os.getpid()}, os.getcwd())"], monkeypatch)
-    assert errors == [] and out == f"True True {tmp_path}"
+    (out, errors), = _run(tmp_path, ["import sys, os\nfrom ipykernel.kernelapp import IPKernelApp\n"
+                                     "print('matplotlib.pyplot' in sys.modules, os.getppid() != "
+                                     f"{os.getpid()}, os.getcwd(), IPKernelApp.instance().parent_handle)"],
+                          monkeypatch)
+    # the zygote's child, which took pyplot along; in the folder asked for; it knows who started it
+    assert errors == [] and out == f"True True {tmp_path} {os.getpid()}"
 
 
 def test_each_kernel_has_fresh_random_state_and_the_environment_asked_for(tmp_path, monkeypatch):

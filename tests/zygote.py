@@ -11,7 +11,10 @@ What a forked kernel shares with the zygote: the modules of :data:`PRELOAD`, imp
 notebook code, exactly as a notebook's own first cell would import them, and untouched since.
 What it does not share: everything a kernel starts itself (its sockets, its IPython shell and
 user namespace, its connection file, its ``sys.argv`` and environment) and the random state
-(``random`` and numpy's global generator are reseeded from the OS, as in a new process).
+(``random`` and numpy's global generator are reseeded from the OS, as in a new process). What
+those modules read from the environment when they were imported, they read from the zygote's,
+which is the test process's, as nbgrader's and so its kernels' is; ipykernel's one variable that
+nbgrader's side sets per kernel (``JPY_PARENT_PID``) is passed on the kernel's command line.
 
 Only the tests use this. lecture5-grade's kernels each start in a sandbox of their own
 (lecture5/grading/sandbox.py), which a fork of one shared process could not be.
@@ -96,6 +99,9 @@ def _kernel(request: dict, fds: list[int]) -> None:
         if sys.path and sys.path[0] == "":
             del sys.path[0]   # as ipykernel_launcher does: not the zygote's folder
         sys.argv = ["ipykernel_launcher", *request["argv"]]
+        if os.environ.get("JPY_PARENT_PID"):
+            # ipykernel read this variable when the zygote imported it, from the zygote's environment
+            sys.argv.append(f"--IPKernelApp.parent_handle={int(os.environ['JPY_PARENT_PID'])}")
         from ipykernel import kernelapp
 
         kernelapp.launch_new_instance()
@@ -235,7 +241,9 @@ class ForkingProvisioner(LocalProvisioner):
         path = os.environ.get(SOCKET_VAR)
         if not path or not forkable(cmd):
             return await super().launch_kernel(cmd, **kwargs)
-        request = {"argv": list(cmd[3:]), "env": dict(kwargs.get("env") or os.environ),
+        # JPY_PARENT_PID as jupyter_client's launcher sets it (the kernel then prints no banner, and
+        # watches its own parent, the zygote)
+        request = {"argv": list(cmd[3:]), "env": {**(kwargs.get("env") or os.environ), "JPY_PARENT_PID": str(os.getpid())},
                    "cwd": str(kwargs.get("cwd") or os.getcwd())}
         with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as conn:
             conn.connect(path)

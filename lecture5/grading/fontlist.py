@@ -2,9 +2,10 @@
 
 matplotlib scans the system's fonts the first time it is imported with an empty ``MPLCONFIGDIR``
 and keeps what it found in ``fontlist-v*.json`` there. Every sandboxed kernel starts with a fresh
-``/tmp``, so every kernel did that scan again (about 0.3 s of CPU each, measured). The grader now
-builds the file once, when it writes the kernel spec, and the launcher copies it into each kernel's
-own matplotlib folder.
+``/tmp``, so every kernel did that scan again. The grader now builds the file once, when it writes
+the kernel spec, and the launcher copies it into each kernel's own matplotlib folder: a kernel's
+start, pyplot and first figure take about 0.23 s less of its CPU, 1.22 s → 0.99 s
+(``python3 run.py bench kernels``, side by side).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ def build_font_list(folder: Path, path: str) -> Path | None:
     """matplotlib's font list (``fontlist-v*.json``) written into ``folder`` by this interpreter, in an
     environment like the kernel's (``HOME`` empty, ``PATH`` its ``path``): the fonts of the system
     folders, which the sandbox binds, and matplotlib's own. ``None`` if none was written; each kernel
-    then builds its own, as it always did (about 0.3 s of CPU each, measured, which this saves).
+    then builds its own, as it always did.
     """
     folder = Path(folder)
     if folder.exists():

@@ -1,0 +1,132 @@
+"""Benchmark of a kernel's start, side by side: what the sandbox's font list and the tests' zygote save.
+
+Each kernel runs the start of a course notebook (``%matplotlib inline``, pyplot, one figure drawn)
+and reports its own CPU time (``getrusage`` of the kernel process: the launcher and nbclient are
+not counted). Interleaved, on the same machine load:
+
+* a sandboxed kernel of lecture5-grade (lecture5/grading/sandbox.py) with the font list the grader
+  builds once (lecture5/grading/fontlist.py), and without it (matplotlib scans the fonts itself);
+* a kernel of the tests' nbgrader batches forked from the warm zygote (tests/zygote.py), and one
+  started as usual (``python -m ipykernel_launcher``). A forked kernel's CPU leaves out what the
+  zygote did once for all: that is the saving.
+
+The sandboxed pair needs bwrap and prlimit (skipped without them). ``--repeats N`` (default 6).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))  # a script's sys.path holds benchmarks/, not the root: `tests.…` lives there
+
+CODE = ("%matplotlib inline\nimport matplotlib.pyplot as plt\nfig = plt.figure(); plt.plot([1, 2]); fig.canvas.draw()\n"
+        "import resource; r = resource.getrusage(resource.RUSAGE_SELF); print('CPU', r.ru_utime + r.ru_stime)")
+
+
+def _cpu(text: str) -> float:
+    return float(text.split("CPU", 1)[1].split()[0]) * 1e3
+
+
+def _sandboxed(base: Path) -> dict:
+    """``{name: fn(i) -> (wall ms, kernel CPU ms)}`` for sandboxed kernels with and without the font list."""
+    from lecture5.grading import probe, sandbox
+
+    out = base / "out"
+    out.mkdir(parents=True)
+    specs = {}
+    for tag in ("with the font list", "without it"):
+        data = out / f"k{len(specs)}"
+        sandbox.install_kernel_spec(data, sandbox.SandboxSettings(readonly=sandbox.interpreter_paths(),
+                                                                  protected=[str(out)]))
+        if tag == "without it":   # the launcher as it was: matplotlib builds its own list
+            spec = data / "kernels" / sandbox.KERNEL_NAME
+            settings = json.loads((spec / "sandbox.json").read_text())
+            settings.pop("fontlist", None)
+            (spec / "launch.py").write_text(sandbox._launcher_script(settings))
+        specs[tag] = data
+
+    def run(tag):
+        def fn(i):
+            t0 = time.perf_counter()
+            with probe.SandboxKernel(specs[tag], out / "work" / f"{len(tag)}-{i}", sandbox.sandbox_uid(0),
+                                     timeout=60) as k:
+                status, text = k.run(CODE, timeout=60)
+            if status != "ok":
+                raise RuntimeError(text)
+            return (time.perf_counter() - t0) * 1e3, _cpu(text)
+        return fn
+
+    return {f"sandboxed kernel, {tag}": run(tag) for tag in specs}
+
+
+def _tests_kernels(base: Path) -> dict:
+    """``{name: fn}`` for a kernel forked from the zygote and one started as usual."""
+    from nbclient import NotebookClient
+    from nbformat.v4 import new_code_cell, new_notebook
+
+    from tests import zygote
+
+    socket_path = zygote.environ()[zygote.SOCKET_VAR]
+
+    def run(forked):
+        def fn(i):
+            nb = new_notebook(cells=[new_code_cell(CODE)],
+                              metadata={"kernelspec": {"name": "python3", "display_name": "Python 3"}})
+            kw = {"kernel_manager_class": zygote.ForkingKernelManager} if forked else {}
+            os.environ[zygote.SOCKET_VAR] = socket_path
+            t0 = time.perf_counter()
+            NotebookClient(nb, timeout=60, kernel_name="python3", resources={"metadata": {"path": str(base)}},
+                           **kw).execute()
+            text = "".join(o.get("text", "") for o in nb.cells[0].outputs)
+            return (time.perf_counter() - t0) * 1e3, _cpu(text)
+        return fn
+
+    return {"tests' kernel, forked from the zygote": run(True), "tests' kernel, started as usual": run(False)}
+
+
+def _compare(fns: dict, repeats: int) -> None:
+    samples = {name: ([], []) for name in fns}
+    for i in range(repeats):
+        for name, fn in fns.items():   # interleaved: every variant under the same load
+            wall, cpu = fn(i)
+            samples[name][0].append(wall)
+            samples[name][1].append(cpu)
+    medians = {}
+    for name, (wall, cpu) in samples.items():
+        medians[name] = statistics.median(cpu)
+        print(f"{name:44s} kernel CPU median {medians[name]:7.0f} ms   wall median {statistics.median(wall):7.0f} ms"
+              f"   (n={repeats})")
+    (a, ca), (b, cb) = list(medians.items())
+    print(f"{'':44s} kernel CPU ratio {ca / cb:.2f} ({cb - ca:+.0f} ms a kernel)")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=6)
+    args = parser.parse_args(argv)
+    from lecture5.grading import sandbox
+
+    base = Path(tempfile.mkdtemp(prefix="l5-bench-kernels-", dir="/var/tmp" if os.path.isdir("/var/tmp") else None))
+    base.chmod(0o755)   # the sandbox uid walks through it to its kernel's folders
+    try:
+        if sandbox.missing_tools():
+            print(f"sandboxed kernels: skipped (missing {', '.join(sandbox.missing_tools())})")
+        else:
+            _compare(_sandboxed(base / "sandbox"), args.repeats)
+        _compare(_tests_kernels(base), args.repeats)
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
