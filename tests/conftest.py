@@ -74,9 +74,14 @@ SHARED = {
 SPLIT = {"tests/grading/test_properties.py": "path", "tests/notebooks/test_notebooks.py": "path",
          "tests/notebooks/test_no_early_answers.py": "path"}
 
-#: The longest groups, longest first: they start first, so that none is left to run alone at the end.
-FIRST = ("browser", "personal-grading", "grade-cli", "grade-tamper", "handin-roundtrip", "properties", "released-notebooks",
-         "grade-sandbox", "publish", "binder-env")
+#: The longest groups start first, so that none is left to run alone at the end; and the ones that
+#: mostly wait (the browser, the sandboxed batches: about half their time is kernels starting, cells
+#: running out their timeouts, pages loading) alternate with the ones that compute (the property
+#: batches of the longest chapters), so that the workers' waits leave no core idle. Before, the five
+#: waiting groups started together and the two cores were 71% busy over the run (measured).
+FIRST = ("browser", "properties-09_dagger_preview", "personal-grading", "properties-06_behavior_cloning", "grade-cli",
+         "properties-08_cliff_cost", "grade-tamper", "properties-02_policy_trajectory", "handin-roundtrip",
+         "properties", "released-notebooks", "grade-sandbox", "publish", "binder-env")
 
 
 def pytest_addoption(parser):
