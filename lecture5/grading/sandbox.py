@@ -380,7 +380,8 @@ def _launcher_script(s: dict) -> str:
     constants = "\n".join(f"{name} = {value!r}" for name, value in
                           (("SCRATCH_VAR", SCRATCH_VAR), ("UID_VAR", UID_VAR), ("STDERR_VAR", STDERR_VAR),
                            ("STUDENT_VAR", STUDENT_VAR), ("MPL_DIR", MPL_DIR)))
-    return (_LAUNCHER.replace("SETTINGS", json.dumps(s), 1).replace("CONSTANTS", constants, 1)
+    # repr, not JSON: the settings become Python source, where JSON's null, true and false are no names
+    return (_LAUNCHER.replace("SETTINGS", repr(s), 1).replace("CONSTANTS", constants, 1)
             .replace("FUNCTIONS", functions, 1))
 
 
@@ -394,7 +395,7 @@ def install_kernel_spec(data_dir: Path, settings: SandboxSettings) -> Path:
     spec_dir.mkdir(parents=True, exist_ok=True)
     s = _launcher_settings(settings)
     fontlist = build_font_list(spec_dir / "mpl", s["path"])
-    if fontlist is not None:   # (no None in s: the launcher reads it as Python source)
+    if fontlist is not None:
         s["fontlist"] = str(fontlist)
     launcher = spec_dir / "launch.py"
     launcher.write_text(_launcher_script(s), encoding="utf-8")

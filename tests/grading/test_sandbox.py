@@ -154,6 +154,11 @@ def test_the_launcher_reads_the_protocol_by_its_constants():
         assert script.count(value) == 1  # only in its definition: the code uses the constant
     namespace = {}
     exec(script.split("conn = ", 1)[0].replace("from __future__ import annotations", ""), namespace)
+    # the settings are read as Python: any JSON value survives, None and booleans too
+    odd = {"memory": 1, "none": None, "yes": True, "quote": "it's \"x\"\\"}
+    tail = {}
+    exec(sandbox._launcher_script(odd).split("conn = ", 1)[0].replace("from __future__ import annotations", ""), tail)
+    assert tail["S"] == odd
     assert namespace["mount_plan"](["/usr"], ["/srv/out/w/s"], None, ["/srv/out"]) == \
         mount_plan(["/usr"], ["/srv/out/w/s"], None, ["/srv/out"])  # the copies are the module's functions
 
