@@ -57,8 +57,9 @@ def workers(cores: int | None = None) -> int:
     """pytest-xdist workers: one per core and half as many again. About a quarter of the suite's
     time waits, not computes (kernels starting, sandboxed cells running out their timeouts, the
     browser), so with one worker per core a quarter of the CPU stood idle (measured: 35 CPU-minutes
-    in a 24-minute run on two cores). Two per core is too many: four workers on two cores took
-    19 min 7 s and 28 CPU-minutes for the run that three did in 15 min 36 s and 23 (one run each)."""
+    in a 24-minute run on two cores). Four workers on two cores were no faster: 19 min 7 s, against
+    15 min 36 s and 19 min 14 s in two runs of three, on fresh clones (this machine's noise is that
+    large)."""
     if cores is None:
         cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
     return cores + cores // 2
