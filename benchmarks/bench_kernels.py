@@ -19,14 +19,14 @@ import argparse
 import json
 import os
 import shutil
-import statistics
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # a script's sys.path holds benchmarks/, not the root: `tests.…` lives there
+
+from _timing import line, side_by_side  # noqa: E402  (benchmarks/: this script's folder)
 
 CODE = ("%matplotlib inline\nimport matplotlib.pyplot as plt\nfig = plt.figure(); plt.plot([1, 2]); fig.canvas.draw()\n"
         "import resource; r = resource.getrusage(resource.RUSAGE_SELF); print('CPU', r.ru_utime + r.ru_stime)")
@@ -37,7 +37,7 @@ def _cpu(text: str) -> float:
 
 
 def _sandboxed(base: Path) -> dict:
-    """``{name: fn(i) -> (wall ms, kernel CPU ms)}`` for sandboxed kernels with and without the font list."""
+    """``{name: fn(i) -> kernel CPU ms}`` for sandboxed kernels with and without the font list."""
     from lecture5.grading import probe, sandbox
 
     out = base / "out"
@@ -56,13 +56,12 @@ def _sandboxed(base: Path) -> dict:
 
     def run(tag):
         def fn(i):
-            t0 = time.perf_counter()
             with probe.SandboxKernel(specs[tag], out / "work" / f"{len(tag)}-{i}", sandbox.sandbox_uid(0),
                                      timeout=60) as k:
                 status, text = k.run(CODE, timeout=60)
             if status != "ok":
                 raise RuntimeError(text)
-            return (time.perf_counter() - t0) * 1e3, _cpu(text)
+            return _cpu(text)
         return fn
 
     return {f"sandboxed kernel, {tag}": run(tag) for tag in specs}
@@ -83,30 +82,24 @@ def _tests_kernels(base: Path) -> dict:
                               metadata={"kernelspec": {"name": "python3", "display_name": "Python 3"}})
             kw = {"kernel_manager_class": zygote.ForkingKernelManager} if forked else {}
             os.environ[zygote.SOCKET_VAR] = socket_path
-            t0 = time.perf_counter()
             NotebookClient(nb, timeout=60, kernel_name="python3", resources={"metadata": {"path": str(base)}},
                            **kw).execute()
-            text = "".join(o.get("text", "") for o in nb.cells[0].outputs)
-            return (time.perf_counter() - t0) * 1e3, _cpu(text)
+            return _cpu("".join(o.get("text", "") for o in nb.cells[0].outputs))
         return fn
 
     return {"tests' kernel, forked from the zygote": run(True), "tests' kernel, started as usual": run(False)}
 
 
 def _compare(fns: dict, repeats: int) -> None:
-    samples = {name: ([], []) for name in fns}
-    for i in range(repeats):
-        for name, fn in fns.items():   # interleaved: every variant under the same load
-            wall, cpu = fn(i)
-            samples[name][0].append(wall)
-            samples[name][1].append(cpu)
-    medians = {}
-    for name, (wall, cpu) in samples.items():
-        medians[name] = statistics.median(cpu)
-        print(f"{name:44s} kernel CPU median {medians[name]:7.0f} ms   wall median {statistics.median(wall):7.0f} ms"
-              f"   (n={repeats})")
-    (a, ca), (b, cb) = list(medians.items())
-    print(f"{'':44s} kernel CPU ratio {ca / cb:.2f} ({cb - ca:+.0f} ms a kernel)")
+    """Interleave ``fns`` (:func:`_timing.side_by_side`), each of which returns its kernel's CPU ms;
+    print the kernel CPU and wall lines and the ratio of the first variant to the second."""
+    kernel_cpu = {name: [] for name in fns}
+    wall = side_by_side({name: (lambda i, name=name, fn=fn: kernel_cpu[name].append(fn(i)))
+                         for name, fn in fns.items()}, repeats)
+    medians = [line(f"{name} (kernel CPU)", kernel_cpu[name]) for name in fns]
+    for name in fns:
+        line(f"{name} (wall)", wall[name][0])
+    print(f"kernel CPU ratio {medians[0] / medians[1]:.2f} ({medians[1] - medians[0]:+.0f} ms a kernel)")
 
 
 def main(argv=None) -> int:

@@ -18,8 +18,8 @@ import threading
 from pathlib import Path
 
 from lecture5 import course
-from tests import zygote
 from lecture5.notebook import ASSIGNMENT, write
+from tests import zygote
 
 ROOT = Path(__file__).resolve().parent.parent
 WRONG_ANSWERS = ROOT / "tests" / "wrong_answers"

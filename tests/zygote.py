@@ -30,12 +30,14 @@ import atexit
 import importlib
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import sys
 import tempfile
 import time
+import uuid
 from pathlib import Path
 
 from jupyter_client.manager import AsyncKernelManager
@@ -185,8 +187,6 @@ def _stop(proc, folder) -> None:
         proc.wait(timeout=5)
     except subprocess.TimeoutExpired:
         proc.kill()
-    import shutil
-
     shutil.rmtree(folder, ignore_errors=True)
 
 
@@ -243,8 +243,8 @@ class ForkingProvisioner(LocalProvisioner):
             return await super().launch_kernel(cmd, **kwargs)
         # JPY_PARENT_PID as jupyter_client's launcher sets it (the kernel then prints no banner, and
         # watches its own parent, the zygote)
-        request = {"argv": list(cmd[3:]), "env": {**(kwargs.get("env") or os.environ), "JPY_PARENT_PID": str(os.getpid())},
-                   "cwd": str(kwargs.get("cwd") or os.getcwd())}
+        env = {**(kwargs.get("env") or os.environ), "JPY_PARENT_PID": str(os.getpid())}
+        request = {"argv": list(cmd[3:]), "env": env, "cwd": str(kwargs.get("cwd") or os.getcwd())}
         with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as conn:
             conn.connect(path)
             socket.send_fds(conn, [json.dumps(request).encode() + b"\n"], [1, 2])   # as Popen would inherit them
@@ -260,13 +260,7 @@ class ForkingKernelManager(AsyncKernelManager):
 
     async def _async_pre_start_kernel(self, **kw):
         if self.provisioner is None:
-            self.kernel_id = self.kernel_id or kw.pop("kernel_id", None) or _new_id()
+            self.kernel_id = self.kernel_id or kw.pop("kernel_id", None) or str(uuid.uuid4())
             self.provisioner = ForkingProvisioner(kernel_id=self.kernel_id, kernel_spec=self.kernel_spec,
                                                   parent=self)
         return await super()._async_pre_start_kernel(**kw)
-
-
-def _new_id() -> str:
-    import uuid
-
-    return str(uuid.uuid4())

@@ -224,14 +224,15 @@ class Grader:
         scratch = self.root / "scratch" / student
         self._kernels += 1
         runtime = self.root / "runtime" / f"k{self._kernels}"
+        ipc = self.config.KernelManager.get("transport") == "ipc"   # always with the sandbox, and on POSIX
         if self.settings.sandbox:
             sandbox.prepare_scratch(scratch, self.uid)
             sandbox.prepare_runtime(runtime, self.uid)
             sandbox.set_kernel_env(os.environ, scratch, self.uid, self.kernel_log, student)  # the launcher reads them
             os.environ["JUPYTER_RUNTIME_DIR"] = str(runtime)
-        elif self.config.KernelManager.get("transport") == "ipc":
+        elif ipc:
             sandbox.prepare_runtime(runtime, None)  # --no-sandbox: the sockets still get their own folder
-        if self.config.KernelManager.get("transport") == "ipc":
+        if ipc:
             # nbclient builds the kernel manager from the converter's config, built anew in _run
             self.config.KernelManager.ip = str(runtime / "kernel")
             self.config.KernelManager.connection_file = str(runtime / "kernel.json")
