@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-__all__ = ["COLORS", "BOUNDARIES", "caption", "new_figure"]
+import functools
+import os
+
+__all__ = ["COLORS", "BOUNDARIES", "caption", "new_figure", "grading_mode", "unseen_figure_class", "SKIPPED"]
 
 #: Okabe & Ito (2008) colours, safe for the common colour-vision deficiencies.
 COLORS = {
@@ -32,14 +35,49 @@ def caption(fig, text: str) -> None:
     fig.text(0.5, 0.005, text, ha="center", va="bottom", fontsize=9, style="italic", wrap=True)
 
 
+def grading_mode() -> bool:
+    """True while a notebook runs unseen: nbgrader sets ``NBGRADER_EXECUTION`` when it autogrades,
+    and so does the hand-in's self-check run (:func:`lecture5.student.run.kernel_env`)."""
+    return bool(os.environ.get("NBGRADER_EXECUTION"))
+
+
+#: What an unseen run's figure shows in its cell (the graded notebook, so the feedback too).
+SKIPPED = "(figure skipped while autograding)"
+
+
+@functools.cache
+def unseen_figure_class():
+    """The class of :func:`new_figure`'s figures while :func:`grading_mode`: a matplotlib ``Figure``
+    that a Jupyter shell shows as one line of text, :data:`SKIPPED` (as a widget says it is skipped,
+    :func:`lecture5.widgets.show`), never as a picture, so it is never laid out or rasterized."""
+    from matplotlib.figure import Figure
+
+    class UnseenFigure(Figure):
+        def _ipython_display_(self):   # IPython asks this first, before any picture formatter
+            print(SKIPPED)
+
+    return UnseenFigure
+
+
 def new_figure(width: float = 7.5, height: float = 3.0, **subplots):
     """A figure with constrained layout and room at the bottom for a caption.
 
     Created without showing it, so a widget builder can own it (``plt.ioff``).
-    """
-    import matplotlib.pyplot as plt
 
-    with plt.ioff():
-        fig, ax = plt.subplots(figsize=(width, height), layout="constrained", **subplots)
+    While :func:`grading_mode` nobody sees a figure, and laying it out and rasterizing it were
+    the largest part of a graded chapter's kernel time (chapter 6: about 2.3 s of 3). So there
+    every artist of the figure is built (a figure that cannot be built still raises), but pyplot
+    does not keep it, so no cell's end draws it, and it shows as the line :data:`SKIPPED`
+    (:func:`unseen_figure_class`). A figure that builds but cannot be drawn fails only where it is
+    drawn: in a student's kernel, nbval of the notebooks, the browser tests.
+    """
+    if grading_mode():
+        fig = unseen_figure_class()(figsize=(width, height), layout="constrained")
+        ax = fig.subplots(**subplots)
+    else:
+        import matplotlib.pyplot as plt
+
+        with plt.ioff():
+            fig, ax = plt.subplots(figsize=(width, height), layout="constrained", **subplots)
     fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
     return fig, ax

@@ -3,14 +3,10 @@
 from __future__ import annotations
 
 import functools
-import os
+
+from ..plotting.style import grading_mode   # nbgrader, or the hand-in's run: widgets then do nothing
 
 __all__ = ["grading_mode", "show", "figure_image", "Simulation"]
-
-
-def grading_mode() -> bool:
-    """True while nbgrader autogrades (it sets ``NBGRADER_EXECUTION``): widgets then do nothing."""
-    return bool(os.environ.get("NBGRADER_EXECUTION"))
 
 
 def show(builder, *args, **kwargs):

@@ -1,0 +1,1 @@
+"""Tests of lecture5.plotting."""
