@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -104,6 +105,22 @@ def _env() -> dict:
     return env
 
 
+def start_binder_build(rest: list[str]) -> subprocess.Popen | None:
+    """For a whole ``test`` run (no arguments): start building the Binder environment now, in the
+    background. Its browser and Binder tiers need it, and its ``pip install`` (about 100 s) then
+    runs beside the install of ``.venv/`` and of the Debian packages instead of inside the first
+    browser test. The tests' ``ensure_env`` waits for it on its file lock and reuses it; had it
+    failed, they build again and show the log. Its output: ``build/binder-env-prebuild.log``."""
+    script = ROOT / "scripts" / "build_binder_env.py"
+    if rest or not script.exists():
+        return None
+    log = ROOT / "build" / "binder-env-prebuild.log"
+    log.parent.mkdir(exist_ok=True)
+    with open(log, "w", encoding="utf-8") as fh:
+        return subprocess.Popen([sys.executable, str(script), "build"], cwd=ROOT, stdout=fh,
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+
+
 def _run(cmd, env=None, **kw) -> int:
     return subprocess.run([str(c) for c in cmd], cwd=ROOT, env=_env() if env is None else env, **kw).returncode
 
@@ -121,6 +138,16 @@ def main(argv: list[str]) -> int:
         print(f"`run.py {command}` needs the course's own repository (the masters); this is the "
               "student copy, which has `lab` and `handin`", file=sys.stderr)
         return 2
+    prebuild = start_binder_build(rest) if command == "test" else None
+    try:
+        return _command(command, rest)
+    finally:
+        if prebuild is not None and prebuild.poll() is None:   # the tests stopped before they needed it
+            os.killpg(prebuild.pid, signal.SIGTERM)   # its pip too: a session of its own
+            prebuild.wait()
+
+
+def _command(command: str, rest: list[str]) -> int:
     ensure_venv()
     if command == "setup":
         return 0
