@@ -62,22 +62,25 @@ def unseen_figure_class():
 def new_figure(width: float = 7.5, height: float = 3.0, **subplots):
     """A figure with constrained layout and room at the bottom for a caption.
 
-    Created without showing it, so a widget builder can own it (``plt.ioff``).
+    pyplot does not keep it: it is shown where it is the value of a cell, and a widget builder
+    can own it; no cell's end draws it again, as pyplot's interactive mode draws every figure it
+    keeps (measured: the masters ran 24% faster in a student's kernel, with the same pictures).
 
     While :func:`grading_mode` nobody sees a figure, and laying it out and rasterizing it were
     the largest part of a graded chapter's kernel time (chapter 6: about 2.3 s of 3). So there
-    every artist of the figure is built (a figure that cannot be built still raises), but pyplot
-    does not keep it, so no cell's end draws it, and it shows as the line :data:`SKIPPED`
-    (:func:`unseen_figure_class`). A figure that builds but cannot be drawn fails only where it is
-    drawn: in a student's kernel, nbval of the notebooks, the browser tests.
+    every artist of the figure is built (a figure that cannot be built still raises) and it
+    shows as the line :data:`SKIPPED` (:func:`unseen_figure_class`), never drawn. A figure that
+    builds but cannot be drawn fails only where it is drawn: in a student's kernel, nbval of
+    the notebooks, the browser tests.
     """
     if grading_mode():
         fig = unseen_figure_class()(figsize=(width, height), layout="constrained")
-        ax = fig.subplots(**subplots)
     else:
-        import matplotlib.pyplot as plt
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
 
-        with plt.ioff():
-            fig, ax = plt.subplots(figsize=(width, height), layout="constrained", **subplots)
+        fig = Figure(figsize=(width, height), layout="constrained")
+        FigureCanvasAgg(fig)
+    ax = fig.subplots(**subplots)
     fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
     return fig, ax

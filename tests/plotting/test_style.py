@@ -20,7 +20,7 @@ from lecture5.plotting import style
 CELLS = [
     "%matplotlib inline\nimport lecture5 as l5",
     "fig, ax = l5.plotting.style.new_figure(4.0, 3.0)\nax.plot([0, 1], [0, 1])\nl5.plotting.style.caption(fig, 'x')\nfig",
-    "fig, ax = l5.plotting.style.new_figure(4.0, 3.0)\nax.set_title('$\\\\undefinedmacro$')\nprint('built')",
+    "fig, ax = l5.plotting.style.new_figure(4.0, 3.0)\nax.set_title('$\\\\undefinedmacro$')\nprint('built')\nfig",
 ]
 
 
@@ -40,7 +40,7 @@ def _kinds(outputs):
 def test_a_student_sees_pictures():
     outputs = _outputs(None)
     assert "image/png" in _kinds(outputs[1]), outputs[1]
-    assert "error" in _kinds(outputs[2]), "a title matplotlib cannot typeset fails when drawn"
+    assert "error" in _kinds(outputs[2]), "a title matplotlib cannot typeset fails when the figure is shown"
 
 
 @pytest.mark.parametrize("mode", ["autograde", "validate"])
@@ -49,21 +49,25 @@ def test_unseen_runs_build_every_figure_but_draw_none(mode):
     assert _kinds(outputs[1]) == {"stream"}, outputs[1]
     assert outputs[1][0]["text"].strip() == style.SKIPPED
     # the same title is built without error: it is never drawn
-    assert _kinds(outputs[2]) == {"stream"} and outputs[2][0]["text"].strip() == "built", outputs[2]
+    assert _kinds(outputs[2]) == {"stream"}, outputs[2]
+    assert [line for out in outputs[2] for line in out["text"].splitlines()] == ["built", style.SKIPPED]
 
 
-def test_unseen_figures_are_figures_pyplot_does_not_keep(monkeypatch):
+@pytest.mark.parametrize("mode", [None, "autograde"])
+def test_pyplot_keeps_no_course_figure(monkeypatch, mode):
+    """So no cell's end draws it again (pyplot's interactive mode draws every figure it keeps)."""
     import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    monkeypatch.setenv("NBGRADER_EXECUTION", "autograde")
+    if mode:
+        monkeypatch.setenv("NBGRADER_EXECUTION", mode)
+    else:
+        monkeypatch.delenv("NBGRADER_EXECUTION", raising=False)
     before = plt.get_fignums()
     fig, axes = style.new_figure(6.0, 3.0, ncols=2, sharey=True)
     assert isinstance(fig, Figure) and len(axes) == 2 and plt.get_fignums() == before
-    monkeypatch.delenv("NBGRADER_EXECUTION")
-    fig, ax = style.new_figure(6.0, 3.0)
-    assert type(fig) is Figure and fig.number in plt.get_fignums()
-    plt.close(fig)
+    assert (type(fig) is Figure and isinstance(fig.canvas, FigureCanvasAgg)) is (mode is None)
 
 
 #: a figure made outside new_figure would still be drawn in an unseen run
