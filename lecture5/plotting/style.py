@@ -1,11 +1,13 @@
-"""Shared look of every figure: the Okabe–Ito colour-blind-safe palette and a caption helper."""
+"""Shared look of every figure: the Okabe–Ito colour-blind-safe palette, the figure factory (drawn once where shown, and not at all while autograding) and a caption helper."""
 
 from __future__ import annotations
 
-import functools
 import os
 
-__all__ = ["COLORS", "BOUNDARIES", "caption", "new_figure", "grading_mode", "unseen_figure_class", "SKIPPED"]
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+__all__ = ["COLORS", "BOUNDARIES", "caption", "new_figure", "grading_mode", "UnseenFigure", "SKIPPED"]
 
 #: Okabe & Ito (2008) colours, safe for the common colour-vision deficiencies.
 COLORS = {
@@ -45,18 +47,13 @@ def grading_mode() -> bool:
 SKIPPED = "(figure skipped while autograding)"
 
 
-@functools.cache
-def unseen_figure_class():
-    """The class of :func:`new_figure`'s figures while :func:`grading_mode`: a matplotlib ``Figure``
-    that a Jupyter shell shows as one line of text, :data:`SKIPPED` (as a widget says it is skipped,
-    :func:`lecture5.widgets.show`), never as a picture, so it is never laid out or rasterized."""
-    from matplotlib.figure import Figure
+class UnseenFigure(Figure):
+    """:func:`new_figure`'s figure while :func:`grading_mode`: a Jupyter shell shows it as one line
+    of text, :data:`SKIPPED` (as a widget says it is skipped, :func:`lecture5.widgets.show`), never
+    as a picture, so it is never laid out or rasterized."""
 
-    class UnseenFigure(Figure):
-        def _ipython_display_(self):   # IPython asks this first, before any picture formatter
-            print(SKIPPED)
-
-    return UnseenFigure
+    def _ipython_display_(self):   # IPython asks this first, before any picture formatter
+        print(SKIPPED)
 
 
 def new_figure(width: float = 7.5, height: float = 3.0, **subplots):
@@ -69,16 +66,13 @@ def new_figure(width: float = 7.5, height: float = 3.0, **subplots):
     While :func:`grading_mode` nobody sees a figure, and laying it out and rasterizing it were
     the largest part of a graded chapter's kernel time (chapter 6: about 2.3 s of 3). So there
     every artist of the figure is built (a figure that cannot be built still raises) and it
-    shows as the line :data:`SKIPPED` (:func:`unseen_figure_class`), never drawn. A figure that
+    shows as the line :data:`SKIPPED` (:class:`UnseenFigure`), never drawn. A figure that
     builds but cannot be drawn fails only where it is drawn: in a student's kernel, nbval of
     the notebooks, the browser tests.
     """
     if grading_mode():
-        fig = unseen_figure_class()(figsize=(width, height), layout="constrained")
+        fig = UnseenFigure(figsize=(width, height), layout="constrained")
     else:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
         fig = Figure(figsize=(width, height), layout="constrained")
         FigureCanvasAgg(fig)
     ax = fig.subplots(**subplots)
