@@ -221,8 +221,11 @@ def graded(tmp_path_factory):
     args = [subs, "--out", out, "--course", course, "--workers", "2", "--timeout", TIMEOUT,
             "--no-progress", "--similarity-threshold", "off"]  # one answer handed in many times, on purpose
     # First run: interrupted once a few students are finished.
+    # SIGINT as a terminal's Ctrl-C delivers it: a suite started in the background by a
+    # non-interactive shell inherits SIGINT ignored, and Python then keeps ignoring it
     proc = subprocess.Popen([GRADE, *map(str, args)], stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True, env=_env())
+                            stderr=subprocess.STDOUT, text=True, env=_env(),
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 600
     while time.monotonic() < deadline and proc.poll() is None:
         if len(list((out / "state").glob("*.json"))) >= 3:

@@ -115,7 +115,10 @@ def test_nbval_passes_on_the_copy_and_still_fails_on_a_broken_cell(copy, tmp_pat
     args = [str(BIN / "python"), "-m", "pytest", "-q", "-p", "no:cacheprovider", "-o", "addopts=",
             "--nbval-lax"]
     ends = [f"notebooks/{MASTERS[0].name}", f"notebooks/{MASTERS[-1].name}"]
-    proc = subprocess.run(args + ends, cwd=copy, capture_output=True, text=True, timeout=900)
+    # the copy's own pytest settings only: options or plugins from the caller's PYTEST_ADDOPTS
+    # (a plugin of this repository's tests/, say) do not exist there
+    env = {k: v for k, v in os.environ.items() if k != "PYTEST_ADDOPTS"}
+    proc = subprocess.run(args + ends, cwd=copy, capture_output=True, text=True, timeout=900, env=env)
     assert proc.returncode == 0, proc.stdout[-3000:]
     assert re.search(r"\b(\d+) passed", proc.stdout) and " 0 passed" not in proc.stdout, proc.stdout[-500:]
     broken = tmp_path / "broken"
@@ -124,7 +127,7 @@ def test_nbval_passes_on_the_copy_and_still_fails_on_a_broken_cell(copy, tmp_pat
     setup = next(c for c in notebook.cells(nb) if c.cell_type == "code" and "import lecture5" in c.source)
     setup.raw["source"] = setup.source.replace("import lecture5 as l5", "import lecture5_renamed as l5")
     notebook.write(nb, broken / MASTERS[0].name)
-    proc = subprocess.run(args + [str(broken)], cwd=copy, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(args + [str(broken)], cwd=copy, capture_output=True, text=True, timeout=300, env=env)
     assert proc.returncode == 1 and "ModuleNotFoundError" in proc.stdout
 
 
