@@ -56,3 +56,20 @@ def test_only_this_interpreters_standard_kernel_is_forked():
     assert zygote.forkable([sys.executable, "-m", "ipykernel_launcher", "-f", "k.json"])
     assert not zygote.forkable(["/usr/bin/python3-other", "-m", "ipykernel_launcher", "-f", "k.json"])
     assert not zygote.forkable([sys.executable, "-m", "other_kernel", "-f", "k.json"])
+
+
+@pytest.mark.parametrize("off", [False, True], ids=["forked", "started-with-the-zygote-off"])
+def test_notebook_client_forks_for_the_test_process_itself(tmp_path, monkeypatch, off):
+    """A notebook the test process runs itself (tests/notebooks/released.py, the personal-grading
+    hand-ins) gets a forked kernel without the socket variable in the environment; a started one when
+    the zygote is switched off. Either way the kernel has the environment and folder asked for."""
+    monkeypatch.delenv(zygote.SOCKET_VAR, raising=False)
+    if off:
+        monkeypatch.setenv(zygote.OFF_VAR, "1")
+    nb = new_notebook(cells=[new_code_cell("import os\nprint(os.getppid(), os.environ.get('L5_ASKED'), os.getcwd())")],
+                      metadata=KERNEL)
+    zygote.notebook_client(nb, timeout=30, kernel_name="python3",
+                           resources={"metadata": {"path": str(tmp_path)}}).execute(env={**os.environ, "L5_ASKED": "yes"})
+    ppid, asked, cwd = nb.cells[0].outputs[0]["text"].split()
+    assert (int(ppid) == os.getpid()) is off and (asked, cwd) == ("yes", str(tmp_path))
+    assert zygote.SOCKET_VAR not in os.environ

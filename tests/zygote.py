@@ -1,4 +1,5 @@
-"""Kernels forked from a warm Python, for the tests' own nbgrader batches (tests/course_grading.py).
+"""Kernels forked from a warm Python, for the tests' own nbgrader batches (tests/course_grading.py)
+and the notebooks a test runs itself (:func:`notebook_client`).
 
 A fresh ``python -m ipykernel_launcher`` spends about 2 CPU-seconds before a notebook's first line
 of its own: importing IPython, ipykernel, numpy, matplotlib (pyplot and the inline backend) and
@@ -20,8 +21,9 @@ Only the tests use this. lecture5-grade's kernels each start in a sandbox of the
 (lecture5/grading/sandbox.py), which a fork of one shared process could not be.
 
 Use ``--Execute.kernel_manager_class=tests.zygote.ForkingKernelManager`` with :func:`environ`'s
-variables set; a command other than the standard ``python -m ipykernel_launcher`` (another kernel,
-another interpreter) starts as usual.
+variables set, or, for a notebook the test process runs itself, :func:`notebook_client`; a command
+other than the standard ``python -m ipykernel_launcher`` (another kernel, another interpreter)
+starts as usual.
 """
 
 from __future__ import annotations
@@ -238,7 +240,7 @@ class ForkingProvisioner(LocalProvisioner):
     """jupyter_client's local provisioner, except that the kernel process is forked by the zygote."""
 
     async def launch_kernel(self, cmd, **kwargs):
-        path = os.environ.get(SOCKET_VAR)
+        path = os.environ.get(SOCKET_VAR) or _STARTED.get("path")   # nbgrader's, or this process's own
         if not path or not forkable(cmd):
             return await super().launch_kernel(cmd, **kwargs)
         # JPY_PARENT_PID as jupyter_client's launcher sets it (the kernel then prints no banner, and
@@ -264,3 +266,14 @@ class ForkingKernelManager(AsyncKernelManager):
             self.provisioner = ForkingProvisioner(kernel_id=self.kernel_id, kernel_spec=self.kernel_spec,
                                                   parent=self)
         return await super()._async_pre_start_kernel(**kw)
+
+
+def notebook_client(nb, **kwargs):
+    """nbclient's ``NotebookClient(nb, **kwargs)``, whose kernel this process's zygote forks (started on
+    first use); with :data:`OFF_VAR` set, a kernel started as usual. The environment a test passes to
+    ``execute(env=...)`` is the kernel's, as with a started one."""
+    from nbclient import NotebookClient
+
+    if environ():
+        kwargs.setdefault("kernel_manager_class", ForkingKernelManager)
+    return NotebookClient(nb, **kwargs)

@@ -30,9 +30,9 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
 from lecture5 import course, notebook
+from tests import zygote
 from tests.grading.test_points_share import graded_items
 from tests.library.test_personal import GRADED
 
@@ -99,7 +99,8 @@ def _executed(nb, folder, login, env=None):
     node = nbformat.reads(json.dumps(nb), as_version=4)
     env = dict(os.environ, LECTURE5_STUDENT=login) if env is None else dict(env)
     env.pop("NBGRADER_EXECUTION", None)
-    NotebookClient(node, timeout=120, allow_errors=True, resources={"metadata": {"path": str(folder)}}).execute(env=env)
+    zygote.notebook_client(node, timeout=120, allow_errors=True,
+                           resources={"metadata": {"path": str(folder)}}).execute(env=env)
     return json.loads(nbformat.writes(node))
 
 

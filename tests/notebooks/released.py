@@ -12,9 +12,8 @@ from __future__ import annotations
 import functools
 
 import nbformat
-from nbclient import NotebookClient
-
 from lecture5 import course
+from tests import zygote
 
 DRAWN = "__l5_drawn__"
 
@@ -42,8 +41,8 @@ def executed_student(stem: str):
     """
     nb = nbformat.read(course.NOTEBOOKS / f"{stem}.ipynb", as_version=4)
     nb.cells.insert(0, nbformat.v4.new_code_cell(_RECORD_DRAWN_TEXT))
-    NotebookClient(nb, timeout=120, allow_errors=True, kernel_name="python3", store_widget_state=True,
-                   resources={"metadata": {"path": str(course.NOTEBOOKS)}}).execute()
+    zygote.notebook_client(nb, timeout=120, allow_errors=True, kernel_name="python3", store_widget_state=True,
+                           resources={"metadata": {"path": str(course.NOTEBOOKS)}}).execute()
     assert not [o for o in nb.cells[0].outputs if o.output_type == "error"], "the text recorder failed"
     nb.cells.pop(0)
     return nb

@@ -101,15 +101,15 @@ def test_in_a_notebook_it_offers_a_download_link_and_its_own_cell_does_nothing_i
     driver = build.notebook([new_code_cell(
         "import lecture5 as l5\n"
         "p = l5.handin(name='alice', chapters=['01_one.ipynb'], progress_bar=False)\nprint(p and p.name)")])
-    from nbclient import NotebookClient
+    from tests.zygote import notebook_client
 
     env = {k: v for k, v in os.environ.items() if k not in ("NBGRADER_EXECUTION", RUNNING, "JPY_SESSION_NAME")}
     headless = copy.deepcopy(driver)  # as nbval or a script runs it: no hand-in, no error
-    NotebookClient(headless, timeout=120, resources={"metadata": {"path": str(tmp_path)}}).execute(env=env)
+    notebook_client(headless, timeout=120, resources={"metadata": {"path": str(tmp_path)}}).execute(env=env)
     assert "does nothing" in headless.cells[0].outputs[0]["text"]
     assert not list(tmp_path.glob("*.zip"))
     env["JPY_SESSION_NAME"] = str(tmp_path / "driver.ipynb")  # what jupyter_server sets for its kernels
-    NotebookClient(driver, timeout=120, resources={"metadata": {"path": str(tmp_path)}}).execute(env=env)
+    notebook_client(driver, timeout=120, resources={"metadata": {"path": str(tmp_path)}}).execute(env=env)
     outputs = driver.cells[0].outputs
     html = [o["data"]["text/html"] for o in outputs if o.get("output_type") == "display_data"]
     assert len(html) == 1 and 'href="lecture5-handin-alice.zip"' in html[0] and "download=" in html[0]
