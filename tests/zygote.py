@@ -2,8 +2,8 @@
 and the notebooks a test runs itself (:func:`notebook_client`).
 
 A fresh ``python -m ipykernel_launcher`` spends about 2 CPU-seconds before a notebook's first line
-of its own: importing IPython, ipykernel, numpy, matplotlib (pyplot and the inline backend) and
-ipywidgets, and loading the fonts of its first figure. The grading-property batches start about
+of its own: importing IPython, ipykernel (its debugger too), numpy, matplotlib (pyplot and the inline
+backend) and ipywidgets, and loading the fonts of its first figure. The grading-property batches start about
 190 kernels, so the suite paid that some 190 times. Here one process per pytest worker, the
 *zygote*, does it once; each kernel is a ``fork`` of it that then runs ipykernel's own launcher
 with the argv, environment and folder nbgrader asked for.
@@ -48,7 +48,10 @@ from jupyter_client.provisioning import LocalProvisioner
 #: Where the zygote listens (a Unix socket path); set for the nbgrader processes that may use it.
 SOCKET_VAR = "L5_TEST_ZYGOTE"
 #: What a course kernel imports anyway, in the order a notebook's first cells do.
-PRELOAD = ("IPython", "ipykernel.kernelapp", "ipykernel.ipkernel", "numpy", "matplotlib",
+#: ``ipykernel.debugger`` (debugpy, pydevd: 145 modules) is what every kernel imports as it starts its
+#: shell; preloaded, each forked kernel is about a quarter of a CPU-second cheaper (chapter 6's batch:
+#: 40.1 -> 34.5 busy CPU-s for 23 kernels, two pairs side by side).
+PRELOAD = ("IPython", "ipykernel.kernelapp", "ipykernel.ipkernel", "ipykernel.debugger", "numpy", "matplotlib",
            "matplotlib.pyplot", "matplotlib_inline.backend_inline", "ipywidgets")
 _INLINE = "module://matplotlib_inline.backend_inline"   # what ipykernel sets MPLBACKEND to
 _ROOT = Path(__file__).resolve().parent.parent
