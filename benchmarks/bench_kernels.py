@@ -6,6 +6,8 @@ not counted). Interleaved, on the same machine load:
 
 * a sandboxed kernel of lecture5-grade (lecture5/grading/sandbox.py) with the font list the grader
   builds once (lecture5/grading/fontlist.py), and without it (matplotlib scans the fonts itself);
+* a sandboxed kernel as shipped (``sandbox.KERNEL_MAIN``: no debugpy), and one started by
+  ``python -m ipykernel_launcher``, which imports debugpy and pydevd;
 * a kernel of the tests' nbgrader batches forked from the warm zygote (tests/zygote.py), and one
   started as usual (``python -m ipykernel_launcher``). A forked kernel's CPU leaves out what the
   zygote did once for all: that is the saving.
@@ -36,22 +38,31 @@ def _cpu(text: str) -> float:
     return float(text.split("CPU", 1)[1].split()[0]) * 1e3
 
 
-def _sandboxed(base: Path) -> dict:
-    """``{name: fn(i) -> kernel CPU ms}`` for sandboxed kernels with and without the font list."""
+#: The two launchers each sandboxed pair compares: as shipped, and without one of its savings.
+PAIRS = {"font list": ("with the font list", "without it"),
+         "debugger": ("as shipped, no debugger", "with ipykernel_launcher and its debugger")}
+
+
+def _sandboxed(base: Path, pair: str) -> dict:
+    """``{name: fn(i) -> kernel CPU ms}`` for sandboxed kernels as shipped and without one saving."""
     from lecture5.grading import probe, sandbox
 
     out = base / "out"
     out.mkdir(parents=True)
     specs = {}
-    for tag in ("with the font list", "without it"):
+    for tag in PAIRS[pair]:
         data = out / f"k{len(specs)}"
         sandbox.install_kernel_spec(data, sandbox.SandboxSettings(readonly=sandbox.interpreter_paths(),
                                                                   protected=[str(out)]))
-        if tag == "without it":   # the launcher as it was: matplotlib builds its own list
+        if tag != PAIRS[pair][0]:   # the launcher as it was
             spec = data / "kernels" / sandbox.KERNEL_NAME
             settings = json.loads((spec / "sandbox.json").read_text())
-            settings.pop("fontlist", None)
-            (spec / "launch.py").write_text(sandbox._launcher_script(settings))
+            if pair == "font list":   # matplotlib builds its own list
+                settings.pop("fontlist", None)
+            script = sandbox._launcher_script(settings)
+            if pair == "debugger":
+                script = script.replace('"-c", KERNEL_MAIN', '"-m", "ipykernel_launcher"', 1)
+            (spec / "launch.py").write_text(script)
         specs[tag] = data
 
     def run(tag):
@@ -114,7 +125,8 @@ def main(argv=None) -> int:
         if sandbox.missing_tools():
             print(f"sandboxed kernels: skipped (missing {', '.join(sandbox.missing_tools())})")
         else:
-            _compare(_sandboxed(base / "sandbox"), args.repeats)
+            for pair in PAIRS:
+                _compare(_sandboxed(base / f"sandbox-{len(pair)}", pair), args.repeats)
         _compare(_tests_kernels(base), args.repeats)
     finally:
         shutil.rmtree(base, ignore_errors=True)

@@ -50,7 +50,7 @@ from pathlib import Path
 from .fontlist import build_font_list
 from .settings import GradingSettings
 
-__all__ = ["KERNEL_NAME", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "STUDENT_VAR", "MPL_DIR", "SandboxSettings",
+__all__ = ["KERNEL_NAME", "KERNEL_MAIN", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "STUDENT_VAR", "MPL_DIR", "SandboxSettings",
            "SandboxError", "install_kernel_spec", "sandbox_uid", "prepare_scratch",
            "prepare_runtime", "missing_tools", "interpreter_paths", "system_paths", "mount_plan", "bwrap_args",
            "set_kernel_env"]
@@ -72,6 +72,12 @@ STUDENT_VAR = "LECTURE5_STUDENT"
 #: of the font list (:func:`lecture5.grading.fontlist.build_font_list`) there, so that no kernel scans
 #: the system's fonts again.
 MPL_DIR = "/tmp/mpl"
+
+#: What the sandboxed Python runs: ipykernel's own launcher (``python -m ipykernel_launcher``), except
+#: that debugpy cannot be imported. Every kernel imports debugpy and pydevd (145 modules, about a
+#: quarter of a CPU-second) as it starts its shell, for a debugger nobody opens in a grading kernel.
+KERNEL_MAIN = ("import sys\nsys.modules['debugpy'] = None\nif sys.path and sys.path[0] == '':\n    del sys.path[0]\n"
+               "from ipykernel import kernelapp\nkernelapp.launch_new_instance()")
 
 _TOOLS = ("bwrap", "prlimit")
 
@@ -355,7 +361,7 @@ if uid:
     os.chown(conn, int(uid), int(uid))
     args += ["setpriv", "--reuid=" + uid, "--regid=" + uid, "--clear-groups", "--inh-caps=-all",
              "--bounding-set=-all", "--no-new-privs", "--"]
-args += [S["python"], "-m", "ipykernel_launcher", "-f", conn]
+args += [S["python"], "-c", KERNEL_MAIN, "-f", conn]
 os.execvp(args[0], args)
 '''
 
@@ -379,7 +385,7 @@ def _launcher_script(s: dict) -> str:
                                                             bwrap_args))
     constants = "\n".join(f"{name} = {value!r}" for name, value in
                           (("SCRATCH_VAR", SCRATCH_VAR), ("UID_VAR", UID_VAR), ("STDERR_VAR", STDERR_VAR),
-                           ("STUDENT_VAR", STUDENT_VAR), ("MPL_DIR", MPL_DIR)))
+                           ("STUDENT_VAR", STUDENT_VAR), ("MPL_DIR", MPL_DIR), ("KERNEL_MAIN", KERNEL_MAIN)))
     # repr, not JSON: the settings become Python source, where JSON's null, true and false are no names
     return (_LAUNCHER.replace("SETTINGS", repr(s), 1).replace("CONSTANTS", constants, 1)
             .replace("FUNCTIONS", functions, 1))

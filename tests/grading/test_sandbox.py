@@ -345,6 +345,20 @@ def test_the_kernel_imports_numpy_matplotlib_lecture5_and_writes_its_scratch(hos
 
 
 @needs_sandbox
+def test_the_kernel_is_ipykernels_own_without_its_debugger(host):
+    """The sandboxed Python runs sandbox.KERNEL_MAIN: ipykernel's kernel app, started as its launcher
+    starts it, with debugpy and pydevd never imported (a quarter of a CPU-second of each kernel)."""
+    code = ("import sys\nfrom ipykernel import debugger\n"
+            "print('KERNEL', type(get_ipython()).__name__, debugger._is_debugpy_available, "
+            "sorted({m.split('.')[0] for m, mod in list(sys.modules.items())\n"
+            "        if mod is not None and m.startswith(('debugpy', '_pydev', 'pydevd'))}))")
+    with _kernel(host, "nodebugger") as k:
+        status, text = k.run(code)
+    assert status == "ok", text
+    assert text.split("KERNEL ", 1)[1].splitlines()[0] == "ZMQInteractiveShell False []", text
+
+
+@needs_sandbox
 def test_the_kernel_finds_matplotlibs_font_list_ready_in_its_own_folder(host):
     """The grader builds the font list once (sandbox.build_font_list); each kernel gets a copy in its
     own MPL_DIR instead of scanning the system's fonts again, and may still write there."""
