@@ -313,10 +313,20 @@ class NotebookPage:
         self.page.wait_for_function(JS_WIDGETS_RENDERED, timeout=30_000, polling=100)
 
     def cell_index_by_source(self, needle: str) -> int:
-        """Index (among all cells) of the first cell whose editor text contains ``needle``."""
-        return self.page.eval_on_selector_all(
-            SEL_CELL, "(cells, needle) => cells.findIndex(c => (c.querySelector('.cm-content')||{}).textContent"
-                      "?.includes(needle))", needle)
+        """Index (among all cells) of the first cell whose source contains ``needle``.
+
+        Read from the notebook's model: JupyterLab creates a cell's editor only once the cell has come
+        into view, so a search of the editors' text missed the cells further down while a loaded machine
+        was still rendering (found -1, and the last cell was run instead)."""
+        index = self.page.evaluate(
+            """([path, needle]) => {
+                 const w = window.jupyterapp.shell.widgets('main').find(w => w.context && w.context.path === path);
+                 return w ? w.content.widgets.findIndex(c => c.model.sharedModel.getSource().includes(needle)) : -2;
+               }""", [self.path, needle])
+        if index < 0:
+            raise LookupError(f"{self.path}: " + ("the notebook is not open" if index == -2
+                                                  else f"no cell holds {needle!r}"))
+        return index
 
     def set_cell_source(self, index: int, source: str) -> None:
         """Click into the cell's CodeMirror 6 editor, select all, and type ``source`` in."""
