@@ -85,16 +85,12 @@ def _tests_kernels(base: Path) -> dict:
 
     from tests import zygote
 
-    socket_path = zygote.environ()[zygote.SOCKET_VAR]
-
     def run(forked):
         def fn(i):
             nb = new_notebook(cells=[new_code_cell(CODE)],
                               metadata={"kernelspec": {"name": "python3", "display_name": "Python 3"}})
-            kw = {"kernel_manager_class": zygote.ForkingKernelManager} if forked else {}
-            os.environ[zygote.SOCKET_VAR] = socket_path
-            NotebookClient(nb, timeout=60, kernel_name="python3", resources={"metadata": {"path": str(base)}},
-                           **kw).execute()
+            client = zygote.notebook_client if forked else NotebookClient
+            client(nb, timeout=60, kernel_name="python3", resources={"metadata": {"path": str(base)}}).execute()
             return _cpu("".join(o.get("text", "") for o in nb.cells[0].outputs))
         return fn
 
@@ -126,7 +122,7 @@ def main(argv=None) -> int:
             print(f"sandboxed kernels: skipped (missing {', '.join(sandbox.missing_tools())})")
         else:
             for pair in PAIRS:
-                _compare(_sandboxed(base / f"sandbox-{len(pair)}", pair), args.repeats)
+                _compare(_sandboxed(base / ("sandbox-" + pair.replace(" ", "-")), pair), args.repeats)
         _compare(_tests_kernels(base), args.repeats)
     finally:
         shutil.rmtree(base, ignore_errors=True)

@@ -50,8 +50,8 @@ from pathlib import Path
 from .fontlist import build_font_list
 from .settings import GradingSettings
 
-__all__ = ["KERNEL_NAME", "KERNEL_MAIN", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "STUDENT_VAR", "MPL_DIR", "SandboxSettings",
-           "SandboxError", "install_kernel_spec", "sandbox_uid", "prepare_scratch",
+__all__ = ["KERNEL_NAME", "KERNEL_MAIN", "SCRATCH_VAR", "UID_VAR", "STDERR_VAR", "STUDENT_VAR", "MPL_DIR",
+           "SandboxSettings", "SandboxError", "install_kernel_spec", "sandbox_uid", "prepare_scratch",
            "prepare_runtime", "missing_tools", "interpreter_paths", "system_paths", "mount_plan", "bwrap_args",
            "set_kernel_env"]
 
@@ -74,8 +74,9 @@ STUDENT_VAR = "LECTURE5_STUDENT"
 MPL_DIR = "/tmp/mpl"
 
 #: What the sandboxed Python runs: ipykernel's own launcher (``python -m ipykernel_launcher``), except
-#: that debugpy cannot be imported. Every kernel imports debugpy and pydevd (145 modules, about a
-#: quarter of a CPU-second) as it starts its shell, for a debugger nobody opens in a grading kernel.
+#: that debugpy cannot be imported. Every kernel imports debugpy and pydevd (145 modules: 145 ms of a
+#: sandboxed kernel's CPU, benchmarks/bench_kernels.py) as it starts its shell, for a debugger nobody
+#: opens in a grading kernel.
 KERNEL_MAIN = ("import sys\nsys.modules['debugpy'] = None\nif sys.path and sys.path[0] == '':\n    del sys.path[0]\n"
                "from ipykernel import kernelapp\nkernelapp.launch_new_instance()")
 

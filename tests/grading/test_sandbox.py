@@ -347,7 +347,7 @@ def test_the_kernel_imports_numpy_matplotlib_lecture5_and_writes_its_scratch(hos
 @needs_sandbox
 def test_the_kernel_is_ipykernels_own_without_its_debugger(host):
     """The sandboxed Python runs sandbox.KERNEL_MAIN: ipykernel's kernel app, started as its launcher
-    starts it, with debugpy and pydevd never imported (a quarter of a CPU-second of each kernel)."""
+    starts it, with debugpy and pydevd never imported (145 ms of each kernel's CPU)."""
     code = ("import sys\nfrom ipykernel import debugger\n"
             "print('KERNEL', type(get_ipython()).__name__, debugger._is_debugpy_available, "
             "sorted({m.split('.')[0] for m, mod in list(sys.modules.items())\n"
