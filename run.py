@@ -84,6 +84,34 @@ def _fingerprint() -> str:
     return digest.hexdigest()
 
 
+def uv_pin(root: Path = ROOT) -> str | None:
+    """``uv==X`` as ``constraints.txt`` pins it, or None (no such file or line)."""
+    path = root / "constraints.txt"
+    lines = path.read_text(encoding="utf-8").splitlines() if path.exists() else []
+    return next((ln.strip() for ln in lines if ln.strip().startswith("uv==")), None)
+
+
+def install(args: list[str]) -> None:
+    """``pip install args`` into `.venv`, done by the pinned uv: the same packages, the same versions
+    (``pip freeze`` of the two environments is the same but for uv itself), in about 5 s instead of pip's
+    minute. uv does not read pip's configuration: where it cannot install (no uv pin, or only a mirror
+    that pip.conf names can be reached), pip does it instead. Bytecode is compiled as pip compiles it,
+    so no sandboxed grading kernel (which cannot write to `.venv`) compiles the library at every start."""
+    py = str(BIN / "python")
+    pip = [py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
+    pin = uv_pin()
+    if pin is not None:
+        try:
+            subprocess.run(pip + [pin], cwd=ROOT, check=True)
+            subprocess.run([str(BIN / "uv"), "pip", "install", "--quiet", "--python", py, "--compile-bytecode",
+                            *args], cwd=ROOT, check=True)
+            return
+        except (OSError, subprocess.CalledProcessError) as exc:
+            print(f"uv could not install the environment ({exc}); installing with pip instead (about a "
+                  "minute) ...", flush=True)
+    subprocess.run(pip + args, cwd=ROOT, check=True)
+
+
 def ensure_venv() -> None:
     """Create `.venv` and install the pinned environment into it, unless it is current."""
     if not (BIN / "python").exists():
@@ -92,9 +120,8 @@ def ensure_venv() -> None:
     wanted = _fingerprint()
     if STAMP.exists() and STAMP.read_text().strip() == wanted:
         return
-    print("installing the pinned environment into .venv/ (about a minute) ...", flush=True)
-    subprocess.run([str(BIN / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-                    *install_args()], cwd=ROOT, check=True)
+    print("installing the pinned environment into .venv/ ...", flush=True)
+    install(install_args())
     STAMP.write_text(wanted + "\n")
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+from pathlib import Path
 
 from tests.conftest import ROOT
 
@@ -60,3 +61,36 @@ def test_a_whole_test_run_builds_the_binder_env_in_the_background(monkeypatch, t
     assert (tmp_path / "build" / "binder-env-prebuild.log").exists()
     run.main(["test", "--quick"])
     assert len(started) == 1
+
+
+def test_the_pinned_uv_installs_and_pip_takes_over_where_it_cannot(monkeypatch, tmp_path):
+    """``install`` puts the pinned uv into `.venv` with pip, then installs the environment with it,
+    bytecode compiled (sandboxed kernels cannot write `.venv`); if uv fails, or constraints.txt pins no
+    uv, pip installs the same arguments."""
+    calls = []
+
+    def fake_run(cmd, **kw):
+        calls.append([str(c) for c in cmd])
+        if fail and "uv" == Path(cmd[0]).name:
+            raise run.subprocess.CalledProcessError(2, cmd)
+        return run.subprocess.CompletedProcess(cmd, 0)
+
+    monkeypatch.setattr(run.subprocess, "run", fake_run)
+    args = ["-c", "constraints.txt", "-e", ".[course,test]"]
+    pin = run.uv_pin()
+    assert pin and pin.startswith("uv==") and pin[len("uv=="):][0].isdigit()
+    for fail, expect in ((False, ["pip-uv", "uv"]), (True, ["pip-uv", "uv", "pip"])):
+        calls.clear()
+        run.install(args)
+        kinds = ["uv" if Path(c[0]).name == "uv" else "pip-uv" if c[-1] == pin else "pip" for c in calls]
+        assert kinds == expect, calls
+        uv = calls[1]
+        assert uv[1:3] == ["pip", "install"] and "--compile-bytecode" in uv and uv[-len(args):] == args
+        if fail:
+            assert calls[2][1:4] == ["-m", "pip", "install"] and calls[2][-len(args):] == args
+    assert run.uv_pin(tmp_path) is None
+    monkeypatch.setattr(run, "uv_pin", lambda: None)
+    calls.clear()
+    fail = False
+    run.install(args)
+    assert len(calls) == 1 and calls[0][1:4] == ["-m", "pip", "install"] and calls[0][-len(args):] == args
