@@ -9,6 +9,9 @@
    Monte Carlo loop of 1,000 rollouts: bare, under the spy (sys.settrace: called only
    when a Python frame is entered), and under a sys.setprofile spy (called on every C
    call and return too), the way the spy was written before.
+5. lecture5.rollout (Python lists and bisect in its step loop, the MDP's tables kept between calls)
+   against the same sampling written with numpy.searchsorted per step, as rollout was written
+   before: chapter 4's 2,000-episode Monte Carlo estimate, the same trajectories on both sides.
 
 Times are medians over repeats of time.perf_counter(); the two sides of each
 ratio are timed in alternation, so both see the same load on a shared machine.
@@ -200,6 +203,44 @@ def bench_spy(repeats=9):
           f"{med['profiled'] / med['bare']:.2f}x bare, {med['profiled'] / med['traced']:.2f}x the trace spy")
 
 
+def _searchsorted_rollout(mdp, policy, start, horizon, rng):
+    """rollout as it was written before: numpy per step, the CDFs rebuilt on every call."""
+    policy = l5.mdp.check_policy(mdp, policy)
+    cum = [np.cumsum(p, axis=-1) for p in (policy, mdp.P)]
+    cum_policy, cum_P = (c / c[..., -1:] for c in cum)
+    s, states, rewards = start, [start], []
+    for _ in range(horizon):
+        if mdp.terminal[s]:
+            break
+        u_action, u_next = rng.random(2)
+        a = min(int(np.searchsorted(cum_policy[s], u_action, side="right")), mdp.n_actions - 1)
+        s_next = min(int(np.searchsorted(cum_P[s, a], u_next, side="right")), mdp.n_states - 1)
+        rewards.append(float(mdp.R[s, a]))
+        states.append(s_next)
+        s = s_next
+    return states, rewards
+
+
+def bench_rollout(repeats=7, episodes=2000):
+    mdp = l5.hallway()
+    lean = l5.lean_toward_dock(mdp, 0.8)
+
+    def ours():
+        rng = np.random.default_rng(0)
+        return [l5.rollout(mdp, lean, 0, 100, rng) for _ in range(episodes)]
+
+    def before():
+        rng = np.random.default_rng(0)
+        return [_searchsorted_rollout(mdp, lean, 0, 100, rng) for _ in range(episodes)]
+
+    (t_new, trajs), (t_old, refs) = side_by_side(ours, before, repeats)
+    same = all(t.states.tolist() == s and t.rewards.tolist() == r for t, (s, r) in zip(trajs, refs))
+    print(f"rollout, {episodes} episodes of chapter 4's lean policy: {t_new * 1e3:.1f} ms; written with "
+          f"np.searchsorted per step: {t_old * 1e3:.1f} ms; ratio {t_new / t_old:.2f}; same trajectories: {same}")
+    if not same:
+        raise SystemExit("the two rollouts differ")
+
+
 def main():
     print(f"numpy {np.__version__}, python {sys.version.split()[0]}, "
           f"OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}")
@@ -208,6 +249,7 @@ def main():
     bench_gamma_one_refusal()
     bench_widget_calls()
     bench_spy()
+    bench_rollout()
 
 
 if __name__ == "__main__":

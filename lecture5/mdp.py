@@ -373,13 +373,13 @@ def check_policy(mdp: TabularMDP, policy) -> np.ndarray:
     policy = as_float_array(policy, "policy", f"shape (S, A) = {expected}")
     if policy.shape != expected:
         raise ValueError(f"policy must have shape (S, A) = {expected}; got shape {policy.shape}")
-    if not np.all(np.isfinite(policy)) or np.any(policy < 0):
+    if not (np.isfinite(policy).all() and (policy >= 0).all()):
         s = int(np.argwhere(~np.isfinite(policy) | (policy < 0))[0][0])
         raise ValueError(
             f"policy must be a distribution over actions in every state; state {s} has entries {policy[s]}")
     sums = policy.sum(axis=1)
     bad = np.abs(sums - 1.0) > _ATOL
-    if np.any(bad):
+    if bad.any():
         s = int(np.flatnonzero(bad)[0])
         raise ValueError(
             "policy must be a distribution over actions in every state (rows summing to 1); "

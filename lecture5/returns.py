@@ -13,6 +13,7 @@ Pure numpy: no matplotlib, no widgets.
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -154,20 +155,41 @@ def rollout(mdp: TabularMDP, policy, start: int, horizon: int, rng=None) -> Traj
     horizon = check_horizon(horizon)
     s = check_state(start, mdp.n_states, "start")
     rng = np.random.default_rng() if rng is None else rng
-    cum_policy, cum_P = _cdf(policy), _cdf(mdp.P)
+    # The step loop works on Python lists: bisect_right on a row of a CDF is np.searchsorted(...,
+    # side="right") on the same floats, twenty times cheaper for rows this short (the rollouts of
+    # chapters 1-4 and their checks are most of those notebooks' time).
+    cum_policy = _cdf(policy).tolist()
+    cum_P, R, terminal = _step_tables(mdp)
+    last_action, last_state = mdp.n_actions - 1, mdp.n_states - 1
     states, actions, rewards = [s], [], []
     for _ in range(horizon):
-        if mdp.terminal[s]:
+        if terminal[s]:
             break
-        u_action, u_next = rng.random(2)
-        a = min(int(np.searchsorted(cum_policy[s], u_action, side="right")), mdp.n_actions - 1)
-        s_next = min(int(np.searchsorted(cum_P[s, a], u_next, side="right")), mdp.n_states - 1)
+        u_action, u_next = rng.random(2).tolist()
+        a = min(bisect_right(cum_policy[s], u_action), last_action)
+        s_next = min(bisect_right(cum_P[s][a], u_next), last_state)
         actions.append(a)
-        rewards.append(float(mdp.R[s, a]))
+        rewards.append(R[s][a])
         states.append(s_next)
         s = s_next
     return Trajectory(np.array(states, dtype=int), np.array(actions, dtype=int),
                       np.array(rewards, dtype=float))
+
+
+#: :func:`_step_tables` of the MDPs rolled out last, keyed by their arrays' contents (an MDP's arrays
+#: may be changed in place, so never by the object).
+_TABLES: dict[tuple, tuple] = {}
+
+
+def _step_tables(mdp: TabularMDP) -> tuple[list, list, list]:
+    """``(CDF of P, R, terminal)`` of ``mdp`` as nested lists, for :func:`rollout`'s step loop."""
+    key = (mdp.P.shape, mdp.P.tobytes(), mdp.R.tobytes(), mdp.terminal.tobytes())
+    tables = _TABLES.get(key)
+    if tables is None:
+        if len(_TABLES) >= 32:
+            _TABLES.clear()
+        tables = _TABLES[key] = (_cdf(mdp.P).tolist(), mdp.R.tolist(), mdp.terminal.tolist())
+    return tables
 
 
 def _cdf(probs):

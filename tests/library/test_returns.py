@@ -124,6 +124,63 @@ def test_rollout_invariants(seed, start, horizon):
     assert STAY not in traj.actions.tolist()
 
 
+def _inverse_cdf_rollout(mdp, policy, start, horizon, rng):
+    """The sampling rule rollout documents, written out with numpy: two uniforms a step, a ~ π(·|s) and
+    s' ~ p(·|s, a) by inverse CDF (np.searchsorted on the normalised cumulative sums)."""
+    def cdf(p):
+        c = np.cumsum(p, axis=-1)
+        return c / c[..., -1:]
+    cum_pi, cum_P = cdf(np.asarray(policy, dtype=float)), cdf(mdp.P)
+    s, states, actions, rewards = start, [start], [], []
+    for _ in range(horizon):
+        if mdp.terminal[s]:
+            break
+        u_a, u_s = rng.random(2)
+        a = min(int(np.searchsorted(cum_pi[s], u_a, side="right")), mdp.n_actions - 1)
+        s_next = min(int(np.searchsorted(cum_P[s, a], u_s, side="right")), mdp.n_states - 1)
+        states.append(s_next), actions.append(a), rewards.append(float(mdp.R[s, a]))
+        s = s_next
+    return states, actions, rewards
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n_states=st.integers(2, 7), n_actions=st.integers(1, 4),
+       horizon=st.integers(1, 40))
+def test_rollout_is_inverse_cdf_sampling_draw_for_draw(seed, n_states, n_actions, horizon):
+    """On random MDPs (zero-probability entries included) and policies, rollout takes the same steps as the
+    rule written out with numpy from the same seed, and leaves the generator in the same state."""
+    gen = np.random.default_rng(seed)
+    P = gen.random((n_states, n_actions, n_states)) * (gen.random((n_states, n_actions, n_states)) < 0.6)
+    P[..., 0] += P.sum(axis=-1) == 0
+    P /= P.sum(axis=-1, keepdims=True)
+    policy = gen.random((n_states, n_actions)) * (gen.random((n_states, n_actions)) < 0.7)
+    policy[:, -1] += policy.sum(axis=1) == 0
+    policy /= policy.sum(axis=1, keepdims=True)
+    mdp = l5.TabularMDP(P, gen.normal(size=(n_states, n_actions)), terminal=gen.random(n_states) < 0.2)
+    ours, theirs = np.random.default_rng(seed + 1), np.random.default_rng(seed + 1)
+    traj = rollout(mdp, policy, start=0, horizon=horizon, rng=ours)
+    states, actions, rewards = _inverse_cdf_rollout(mdp, policy, 0, horizon, theirs)
+    assert traj.states.tolist() == states and traj.actions.tolist() == actions
+    assert traj.rewards.tolist() == rewards
+    assert ours.random() == theirs.random()
+
+
+def test_rollout_follows_an_mdp_changed_in_place():
+    """An MDP's arrays may be edited in place between rollouts (a student trying a variant): the next
+    rollout uses the new P, R and terminal states, not tables kept from the old ones."""
+    mdp = hallway(n_tiles=4)
+    right = toward_dock(mdp)
+    before = rollout(mdp, right, start=0, horizon=10, rng=np.random.default_rng(0))
+    assert before.states.tolist() == [0, 1, 2, 3]
+    mdp.P[1, RIGHT] = np.eye(mdp.n_states)[0]   # moving right from tile 1 now lands on tile 0
+    mdp.R[0, RIGHT] = 5.0
+    after = rollout(mdp, right, start=0, horizon=6, rng=np.random.default_rng(0))
+    assert after.states.tolist() == [0, 1, 0, 1, 0, 1, 0]
+    assert after.rewards.tolist()[::2] == [5.0, 5.0, 5.0]
+    mdp.terminal[1] = True
+    assert rollout(mdp, right, start=0, horizon=6, rng=np.random.default_rng(0)).states.tolist() == [0, 1]
+
+
 def test_rollout_seeded_reproducibility():
     mdp = hallway(n_tiles=6)
     policy = random_walk(mdp)
