@@ -346,4 +346,23 @@ def leaked_lines(html_text: str, master_path: Path, released_path: Path | None =
     """
     secret = _secret_set(master_path, released_path)
     text = html.unescape(_TAG.sub("", html_text))
-    return [s for s in secret if _quoted(s).search(text)]
+    return [s for s in secret if _is_quoted(s, text)]
+
+
+def _is_quoted(line: str, text: str) -> bool:
+    """``_quoted(line).search(text)``, found faster: a quote starts with the line's first token and holds
+    every token verbatim, so the pattern is tried only where the first token stands, and not at all if
+    the longest token is missing (the page's inline stylesheet alone is some 200 kB of text, which a
+    pattern opening with a look-behind scans position by position)."""
+    tokens = _TOKEN.findall(line)
+    if not tokens:
+        return bool(_quoted(line).search(text))
+    if max(tokens, key=len) not in text:
+        return False
+    pattern, first = _quoted(line), tokens[0]
+    at = text.find(first)
+    while at >= 0:
+        if pattern.match(text, at):
+            return True
+        at = text.find(first, at + 1)
+    return False
