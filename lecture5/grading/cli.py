@@ -31,7 +31,7 @@ from pathlib import Path
 
 from ..course import COURSE
 from . import build, intake, lms, plan, probe, report
-from .environment import install_command, missing_modules
+from .environment import install_command, missing_modules, readable_bytecode
 from .locks import RunLock
 from .results import DbStore, StateStore
 from .settings import GradingSettings, format_size, normalize_db_url, parse_size
@@ -129,6 +129,7 @@ def main(argv=None) -> int:
     bin_dir = str(Path(sys.executable).parent)
     os.environ["PATH"] = bin_dir + os.pathsep + os.environ.get("PATH", "")  # nbgrader runs alembic
     out = args.out.resolve()
+    readable_bytecode()   # before the umask: what a kernel imports must be readable by the sandbox's uid
     umask = os.umask(0o077)  # nothing the grader writes is for other users: OUT holds the masters
     try:
         out.mkdir(parents=True, exist_ok=True, mode=0o700)

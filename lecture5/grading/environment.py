@@ -6,11 +6,14 @@ stops the grader with exit code 4 and one line, never with a traceback half-way.
 
 from __future__ import annotations
 
+import compileall
 import importlib.util
+import os
+import stat
 import sys
 from pathlib import Path
 
-__all__ = ["NEEDED_MODULES", "missing_modules", "install_command"]
+__all__ = ["NEEDED_MODULES", "missing_modules", "install_command", "readable_bytecode"]
 
 #: What the grader and its workers import, all brought by the ``course`` extra.
 NEEDED_MODULES = ("nbgrader", "nbconvert", "nbclient", "nbformat", "traitlets", "jupyter_client",
@@ -59,3 +62,29 @@ def install_command(missing: list[str], repo: Path = _REPO) -> str:
     if "psycopg2" in missing:
         parts.append("psycopg2-binary")
     return " ".join(parts)
+
+
+def readable_bytecode(package: Path = _REPO / "lecture5") -> int:
+    """Bytecode of ``package`` that every user may read, written before the grader's ``umask 077``.
+
+    A module's bytecode is written by the first import that finds it stale, with the source's mode
+    cut by the umask of that moment. Under the grader's umask it is 0600, which the sandbox's
+    unprivileged kernels cannot read (nor replace: the library is mounted read-only), so every
+    kernel would compile the library's modules again as it starts. So the grader compiles what is
+    stale first, and makes the bytecode it owns as readable as its source; returns how many files it
+    made readable. Nothing here fails the run: a folder it may not write stays as it is.
+    """
+    compileall.compile_dir(str(package), quiet=2)
+    fixed = 0
+    for pyc in package.rglob("__pycache__/*.pyc"):
+        source = pyc.parent.parent / (pyc.name.split(".", 1)[0] + ".py")
+        try:
+            want = stat.S_IMODE(source.stat().st_mode) & 0o644
+            have = stat.S_IMODE(pyc.stat().st_mode)
+            if have & want != want:
+                os.chmod(pyc, have | want)
+                fixed += 1
+        except OSError:
+            continue
+    return fixed
+

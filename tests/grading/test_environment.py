@@ -132,3 +132,31 @@ def test_install_command_from_a_checkout_and_from_an_installed_package(tmp_path)
         f"{sys.executable} -m pip install 'lecture5[course]' psycopg2-binary"
     (tmp_path / "pyproject.toml").write_text("")
     assert install_command(["nbgrader"], repo=tmp_path) == f"{sys.executable} -m pip install -e '{tmp_path}[course]'"
+
+
+def test_the_librarys_bytecode_is_readable_by_the_sandbox_whatever_the_umask(tmp_path):
+    """Bytecode written under the grader's umask 077 is 0600, which the sandbox's uid cannot read:
+    readable_bytecode compiles what is stale and gives the bytecode its source's read bits, and leaves
+    a private source's bytecode private."""
+    import py_compile
+    import stat
+
+    from lecture5.grading.environment import readable_bytecode
+
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    for name, mode in (("__init__.py", 0o644), ("a.py", 0o644), ("sub/__init__.py", 0o644), ("private.py", 0o600)):
+        (pkg / name).write_text("X = 1\n")
+        (pkg / name).chmod(mode)
+    old = os.umask(0o077)
+    try:
+        py_compile.compile(str(pkg / "a.py"))   # an import under the grader's umask wrote this one
+        mode_of = {}
+        assert readable_bytecode(pkg) >= 1
+        for pyc in pkg.rglob("*.pyc"):
+            mode_of[pyc.name.split(".")[0], pyc.parent.parent.name] = stat.S_IMODE(pyc.stat().st_mode)
+    finally:
+        os.umask(old)
+    assert mode_of == {("__init__", "pkg"): 0o644, ("a", "pkg"): 0o644, ("__init__", "sub"): 0o644,
+                       ("private", "pkg"): 0o600}, mode_of
+    assert readable_bytecode(pkg) == 0
