@@ -93,8 +93,8 @@ def uv_pin(root: Path = ROOT) -> str | None:
 
 def install(args: list[str]) -> None:
     """``pip install args`` into `.venv`, done by the pinned uv: the same packages, the same versions
-    (``pip freeze`` of the two environments is the same but for uv itself), in about 5 s instead of pip's
-    minute. uv does not read pip's configuration: where it cannot install (no uv pin, or only a mirror
+    (``pip freeze`` of the two environments is the same but for uv itself), in about 30 s on a fresh clone
+    with cold caches instead of pip's minute. uv does not read pip's configuration: where it cannot install (no uv pin, or only a mirror
     that pip.conf names can be reached), pip does it instead. Bytecode is compiled as pip compiles it,
     so no sandboxed grading kernel (which cannot write to `.venv`) compiles the library at every start."""
     py = str(BIN / "python")

@@ -156,8 +156,8 @@ def rollout(mdp: TabularMDP, policy, start: int, horizon: int, rng=None) -> Traj
     s = check_state(start, mdp.n_states, "start")
     rng = np.random.default_rng() if rng is None else rng
     # The step loop works on Python lists: bisect_right on a row of a CDF is np.searchsorted(...,
-    # side="right") on the same floats, twenty times cheaper for rows this short (the rollouts of
-    # chapters 1-4 and their checks are most of those notebooks' time).
+    # side="right") on the same floats, twenty times cheaper for rows this short (chapter 4's Monte
+    # Carlo exercise and its check roll out some ten thousand episodes: half of that kernel's time).
     cum_policy = _cdf(policy).tolist()
     cum_P, R, terminal = _step_tables(mdp)
     last_action, last_state = mdp.n_actions - 1, mdp.n_states - 1
