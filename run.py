@@ -91,20 +91,56 @@ def uv_pin(root: Path = ROOT) -> str | None:
     return next((ln.strip() for ln in lines if ln.strip().startswith("uv==")), None)
 
 
+#: pip's settings that name where packages come from, and uv's options for them.
+_SOURCES = {"index-url": "--index-url", "extra-index-url": "--extra-index-url", "find-links": "--find-links"}
+#: pip's order of precedence among its configuration scopes, strongest first.
+_SCOPES = (":env:", "site", "user", "global")
+
+
+def pip_sources(config_list: str) -> tuple[list[str], dict]:
+    """uv's options and environment for the package sources pip is configured with.
+
+    ``config_list`` is what ``pip config list`` prints (``scope.name='value'``, environment
+    variables as the scope ``:env:``). uv reads neither pip.conf nor ``PIP_*``; so pip's index,
+    extra indexes, find-links folders and certificate bundle are handed over, the index from the
+    strongest scope, as pip takes it, and every index's versions are weighed together, as pip
+    weighs them (uv's default takes a package from the first index that has it).
+    """
+    found: dict[str, dict[str, str]] = {}
+    for line in config_list.splitlines():
+        key, sep, value = line.partition("=")
+        scope, _, name = key.rpartition(".")
+        if sep and scope in _SCOPES:
+            found.setdefault(name, {})[scope] = value.strip().strip("'\"")
+    def strongest(name):
+        return next((found[name][sc] for sc in _SCOPES if sc in found.get(name, {})), None)
+    args = []
+    for name, flag in _SOURCES.items():
+        values = [strongest(name)] if name == "index-url" else list(found.get(name, {}).values())
+        for value in values:
+            for item in (value or "").split():
+                if item not in args[1::2] or name == "index-url":
+                    args += [flag, item]
+    env = {"SSL_CERT_FILE": strongest("cert")} if strongest("cert") else {}
+    return (args + ["--index-strategy", "unsafe-best-match"] if args else []), env
+
+
 def install(args: list[str]) -> None:
     """``pip install args`` into `.venv`, done by the pinned uv: the same packages, the same versions
-    (``pip freeze`` of the two environments is the same but for uv itself), in about 30 s on a fresh clone
-    with cold caches instead of pip's minute. uv does not read pip's configuration: where it cannot install (no uv pin, or only a mirror
-    that pip.conf names can be reached), pip does it instead. Bytecode is compiled as pip compiles it,
-    so no sandboxed grading kernel (which cannot write to `.venv`) compiles the library at every start."""
+    (``pip freeze`` of the two environments is the same but for uv itself), in about 30 s on a fresh
+    clone with cold caches instead of pip's minute. uv is given pip's package sources
+    (:func:`pip_sources`); where it still cannot install, pip does it. Bytecode is compiled as pip
+    compiles it, so no sandboxed grading kernel (which cannot write to `.venv`) compiles at every start."""
     py = str(BIN / "python")
     pip = [py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
     pin = uv_pin()
     if pin is not None:
         try:
             subprocess.run(pip + [pin], cwd=ROOT, check=True)
+            config = subprocess.run([py, "-m", "pip", "config", "list"], cwd=ROOT, capture_output=True, text=True)
+            sources, env = pip_sources(config.stdout)
             subprocess.run([str(BIN / "uv"), "pip", "install", "--quiet", "--python", py, "--compile-bytecode",
-                            *args], cwd=ROOT, check=True)
+                            *sources, *args], cwd=ROOT, check=True, env={**os.environ, **env})
             return
         except (OSError, subprocess.CalledProcessError) as exc:
             print(f"uv could not install the environment ({exc}); installing with pip instead (about a "

@@ -70,6 +70,8 @@ def test_the_pinned_uv_installs_and_pip_takes_over_where_it_cannot(monkeypatch, 
     calls = []
 
     def fake_run(cmd, **kw):
+        if [str(c) for c in cmd[1:]] == ["-m", "pip", "config", "list"]:
+            return run.subprocess.CompletedProcess(cmd, 0, stdout="global.find-links='/opt/wheels'\n")
         calls.append([str(c) for c in cmd])
         if fail and "uv" == Path(cmd[0]).name:
             raise run.subprocess.CalledProcessError(2, cmd)
@@ -86,6 +88,7 @@ def test_the_pinned_uv_installs_and_pip_takes_over_where_it_cannot(monkeypatch, 
         assert kinds == expect, calls
         uv = calls[1]
         assert uv[1:3] == ["pip", "install"] and "--compile-bytecode" in uv and uv[-len(args):] == args
+        assert "--find-links" in uv and uv[uv.index("--find-links") + 1] == "/opt/wheels"   # pip's sources
         if fail:
             assert calls[2][1:4] == ["-m", "pip", "install"] and calls[2][-len(args):] == args
     assert run.uv_pin(tmp_path) is None
@@ -94,3 +97,20 @@ def test_the_pinned_uv_installs_and_pip_takes_over_where_it_cannot(monkeypatch, 
     fail = False
     run.install(args)
     assert len(calls) == 1 and calls[0][1:4] == ["-m", "pip", "install"] and calls[0][-len(args):] == args
+
+
+def test_uv_gets_the_package_sources_pip_is_configured_with():
+    """uv reads no pip.conf and no PIP_* variable: pip's index (from its strongest scope, the environment
+    first), extra indexes, find-links and certificate bundle are handed over, every index weighed as pip
+    weighs them; with nothing configured, uv's defaults stand."""
+    config = ("global.index-url='https://mirror.example/simple'\n:env:.index-url='https://env.example/simple'\n"
+              "user.extra-index-url='https://a.example/simple https://b.example/simple'\n"
+              ":env:.find-links='/opt/wheels'\nglobal.find-links='/opt/wheels'\nglobal.cert='/etc/ca.pem'\n"
+              "global.timeout='60'\n")
+    args, env = run.pip_sources(config)
+    assert args == ["--index-url", "https://env.example/simple",
+                    "--extra-index-url", "https://a.example/simple", "--extra-index-url", "https://b.example/simple",
+                    "--find-links", "/opt/wheels", "--index-strategy", "unsafe-best-match"]
+    assert env == {"SSL_CERT_FILE": "/etc/ca.pem"}
+    assert run.pip_sources("") == ([], {})
+    assert run.pip_sources("global.timeout='60'\n") == ([], {})
