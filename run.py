@@ -61,7 +61,7 @@ def workers(cores: int | None = None) -> int:
     in a 24-minute run on two cores). Four workers on two cores were no faster: 19 min 7 s, against
     15 min 36 s and 19 min 14 s in two runs of three, on fresh clones (this machine's noise is that
     large); measured again on 2026-12-24, 16 min 15 s with four against 13 min 56 s and 13 min 42 s
-    with three (and 3 CPU-minutes more)."""
+    with three (and 3 CPU-minutes more; an install of 2 minutes shared its start)."""
     if cores is None:
         cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
     return cores + cores // 2
