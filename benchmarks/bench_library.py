@@ -36,6 +36,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import lecture5 as l5  # noqa: E402
 from _timing import side_by_side as side_by_side_ms  # noqa: E402  (benchmarks/: this script's folder)
+from tests.library.test_returns import inverse_cdf_rollout  # noqa: E402  (the rule, written with numpy)
 
 
 def median_time(fn, repeats):
@@ -203,24 +204,6 @@ def bench_spy(repeats=9):
           f"{med['profiled'] / med['bare']:.2f}x bare, {med['profiled'] / med['traced']:.2f}x the trace spy")
 
 
-def _searchsorted_rollout(mdp, policy, start, horizon, rng):
-    """rollout as it was written before: numpy per step, the CDFs rebuilt on every call."""
-    policy = l5.mdp.check_policy(mdp, policy)
-    cum = [np.cumsum(p, axis=-1) for p in (policy, mdp.P)]
-    cum_policy, cum_P = (c / c[..., -1:] for c in cum)
-    s, states, rewards = start, [start], []
-    for _ in range(horizon):
-        if mdp.terminal[s]:
-            break
-        u_action, u_next = rng.random(2)
-        a = min(int(np.searchsorted(cum_policy[s], u_action, side="right")), mdp.n_actions - 1)
-        s_next = min(int(np.searchsorted(cum_P[s, a], u_next, side="right")), mdp.n_states - 1)
-        rewards.append(float(mdp.R[s, a]))
-        states.append(s_next)
-        s = s_next
-    return states, rewards
-
-
 def bench_rollout(repeats=7, episodes=2000):
     mdp = l5.hallway()
     lean = l5.lean_toward_dock(mdp, 0.8)
@@ -229,12 +212,13 @@ def bench_rollout(repeats=7, episodes=2000):
         rng = np.random.default_rng(0)
         return [l5.rollout(mdp, lean, 0, 100, rng) for _ in range(episodes)]
 
-    def before():
+    def before():   # as rollout was written before: the policy checked, numpy per step, the CDFs per call
         rng = np.random.default_rng(0)
-        return [_searchsorted_rollout(mdp, lean, 0, 100, rng) for _ in range(episodes)]
+        return [inverse_cdf_rollout(mdp, l5.mdp.check_policy(mdp, lean), 0, 100, rng) for _ in range(episodes)]
 
     (t_new, trajs), (t_old, refs) = side_by_side(ours, before, repeats)
-    same = all(t.states.tolist() == s and t.rewards.tolist() == r for t, (s, r) in zip(trajs, refs))
+    same = all([t.states.tolist(), t.actions.tolist(), t.rewards.tolist()] == list(ref)
+               for t, ref in zip(trajs, refs))
     print(f"rollout, {episodes} episodes of chapter 4's lean policy: {t_new * 1e3:.1f} ms; written with "
           f"np.searchsorted per step: {t_old * 1e3:.1f} ms; ratio {t_new / t_old:.2f}; same trajectories: {same}")
     if not same:

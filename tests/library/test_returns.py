@@ -124,9 +124,10 @@ def test_rollout_invariants(seed, start, horizon):
     assert STAY not in traj.actions.tolist()
 
 
-def _inverse_cdf_rollout(mdp, policy, start, horizon, rng):
+def inverse_cdf_rollout(mdp, policy, start, horizon, rng):
     """The sampling rule rollout documents, written out with numpy: two uniforms a step, a ~ π(·|s) and
-    s' ~ p(·|s, a) by inverse CDF (np.searchsorted on the normalised cumulative sums)."""
+    s' ~ p(·|s, a) by inverse CDF (np.searchsorted on the normalised cumulative sums). It is rollout as
+    written before its step loop moved to Python lists; benchmarks/bench_library.py times the two."""
     def cdf(p):
         c = np.cumsum(p, axis=-1)
         return c / c[..., -1:]
@@ -159,7 +160,7 @@ def test_rollout_is_inverse_cdf_sampling_draw_for_draw(seed, n_states, n_actions
     mdp = l5.TabularMDP(P, gen.normal(size=(n_states, n_actions)), terminal=gen.random(n_states) < 0.2)
     ours, theirs = np.random.default_rng(seed + 1), np.random.default_rng(seed + 1)
     traj = rollout(mdp, policy, start=0, horizon=horizon, rng=ours)
-    states, actions, rewards = _inverse_cdf_rollout(mdp, policy, 0, horizon, theirs)
+    states, actions, rewards = inverse_cdf_rollout(mdp, policy, 0, horizon, theirs)
     assert traj.states.tolist() == states and traj.actions.tolist() == actions
     assert traj.rewards.tolist() == rewards
     assert ours.random() == theirs.random()
