@@ -61,6 +61,8 @@ def _sandboxed(base: Path, pair: str) -> dict:
                 settings.pop("fontlist", None)
             script = sandbox._launcher_script(settings)
             if pair == "debugger":
+                if '"-c", KERNEL_MAIN' not in script:   # else both sides would be the same launcher
+                    raise SystemExit("bench_kernels: the launcher no longer runs KERNEL_MAIN; update the pair")
                 script = script.replace('"-c", KERNEL_MAIN', '"-m", "ipykernel_launcher"', 1)
             (spec / "launch.py").write_text(script)
         specs[tag] = data
