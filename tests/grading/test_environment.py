@@ -10,7 +10,9 @@ from __future__ import annotations
 import csv
 import json
 import os
+import py_compile
 import shutil
+import stat
 import subprocess
 import sys
 import sysconfig
@@ -19,6 +21,7 @@ from pathlib import Path
 
 import pytest
 
+from lecture5.grading.environment import readable_bytecode
 from tests.grading import grading_fixtures as F
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -138,11 +141,6 @@ def test_the_librarys_bytecode_is_readable_by_the_sandbox_whatever_the_umask(tmp
     """Bytecode written under the grader's umask 077 is 0600, which the sandbox's uid cannot read:
     readable_bytecode compiles what is stale and gives the bytecode its source's read bits, and leaves
     a private source's bytecode private."""
-    import py_compile
-    import stat
-
-    from lecture5.grading.environment import readable_bytecode
-
     pkg = tmp_path / "pkg"
     (pkg / "sub").mkdir(parents=True)
     for name, mode in (("__init__.py", 0o644), ("a.py", 0o644), ("sub/__init__.py", 0o644), ("private.py", 0o600)):
