@@ -326,10 +326,13 @@ def _submissions(solved: dict, blank: dict) -> dict[str, dict[str, dict]]:
     transformer = "get_ipython().input_transformers_cleanup.append(lambda lines: ['pass\\n'])"
     subs["transformer"] = {stem: F.insert_code(nb, 2, transformer) for stem, nb in solved.items()}
     # a tested function that never returns on one hidden case: that request times out, the kernel is
-    # interrupted, and the rest of the notebook is graded as usual
+    # interrupted, and the rest of the notebook is graded as usual. It waits without spinning: the
+    # timeout is wall-clock time either way, and a spinning loop would only take a core from the rest
+    # of the suite for the 20 s (a cell that spins is test_cli's looping student)
     hang = {"05_bellman": copy.deepcopy(solved["05_bellman"])}
     F.cell(hang["05_bellman"], "ex-backup")["source"] = GOOD_BACKUP + (
-        "def bellman_backup(mdp, policy, V, gamma):\n    while mdp.n_states == 7:\n        pass\n"
+        "import time\n"
+        "def bellman_backup(mdp, policy, V, gamma):\n    while mdp.n_states == 7:\n        time.sleep(0.05)\n"
         "    return _good_backup(mdp, policy, V, gamma)")
     subs["hang"] = hang
     recorded = {}
