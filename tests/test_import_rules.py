@@ -161,12 +161,10 @@ def violations(rule: Rule) -> list[tuple[str, str, str]]:
 # -- the tests ----------------------------------------------------------------------------------
 
 def test_every_layer_names_modules_that_exist():
-    """A moved module is noticed: every lecture5 pattern of a layer matches a module, except the
-    planned homes of issue 18 (``cliffwalk``, ``dagger``), which may not exist yet."""
-    planned = {"lecture5.cliffwalk", "lecture5.dagger", "lecture5.handin.*"}
+    """A moved module is noticed: every lecture5 pattern of a layer matches a module."""
     for layer, patterns in LAYERS.items():
         for pattern in patterns:
-            if pattern.startswith("lecture5") and pattern not in planned:
+            if pattern.startswith("lecture5"):
                 assert any(fnmatch.fnmatchcase(m, pattern) for m in MODULES), f"layer {layer}: no module {pattern}"
 
 
