@@ -80,15 +80,12 @@ def _release_all() -> Path:
 
 
 def _course_for(tmp: Path, master_paths) -> Path:
-    """A released course holding ``master_paths``, in ``tmp``: a copy of :func:`_released_course` when
-    they are masters of the course (the gradebook then knows every chapter; a submission that lacks
-    one is graded on the ones it has), else a course of their own."""
-    paths = [Path(p).resolve() for p in master_paths]
-    if all(p.parent == course.SOURCE.resolve() for p in paths):
-        return Path(shutil.copytree(_released_course(), Path(tmp) / "course"))
-    course_dir = course.scratch_course(Path(tmp), master_paths)
-    course.release_to(course_dir)
-    return course_dir
+    """A copy of :func:`_released_course` in ``tmp``, for ``master_paths``, which must be masters of the
+    course (the gradebook knows every chapter; a submission that lacks one is graded on the ones it has)."""
+    others = [str(p) for p in master_paths if Path(p).resolve().parent != course.SOURCE.resolve()]
+    if others:
+        raise ValueError(f"autograde grades masters of the course, in {course.SOURCE}; not: {', '.join(others)}")
+    return Path(shutil.copytree(_released_course(), Path(tmp) / "course"))
 
 
 def autograde(master_paths, submissions: dict, timeout: int | None = None) -> dict:
