@@ -12,6 +12,9 @@ Numbers the hint may write although they agree with a value, because the exercis
 gives them (a γ of 0.9, a step cost of 0.1) or because the student typed them, go in
 ``allowed``. The trivial spellings 0 and 1 (``0``, ``0.0``, ``1.00``, ``100%`` …) are always
 allowed: they are everywhere in prose and say nothing.
+
+:func:`failure` and :func:`fails_with` give a check's failure message to the test files of
+every chapter.
 """
 
 from __future__ import annotations
@@ -20,8 +23,11 @@ import math
 import re
 
 import numpy as np
+import pytest
 
-__all__ = ["assert_hint_hides", "shown_numbers", "reveals"]
+from lecture5.checks import CheckFailed
+
+__all__ = ["assert_hint_hides", "shown_numbers", "reveals", "failure", "fails_with"]
 
 #: a number as a hint writes it: sign (ASCII or Unicode minus), digits, decimals, exponent, percent
 _NUMBER = re.compile(r"(?<![\w.])([-+−]?)(\d+(?:\.\d+)?)(?:[eE]([-+−]?\d+))?(\s?%)?(?![\d])")
@@ -86,3 +92,20 @@ def assert_hint_hides(hint: str, *values, tol: float = 5e-4, allowed=()) -> None
                 continue
             shown = reveals(hint, v, tol=tol, allowed=allowed)
             assert not shown, f"the hint shows {v!r} as {shown}: {hint!r}"
+
+
+def failure(check, *args) -> str:
+    """The message ``check(*args)`` fails with (:class:`~lecture5.checks.CheckFailed`); the test
+    fails if the check passes."""
+    with pytest.raises(CheckFailed) as info:
+        check(*args)
+    return str(info.value)
+
+
+def fails_with(check, *args, hint, secrets=(), allowed=()) -> str:
+    """:func:`failure` of ``check(*args)``, which must match the regular expression ``hint`` and
+    show none of ``secrets`` (:func:`assert_hint_hides`, with ``allowed``)."""
+    msg = failure(check, *args)
+    assert re.search(hint, msg), msg
+    assert_hint_hides(msg, *secrets, allowed=allowed)
+    return msg

@@ -7,16 +7,10 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5.checks import CheckFailed, ch00
-from tests.checks.hints import assert_hint_hides
+from lecture5.checks import ch00
+from tests.checks.hints import assert_hint_hides, failure
 
 BREAK_EVEN = 0.7129474400419801
-
-
-def _fails(check, answer) -> str:
-    with pytest.raises(CheckFailed) as info:
-        check(answer)
-    return str(info.value)
 
 
 # ---------------------------------------------------------------- chapter 0
@@ -49,7 +43,7 @@ def test_trip_score_passes_the_right_function(capsys):
     (lambda g, start=0: 1 / 0, "ZeroDivisionError"),
 ])
 def test_trip_score_names_the_mistake(wrong, hint):
-    message = _fails(ch00.check_trip_score, wrong)
+    message = failure(ch00.check_trip_score, wrong)
     assert hint in message
     assert_hint_hides(message, *(l5.returns.go_return(gamma, start) for gamma, start in ch00._CASES), allowed=[0.1])
 
@@ -71,7 +65,7 @@ def test_break_even_passes_at_3_decimals(capsys):
     (1.5, "between 0 and 1"),
 ])
 def test_break_even_hints_never_reveal_it(value, hint):
-    message = _fails(ch00.check_break_even, value)
+    message = failure(ch00.check_break_even, value)
     assert hint in message
     assert_hint_hides(message, BREAK_EVEN, tol=1e-3, allowed=[value])   # not even the bracket 0.712–0.713
 
@@ -98,7 +92,7 @@ def test_quizzes_explain_right_and_hint_wrong(check, right, capsys):
     assert "passed" in capsys.readouterr().out
     hints = set()
     for letter in "abcd".replace(right, ""):
-        message = _fails(check, letter)
+        message = failure(check, letter)
         assert f" {right}." not in message and f"({right})" not in message
         hints.add(message)
     assert len(hints) == 3, "each wrong letter deserves its own hint"

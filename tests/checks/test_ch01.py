@@ -7,13 +7,8 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5.checks import CheckFailed, ch01
-
-
-def _fails(check, answer) -> str:
-    with pytest.raises(CheckFailed) as info:
-        check(answer)
-    return str(info.value)
+from lecture5.checks import ch01
+from tests.checks.hints import failure
 
 
 @pytest.mark.parametrize("check, right", [(ch01.check_quiz, "d")], ids=["ch1"])
@@ -22,7 +17,7 @@ def test_quizzes_explain_right_and_hint_wrong(check, right, capsys):
     assert "passed" in capsys.readouterr().out
     hints = set()
     for letter in "abcd".replace(right, ""):
-        message = _fails(check, letter)
+        message = failure(check, letter)
         assert f" {right}." not in message and f"({right})" not in message
         hints.add(message)
     assert len(hints) == 3, "each wrong letter deserves its own hint"
@@ -68,7 +63,7 @@ def test_hallway_arrays_pass(capsys):
     (lambda n: _arrays(n)[0], "the pair (P, R)"),
 ])
 def test_hallway_arrays_name_the_mistake_without_the_arrays(wrong, hint):
-    message = _fails(ch01.check_hallway_arrays, wrong)
+    message = failure(ch01.check_hallway_arrays, wrong)
     assert hint in message
     ref = l5.hallway(4)
     assert str(ref.P) not in message and str(ref.R) not in message

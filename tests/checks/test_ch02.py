@@ -7,13 +7,8 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5.checks import CheckFailed, ch02
-
-
-def _fails(check, answer) -> str:
-    with pytest.raises(CheckFailed) as info:
-        check(answer)
-    return str(info.value)
+from lecture5.checks import ch02
+from tests.checks.hints import failure
 
 
 @pytest.mark.parametrize("check, right", [(ch02.check_quiz, "c")], ids=["ch2"])
@@ -22,7 +17,7 @@ def test_quizzes_explain_right_and_hint_wrong(check, right, capsys):
     assert "passed" in capsys.readouterr().out
     hints = set()
     for letter in "abcd".replace(right, ""):
-        message = _fails(check, letter)
+        message = failure(check, letter)
         assert f" {right}." not in message and f"({right})" not in message
         hints.add(message)
     assert len(hints) == 3, "each wrong letter deserves its own hint"
@@ -34,14 +29,14 @@ def test_policy_08(capsys):
     right = l5.mdp.lean_toward_dock(l5.hallway())
     ch02.check_policy_08(right)
     assert "passed" in capsys.readouterr().out
-    assert "swapped" in _fails(ch02.check_policy_08, right[:, ::-1])
+    assert "swapped" in failure(ch02.check_policy_08, right[:, ::-1])
     dock_like = right.copy()
     dock_like[5] = [0.2, 0.0, 0.8]
-    assert "dock" in _fails(ch02.check_policy_08, dock_like)
-    assert "transposed" in _fails(ch02.check_policy_08, right.T)
+    assert "dock" in failure(ch02.check_policy_08, dock_like)
+    assert "transposed" in failure(ch02.check_policy_08, right.T)
     stays = right.copy()
     stays[:5] = [0.2, 0.8, 0.0]
-    message = _fails(ch02.check_policy_08, stays)
+    message = failure(ch02.check_policy_08, stays)
     assert "never stays" in message
 
 
@@ -79,7 +74,7 @@ def test_sample_trajectory_passes(capsys):
     (lambda m, p, s, h, r: _sampler()(m, p[:, ::-1], s, h, r), "action order"),
 ])
 def test_sample_trajectory_names_the_mistake(wrong, hint):
-    assert hint in _fails(ch02.check_sample_trajectory, wrong)
+    assert hint in failure(ch02.check_sample_trajectory, wrong)
 
 
 def test_reach_estimate_tolerance_and_hints(capsys):
@@ -89,7 +84,7 @@ def test_reach_estimate_tolerance_and_hints(capsys):
     assert "passed" in capsys.readouterr().out
     for value, hint in [(0.64, "one step fewer"), (0.05, "swapped"), (exact, "fraction of your 2000"),
                         (0.7, "too far"), (1.2, "between 0 and 1")]:
-        message = _fails(ch02.check_reach_estimate, value)
+        message = failure(ch02.check_reach_estimate, value)
         assert hint in message
         assert f"{exact:.4f}" not in message and f"{exact:.3f}" not in message
 

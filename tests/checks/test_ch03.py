@@ -10,12 +10,7 @@ import lecture5 as l5
 from lecture5 import course, notebook
 from lecture5.checks import CheckFailed, answer_hash, ch03
 from lecture5._spy import library_calls
-from tests.checks.hints import assert_hint_hides
-
-def _fails(check, *args):
-    with pytest.raises(CheckFailed) as info:
-        check(*args)
-    return str(info.value)
+from tests.checks.hints import assert_hint_hides, failure
 
 
 # --------------------------------------------------------------------------- numbers typed by hand
@@ -33,7 +28,7 @@ def test_hand_answers_pass_and_typical_mistakes_get_their_hint(check, right, hin
     check(right + 0.0004)  # rounds to the same 3 decimals
     assert "passed" in capsys.readouterr().out
     for wrong, words in hints.items():
-        message = _fails(check, wrong)
+        message = failure(check, wrong)
         assert words in message, (wrong, message)
         assert_hint_hides(message, right, allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4])
 
@@ -43,7 +38,7 @@ def test_no_hand_check_message_reveals_the_answer(check, right):
     for wrong in np.round(np.linspace(-1.0, 2.0, 301), 3):
         if abs(wrong - right) < 5e-4:
             continue
-        message = _fails(check, float(wrong))
+        message = failure(check, float(wrong))
         assert_hint_hides(message, right, allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4, 0, 1, 2, wrong])
 
 
@@ -51,8 +46,8 @@ def test_no_hand_check_message_reveals_the_answer(check, right):
 def test_hand_checks_raise_not_implemented_on_none_and_reject_non_numbers(check):
     with pytest.raises(NotImplementedError):
         check(None)
-    assert "single number" in _fails(check, "0.458")
-    assert "single number" in _fails(check, [0.458])
+    assert "single number" in failure(check, "0.458")
+    assert "single number" in failure(check, [0.458])
 
 
 def _hidden_accepts(stem, grade_id, name, value) -> bool:
@@ -94,10 +89,10 @@ def test_quiz_explains_once_right_and_hints_without_naming_the_answer(check, rig
     out = capsys.readouterr().out
     assert "passed" in out and len(out) > 60, "the explanation is shown after a right answer"
     for wrong in "abcd".replace(right, ""):
-        message = _fails(check, wrong)
+        message = failure(check, wrong)
         assert f"{right})" not in message and f"'{right}'" not in message and f'"{right}"' not in message
         assert "passed" not in message
-    assert "one letter" in _fails(check, "e")
+    assert "one letter" in failure(check, "e")
     with pytest.raises(NotImplementedError):
         check(None)
 
@@ -142,7 +137,7 @@ def test_return_check_passes_a_correct_function_given_lists_or_arrays(capsys):
 
 @pytest.mark.parametrize("words", list(WRONG_RETURNS))
 def test_return_check_names_the_mistake_and_hides_the_values(words):
-    message = _fails(ch03.check_return_function, WRONG_RETURNS[words])
+    message = failure(ch03.check_return_function, WRONG_RETURNS[words])
     assert words in message, message
     expected = [_G(r, g) for r, g in ch03._CASES]
     inputs = [x for r, g in ch03._CASES for x in r + [g]] + [0.9, 1.0, 2.0, 3.0, 0.5]

@@ -7,13 +7,8 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5.checks import CheckFailed, answer_hash, ch04
-from tests.checks.hints import assert_hint_hides
-
-def _fails(check, *args):
-    with pytest.raises(CheckFailed) as info:
-        check(*args)
-    return str(info.value)
+from lecture5.checks import answer_hash, ch04
+from tests.checks.hints import assert_hint_hides, failure
 
 
 # --------------------------------------------------------------------------- chapter questions
@@ -28,10 +23,10 @@ def test_quiz_explains_once_right_and_hints_without_naming_the_answer(check, rig
     out = capsys.readouterr().out
     assert "passed" in out and len(out) > 60, "the explanation is shown after a right answer"
     for wrong in "abcd".replace(right, ""):
-        message = _fails(check, wrong)
+        message = failure(check, wrong)
         assert f"{right})" not in message and f"'{right}'" not in message and f'"{right}"' not in message
         assert "passed" not in message
-    assert "one letter" in _fails(check, "e")
+    assert "one letter" in failure(check, "e")
     with pytest.raises(NotImplementedError):
         check(None)
 
@@ -95,7 +90,7 @@ def test_mc_check_passes_rollout_and_hand_sampling(capsys):
 
 @pytest.mark.parametrize("words", list(WRONG_MC))
 def test_mc_check_names_the_mistake_and_hides_the_exact_value(words):
-    message = _fails(ch04.check_mc_value, WRONG_MC[words])
+    message = failure(ch04.check_mc_value, WRONG_MC[words])
     assert words in message, message
     mdp = l5.hallway()
     exact = l5.evaluate_exact(mdp, l5.mdp.lean_toward_dock(mdp, 0.8), 0.9).tolist() + \

@@ -8,12 +8,7 @@ import pytest
 
 import lecture5 as l5
 from lecture5.checks import CheckFailed, answer_hash, ch05
-from tests.checks.hints import assert_hint_hides
-
-def _fails(check, *args):
-    with pytest.raises(CheckFailed) as info:
-        check(*args)
-    return str(info.value)
+from tests.checks.hints import assert_hint_hides, failure
 
 
 # --------------------------------------------------------------------------- numbers typed by hand
@@ -32,7 +27,7 @@ def test_hand_answers_pass_and_typical_mistakes_get_their_hint(check, right, hin
     check(right + 0.0004)  # rounds to the same 3 decimals
     assert "passed" in capsys.readouterr().out
     for wrong, words in hints.items():
-        message = _fails(check, wrong)
+        message = failure(check, wrong)
         assert words in message, (wrong, message)
         assert_hint_hides(message, right, allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4])
 
@@ -42,7 +37,7 @@ def test_no_hand_check_message_reveals_the_answer(check, right):
     for wrong in np.round(np.linspace(-1.0, 2.0, 301), 3):
         if abs(wrong - right) < 5e-4:
             continue
-        message = _fails(check, float(wrong))
+        message = failure(check, float(wrong))
         assert_hint_hides(message, right, allowed=[0.1, 0.9, 1.0, 0.0, 0.2, 3, 4, 0, 1, 2, wrong])
 
 
@@ -50,8 +45,8 @@ def test_no_hand_check_message_reveals_the_answer(check, right):
 def test_hand_checks_raise_not_implemented_on_none_and_reject_non_numbers(check):
     with pytest.raises(NotImplementedError):
         check(None)
-    assert "single number" in _fails(check, "0.458")
-    assert "single number" in _fails(check, [0.458])
+    assert "single number" in failure(check, "0.458")
+    assert "single number" in failure(check, [0.458])
 
 
 # --------------------------------------------------------------------------- chapter questions
@@ -66,10 +61,10 @@ def test_quiz_explains_once_right_and_hints_without_naming_the_answer(check, rig
     out = capsys.readouterr().out
     assert "passed" in out and len(out) > 60, "the explanation is shown after a right answer"
     for wrong in "abcd".replace(right, ""):
-        message = _fails(check, wrong)
+        message = failure(check, wrong)
         assert f"{right})" not in message and f"'{right}'" not in message and f'"{right}"' not in message
         assert "passed" not in message
-    assert "one letter" in _fails(check, "e")
+    assert "one letter" in failure(check, "e")
     with pytest.raises(NotImplementedError):
         check(None)
 
@@ -136,7 +131,7 @@ def test_backup_check_passes_loops_and_numpy(capsys):
 
 @pytest.mark.parametrize("words", list(WRONG_BACKUPS))
 def test_backup_check_names_the_mistake_and_hides_the_values(words):
-    message = _fails(ch05.check_backup, WRONG_BACKUPS[words])
+    message = failure(ch05.check_backup, WRONG_BACKUPS[words])
     assert words in message, message
     expected = [v for _, m, p, V, g in ch05._backup_cases() for v in l5.bellman_backup(m, p, V, g)
                 if abs(v) > 1e-9]
@@ -179,7 +174,7 @@ def test_policy_evaluation_check_passes_a_correct_loop(capsys):
 
 @pytest.mark.parametrize("words", list(WRONG_EVALUATIONS))
 def test_policy_evaluation_check_names_the_mistake_and_hides_the_values(words):
-    message = _fails(ch05.check_policy_evaluation, WRONG_EVALUATIONS[words])
+    message = failure(ch05.check_policy_evaluation, WRONG_EVALUATIONS[words])
     assert words in message, message
     m10 = l5.hallway(10)
     expected = [v for v in l5.evaluate_exact(m10, l5.toward_dock(m10), 0.9).tolist() +

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5.checks import CheckFailed, ch06
+from lecture5.checks import ch06
 from tests import course_grading as CG
-from tests.checks.hints import assert_hint_hides
+from tests.checks.hints import fails_with
 from tests.checks.inprocess import hidden_scores as _hidden_scores
 
 
@@ -29,22 +29,11 @@ def demos():
 
 @pytest.fixture(scope="module")
 def reference(demos):
+    """The clone's weights and its RMSE on the off-band test states (exercises 6.1 and 6.2)."""
     w = l5.fit_bc(l5.lane_features(demos.states), demos.actions)
     T = l5.lane.off_lane_states()
     err = l5.lane_features(T) @ w - l5.expert_action(T)
-    world = l5.cliffwalk.make_world(0)
-    fracs = [l5.cliffwalk.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
-    return {"w": w, "clone_actions": _phi(demos.states) @ w, "rmse": float(np.sqrt(np.mean(err ** 2))),
-            "mean_fraction": float(np.mean(fracs))}
-
-
-def _fails_with(fn, *args, hint, secrets=(), allowed=()):
-    with pytest.raises(CheckFailed) as info:
-        fn(*args)
-    msg = str(info.value)
-    assert re.search(hint, msg), msg
-    assert_hint_hides(msg, *secrets, allowed=allowed)
-    return msg
+    return {"w": w, "rmse": float(np.sqrt(np.mean(err ** 2)))}
 
 
 # --- chapter 6 --------------------------------------------------------------------------------
@@ -79,7 +68,7 @@ def test_unanswered_raise_not_implemented():
     (lambda S, a: 1 / 0, "ZeroDivisionError"),
 ])
 def test_fit_clone_mistakes_get_their_hint(fit, hint, reference):
-    _fails_with(ch06.check_fit_clone, fit, hint=hint, secrets=reference["w"])
+    fails_with(ch06.check_fit_clone, fit, hint=hint, secrets=reference["w"])
 
 
 RIGHT_FAULTS = {"A": "swap", "B": "none", "C": "bias"}
@@ -95,7 +84,7 @@ RIGHT_FAULTS = {"A": "swap", "B": "none", "C": "bias"}
     (["swap", "none", "bias"], "must be a dict"),
 ])
 def test_clone_faults_mistakes_get_their_hint(answer, hint):
-    msg = _fails_with(ch06.check_clone_faults, answer, hint=hint)
+    msg = fails_with(ch06.check_clone_faults, answer, hint=hint)
     # a hint says what a wrong label looks like, never which panel shows it
     for panel, fault in RIGHT_FAULTS.items():
         assert f"panel {panel} is '{fault}'" not in msg.lower()
@@ -128,12 +117,12 @@ def test_rmse_mistakes_get_their_hint(which, hint, demos, reference):
     value = {"on-demos": float(np.sqrt(np.mean((_phi(demos.states) @ w - demos.actions) ** 2))),
              "mse": float(np.mean(err ** 2)), "mae": float(np.mean(np.abs(err))),
              "other": 1.0, "string": "1.86"}[which]
-    _fails_with(ch06.check_rmse_off_band, value, hint=hint, secrets=[reference["rmse"]])
+    fails_with(ch06.check_rmse_off_band, value, hint=hint, secrets=[reference["rmse"]])
 
 
 @pytest.mark.parametrize("letter", ["b", "c", "d"])
 def test_quiz6_wrong_letters_hint_without_naming_the_answer(letter):
-    msg = _fails_with(ch06.check_quiz, letter, hint=re.escape(ch06._QUIZ_FEEDBACK[letter]))
+    msg = fails_with(ch06.check_quiz, letter, hint=re.escape(ch06._QUIZ_FEEDBACK[letter]))
     assert "(a)" not in msg.lower() and " a)" not in msg.lower()
 
 
@@ -143,8 +132,6 @@ def test_quiz_hashes_are_the_right_letters():
 
 
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
-
-
 
 
 @pytest.mark.parametrize("stem", ["06_behavior_cloning"])
@@ -223,10 +210,10 @@ def test_check_6_3_accepts_the_students_own_weights(demos, reference, capsys):
     ch06.check_rmse_off_band(reference["rmse"], good_fit)
     ch06.check_rmse_off_band(reference["rmse"], _wrong_sign_fit)
     # without the function, only the least-squares answer passes
-    _fails_with(ch06.check_rmse_off_band, own_rmse, hint="sqrt")
+    fails_with(ch06.check_rmse_off_band, own_rmse, hint="sqrt")
     # mistakes of 6.3 itself are still caught on the student's own weights
     own_mse = float(np.mean((_phi(T) @ w - l5.expert_action(T)) ** 2))
-    _fails_with(ch06.check_rmse_off_band, own_mse, _wrong_sign_fit, hint="square root",
+    fails_with(ch06.check_rmse_off_band, own_mse, _wrong_sign_fit, hint="square root",
                 secrets=[reference["rmse"]])
 
 
@@ -236,7 +223,7 @@ def test_check_6_3_explains_an_answer_missing_because_of_6_1():
 
     def stub(S, a):
         raise NotImplementedError()
-    _fails_with(ch06.check_rmse_off_band, None, tuple_fit, hint="Exercise 6.1 pass first")
+    fails_with(ch06.check_rmse_off_band, None, tuple_fit, hint="Exercise 6.1 pass first")
     with pytest.raises(NotImplementedError):
         ch06.check_rmse_off_band(None, stub)
     with pytest.raises(NotImplementedError):

@@ -7,40 +7,18 @@ import numpy as np
 import pytest
 
 import lecture5 as l5
-from lecture5.checks import CheckFailed, ch07
+from lecture5.checks import ch07
 from tests import course_grading as CG
-from tests.checks.hints import assert_hint_hides
+from tests.checks.hints import fails_with
 from tests.checks.inprocess import hidden_scores as _hidden_scores
 
 
-def _phi(S):
-    S = np.asarray(S, dtype=float)
-    return np.column_stack([S[:, 0], S[:, 1], np.ones(len(S))])
-
-
 @pytest.fixture(scope="module")
-def demos():
-    return l5.lane.demo_data()
-
-
-@pytest.fixture(scope="module")
-def reference(demos):
-    w = l5.fit_bc(l5.lane_features(demos.states), demos.actions)
-    T = l5.lane.off_lane_states()
-    err = l5.lane_features(T) @ w - l5.expert_action(T)
+def reference():
+    """The clone's mean fraction of steps outside the band at ε = 0.1, over seeds 0..49 (exercise 7.1)."""
     world = l5.cliffwalk.make_world(0)
     fracs = [l5.cliffwalk.run_episode(world, 0.1, seed=s).fraction_outside for s in range(50)]
-    return {"w": w, "clone_actions": _phi(demos.states) @ w, "rmse": float(np.sqrt(np.mean(err ** 2))),
-            "mean_fraction": float(np.mean(fracs))}
-
-
-def _fails_with(fn, *args, hint, secrets=(), allowed=()):
-    with pytest.raises(CheckFailed) as info:
-        fn(*args)
-    msg = str(info.value)
-    assert re.search(hint, msg), msg
-    assert_hint_hides(msg, *secrets, allowed=allowed)
-    return msg
+    return {"mean_fraction": float(np.mean(fracs))}
 
 
 def test_unanswered_raise_not_implemented():
@@ -88,17 +66,17 @@ def test_mean_fraction_mistakes_get_their_hint(reference):
     one = l5.cliffwalk.run_episode(world, 0.1, seed=0).fraction_outside
     secret = [reference["mean_fraction"]]
     teammate = np.mean([_teammate(world, 0.1, s) for s in range(50)])
-    _fails_with(ch07.check_mean_fraction, teammate, hint="teammate's number", secrets=secret)
-    _fails_with(ch07.check_mean_fraction, rec, hint="recoveries", secrets=secret)
-    _fails_with(ch07.check_mean_fraction, with_s0, hint="s_0", secrets=secret)
-    _fails_with(ch07.check_mean_fraction, one, hint="single episode", secrets=secret)
-    _fails_with(ch07.check_mean_fraction, 100 * reference["mean_fraction"], hint="percentage", secrets=secret)
-    _fails_with(ch07.check_mean_fraction, 0.5, hint="Fix teammate_fraction", secrets=secret)
+    fails_with(ch07.check_mean_fraction, teammate, hint="teammate's number", secrets=secret)
+    fails_with(ch07.check_mean_fraction, rec, hint="recoveries", secrets=secret)
+    fails_with(ch07.check_mean_fraction, with_s0, hint="s_0", secrets=secret)
+    fails_with(ch07.check_mean_fraction, one, hint="single episode", secrets=secret)
+    fails_with(ch07.check_mean_fraction, 100 * reference["mean_fraction"], hint="percentage", secrets=secret)
+    fails_with(ch07.check_mean_fraction, 0.5, hint="Fix teammate_fraction", secrets=secret)
 
 
 @pytest.mark.parametrize("letter", ["a", "b", "c"])
 def test_quiz7_wrong_letters_hint_without_naming_the_answer(letter):
-    msg = _fails_with(ch07.check_quiz, letter, hint=re.escape(ch07._QUIZ_FEEDBACK[letter]))
+    msg = fails_with(ch07.check_quiz, letter, hint=re.escape(ch07._QUIZ_FEEDBACK[letter]))
     assert "(d)" not in msg.lower()
 
 
@@ -109,8 +87,6 @@ def test_quiz_hashes_are_the_right_letters():
 
 
 # --- the hidden tests themselves, run in-process (fast; nbgrader proves the same in test_grading_properties) ---
-
-
 
 
 @pytest.mark.parametrize("stem", ["07_not_iid"])

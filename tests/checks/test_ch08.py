@@ -213,7 +213,6 @@ def test_hashes_in_the_checks_are_of_the_right_answers():
 # --------------------------------------------------------------------------- hidden tests, in process
 
 
-
 @pytest.mark.parametrize("stem", ["08_cliff_cost"])
 def test_hidden_tests_pass_on_the_master(stem):
     assert _run(stem, {}) == set()

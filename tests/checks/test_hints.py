@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.checks.hints import assert_hint_hides, shown_numbers
+from lecture5.checks import CheckFailed
+from tests.checks.hints import assert_hint_hides, fails_with, failure, shown_numbers
 
 VALUE = 0.45803
 
@@ -69,3 +70,25 @@ def test_whole_values_are_found_as_whole_numbers():
 def test_the_numbers_of_a_hint_are_read_with_their_precision():
     assert shown_numbers("x = −0.25, 12.5 %, 3e-4") == [("−0.25", 0.25, 2, "plain"), ("12.5 %", 12.5, 1, "percent"),
                                                       ("3e-4", 3e-4, 0, "scientific")]
+
+
+def _check(x):
+    if x != 2:
+        raise CheckFailed("count the steps again: 3 is not 0.458")
+
+
+def test_failure_gives_the_message_and_fails_when_the_check_passes():
+    assert failure(_check, 5) == "count the steps again: 3 is not 0.458"
+    with pytest.raises(pytest.fail.Exception):
+        failure(_check, 2)
+    with pytest.raises(ZeroDivisionError):   # a check that breaks is no failure message
+        failure(lambda x: 1 / 0, 5)
+
+
+def test_fails_with_asks_for_the_hint_and_hides_the_secrets():
+    assert fails_with(_check, 5, hint="steps again", secrets=[0.7]) == failure(_check, 5)
+    with pytest.raises(AssertionError, match="count the steps"):
+        fails_with(_check, 5, hint="the mean")
+    with pytest.raises(AssertionError, match="0.458"):
+        fails_with(_check, 5, hint="steps", secrets=[VALUE])
+    fails_with(_check, 5, hint="steps", secrets=[VALUE], allowed=[0.458])
