@@ -77,14 +77,13 @@ def readable_bytecode(package: Path = _REPO / "lecture5") -> int:
     compileall.compile_dir(str(package), quiet=2)
     fixed = 0
     for pyc in package.rglob("__pycache__/*.pyc"):
-        source = pyc.parent.parent / (pyc.name.split(".", 1)[0] + ".py")
         try:
+            source = Path(importlib.util.source_from_cache(str(pyc)))
             want = stat.S_IMODE(source.stat().st_mode) & 0o644
             have = stat.S_IMODE(pyc.stat().st_mode)
             if have & want != want:
                 os.chmod(pyc, have | want)
                 fixed += 1
-        except OSError:
+        except (OSError, ValueError):   # ValueError: a file name that is no interpreter's bytecode
             continue
     return fixed
-
